@@ -1,0 +1,207 @@
+//! Chassis, aero and tire sections of the vehicle spec.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::validate::Section;
+
+/// Mass properties and geometry (Table 3.2, Table A.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChassisSpec {
+    /// Total vehicle mass, kg.
+    pub mass_kg: f64,
+    /// Effective over static mass for the quasi-static road load (≥ 1).
+    pub rotating_mass_factor: f64,
+    pub yaw_inertia_kgm2: f64,
+    /// Roll inertia of the sprung mass about the roll axis, kg·m².
+    pub roll_inertia_kgm2: f64,
+    /// Roll-yaw product of inertia I_xz, kg·m².
+    pub roll_yaw_product_of_inertia_kgm2: f64,
+    pub cg_to_front_axle_m: f64,
+    pub cg_to_rear_axle_m: f64,
+    /// Height of the centre of gravity above ground, m.
+    pub cg_height_m: f64,
+    /// Height h of the sprung-mass CG above the roll axis (eq. 3.13), m.
+    pub roll_axis_to_cg_m: f64,
+    pub track_width_front_m: f64,
+    pub track_width_rear_m: f64,
+    pub unsprung_mass_front_kg: f64,
+    pub unsprung_mass_rear_kg: f64,
+    /// Roll stiffness of the front axle, springs plus anti-roll bar, N·m/rad.
+    pub roll_stiffness_front_nm_per_rad: f64,
+    pub roll_stiffness_rear_nm_per_rad: f64,
+    /// Equivalent linear roll damping of each axle, N·m·s/rad.
+    pub roll_damping_front_nms_per_rad: f64,
+    pub roll_damping_rear_nms_per_rad: f64,
+}
+
+impl ChassisSpec {
+    pub(crate) fn validate(&self, section: Section) -> Result<()> {
+        section.positive("mass_kg", self.mass_kg)?;
+        section.within("rotating_mass_factor", self.rotating_mass_factor, 1.0, 2.0)?;
+        section.positive("yaw_inertia_kgm2", self.yaw_inertia_kgm2)?;
+        section.positive("roll_inertia_kgm2", self.roll_inertia_kgm2)?;
+        section.finite(
+            "roll_yaw_product_of_inertia_kgm2",
+            self.roll_yaw_product_of_inertia_kgm2,
+        )?;
+        section.positive("cg_to_front_axle_m", self.cg_to_front_axle_m)?;
+        section.positive("cg_to_rear_axle_m", self.cg_to_rear_axle_m)?;
+        section.positive("cg_height_m", self.cg_height_m)?;
+        section.non_negative("roll_axis_to_cg_m", self.roll_axis_to_cg_m)?;
+        section.less(
+            "roll_axis_to_cg_m",
+            self.roll_axis_to_cg_m,
+            "cg_height_m",
+            self.cg_height_m,
+        )?;
+        section.positive("track_width_front_m", self.track_width_front_m)?;
+        section.positive("track_width_rear_m", self.track_width_rear_m)?;
+        section.non_negative("unsprung_mass_front_kg", self.unsprung_mass_front_kg)?;
+        section.non_negative("unsprung_mass_rear_kg", self.unsprung_mass_rear_kg)?;
+        section.less(
+            "unsprung_mass_front_kg",
+            self.unsprung_mass_front_kg + self.unsprung_mass_rear_kg,
+            "mass_kg",
+            self.mass_kg,
+        )?;
+        section.positive(
+            "roll_stiffness_front_nm_per_rad",
+            self.roll_stiffness_front_nm_per_rad,
+        )?;
+        section.positive(
+            "roll_stiffness_rear_nm_per_rad",
+            self.roll_stiffness_rear_nm_per_rad,
+        )?;
+        section.non_negative(
+            "roll_damping_front_nms_per_rad",
+            self.roll_damping_front_nms_per_rad,
+        )?;
+        section.non_negative(
+            "roll_damping_rear_nms_per_rad",
+            self.roll_damping_rear_nms_per_rad,
+        )?;
+        // The roll must be statically stable: K_total > m_s·g·h (eq. 3.13).
+        let sprung_mass_kg =
+            self.mass_kg - self.unsprung_mass_front_kg - self.unsprung_mass_rear_kg;
+        let overturning_nm_per_rad =
+            sprung_mass_kg * crate::units::GRAVITY_MPS2 * self.roll_axis_to_cg_m;
+        let stiffness = self.roll_stiffness_front_nm_per_rad + self.roll_stiffness_rear_nm_per_rad;
+        if stiffness <= overturning_nm_per_rad {
+            return Err(section.fail(
+                "roll_stiffness_front_nm_per_rad",
+                self.roll_stiffness_front_nm_per_rad,
+                &format!(
+                    "front plus rear roll stiffness must exceed m_s·g·h = {overturning_nm_per_rad:.0} N·m/rad"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Aerodynamic drag (Table 3.2, Table A.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroSpec {
+    pub drag_coefficient: f64,
+    pub frontal_area_m2: f64,
+    pub air_density_kgpm3: f64,
+}
+
+impl AeroSpec {
+    pub(crate) fn validate(&self, section: Section) -> Result<()> {
+        section.within("drag_coefficient", self.drag_coefficient, 0.0, 2.0)?;
+        section.positive("frontal_area_m2", self.frontal_area_m2)?;
+        section.within("air_density_kgpm3", self.air_density_kgpm3, 0.5, 1.5)
+    }
+}
+
+/// Names of the longitudinal Magic Formula coefficient sets.
+pub const LONGITUDINAL_SETS: &[&str] = &["thesis-table-a2", "phevsim-default"];
+/// Names of the lateral Magic Formula coefficient sets.
+pub const LATERAL_SETS: &[&str] = &["bakker-1987"];
+/// Names of the combined-slip methods.
+pub const COMBINED_SLIP_METHODS: &[&str] = &["friction-ellipse", "pacejka-weighting"];
+
+/// Tires and wheels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TireSpec {
+    /// Effective rolling radius, m.
+    pub rolling_radius_m: f64,
+    /// Spin inertia of one wheel with its tire and brake rotor, kg·m².
+    pub wheel_inertia_kgm2: f64,
+    pub rolling_resistance_coefficient: f64,
+    /// Longitudinal coefficient set, by name (see `LONGITUDINAL_SETS`).
+    pub longitudinal_coefficients: String,
+    /// Lateral coefficient set, by name (see `LATERAL_SETS`).
+    pub lateral_coefficients: String,
+    /// How longitudinal and lateral slip combine.
+    pub combined_slip: String,
+    /// Longitudinal relaxation length B of eq. 3.4, m.
+    pub longitudinal_relaxation_length_m: f64,
+    /// Lateral (slip-angle) relaxation length, m.
+    pub lateral_relaxation_length_m: f64,
+    /// Damping ratio ζ of the low-speed slip damping (replaces eq. 3.5).
+    pub low_speed_damping_ratio: f64,
+    /// Speed below which the low-speed damping fades in, m/s.
+    pub low_speed_damping_speed_mps: f64,
+}
+
+impl TireSpec {
+    pub(crate) fn validate(&self, section: Section) -> Result<()> {
+        section.positive("rolling_radius_m", self.rolling_radius_m)?;
+        section.positive("wheel_inertia_kgm2", self.wheel_inertia_kgm2)?;
+        section.within(
+            "rolling_resistance_coefficient",
+            self.rolling_resistance_coefficient,
+            0.0,
+            0.1,
+        )?;
+        for (key, value, known) in [
+            (
+                "longitudinal_coefficients",
+                &self.longitudinal_coefficients,
+                LONGITUDINAL_SETS,
+            ),
+            (
+                "lateral_coefficients",
+                &self.lateral_coefficients,
+                LATERAL_SETS,
+            ),
+            ("combined_slip", &self.combined_slip, COMBINED_SLIP_METHODS),
+        ] {
+            if !known.contains(&value.as_str()) {
+                return Err(section.fail(
+                    key,
+                    format!("\"{value}\""),
+                    &format!("must be one of {known:?}"),
+                ));
+            }
+        }
+        section.within(
+            "longitudinal_relaxation_length_m",
+            self.longitudinal_relaxation_length_m,
+            0.01,
+            1.0,
+        )?;
+        section.within(
+            "lateral_relaxation_length_m",
+            self.lateral_relaxation_length_m,
+            0.01,
+            2.0,
+        )?;
+        section.within(
+            "low_speed_damping_ratio",
+            self.low_speed_damping_ratio,
+            0.0,
+            2.0,
+        )?;
+        section.positive(
+            "low_speed_damping_speed_mps",
+            self.low_speed_damping_speed_mps,
+        )
+    }
+}

@@ -1,0 +1,335 @@
+//! The vehicle spec: every component's parameters in one TOML file.
+//!
+//! Sections: `[chassis]`, `[aero]`, `[tires]`, `[engine]`,
+//! `[torque_converter]`, `[transmission]`, `[driveline]`, `[brakes]`, and for
+//! a hybrid `[motor]`, `[battery]`, `[ultracapacitor]`, `[dcdc]`; then
+//! `[control]`. Each field carries its unit in its name.
+
+mod chassis;
+mod control;
+mod electric;
+mod powertrain;
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+pub use chassis::{AeroSpec, ChassisSpec, TireSpec};
+pub use control::{
+    ControlSpec, DriverSpec, HybridMode, HybridSpec, PpsSpec, PpsStrategy, RegenSpec, RegenStrategy,
+};
+pub use electric::{
+    BatterySpec, BatteryTables, DcDcSpec, MotorEfficiencyTable, MotorLossSpec, MotorSpec,
+    UltracapacitorSpec,
+};
+pub use powertrain::{
+    AbsSpec, BrakeSpec, DrivelineLayout, DrivelineSpec, EngineSpec, FuelMapTable,
+    ShiftScheduleSpec, TorqueConverterSpec, TransmissionSpec,
+};
+
+use crate::cycle::RoadLoad;
+use crate::error::{Error, Result};
+use crate::validate::Section;
+
+/// A whole vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    pub name: String,
+    pub description: String,
+    pub chassis: ChassisSpec,
+    pub aero: AeroSpec,
+    pub tires: TireSpec,
+    pub engine: EngineSpec,
+    pub torque_converter: TorqueConverterSpec,
+    pub transmission: TransmissionSpec,
+    pub driveline: DrivelineSpec,
+    pub brakes: BrakeSpec,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motor: Option<MotorSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub battery: Option<BatterySpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ultracapacitor: Option<UltracapacitorSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dcdc: Option<DcDcSpec>,
+    pub control: ControlSpec,
+}
+
+const BUILTINS: &[(&str, &str)] = &[
+    (
+        "pacifica-stock",
+        include_str!("../../../../../data/vehicles/pacifica-stock.toml"),
+    ),
+    (
+        "pacifica-phev",
+        include_str!("../../../../../data/vehicles/pacifica-phev.toml"),
+    ),
+];
+
+/// The name of the default vehicle.
+pub const DEFAULT_VEHICLE: &str = "pacifica-stock";
+
+/// The built-in vehicle names.
+pub fn builtin_names() -> impl Iterator<Item = &'static str> {
+    BUILTINS.iter().map(|(name, _)| *name)
+}
+
+impl VehicleSpec {
+    /// Parses and validates spec text; `label` names it in errors.
+    pub fn from_toml(label: &str, text: &str) -> Result<Self> {
+        let spec: VehicleSpec = super::parse_toml(label, text)?;
+        spec.validate().map_err(|error| Error::InFile {
+            path: label.to_string(),
+            source: Box::new(error),
+        })?;
+        Ok(spec)
+    }
+
+    /// Loads and validates a spec file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = super::read_text(path)?;
+        Self::from_toml(&path.display().to_string(), &text)
+    }
+
+    /// A built-in vehicle by name, or `None`.
+    pub fn builtin(name: &str) -> Option<Result<Self>> {
+        BUILTINS
+            .iter()
+            .find(|(builtin_name, _)| *builtin_name == name)
+            .map(|(builtin_name, text)| Self::from_toml(&format!("built-in {builtin_name}"), text))
+    }
+
+    /// A built-in name or a path to a spec file.
+    pub fn resolve(name_or_path: &str) -> Result<Self> {
+        if let Some(spec) = Self::builtin(name_or_path) {
+            return spec;
+        }
+        let path = Path::new(name_or_path);
+        if path.exists() {
+            return Self::load(path);
+        }
+        Err(Error::UnknownName {
+            what: "vehicle",
+            name: name_or_path.to_string(),
+            known: builtin_names().collect::<Vec<_>>().join(", "),
+        })
+    }
+
+    /// The spec as TOML text.
+    pub fn to_toml(&self) -> Result<String> {
+        toml::to_string(self).map_err(|error| Error::Format {
+            path: self.name.clone(),
+            message: format!("cannot write as TOML: {error}"),
+        })
+    }
+
+    /// Checks every section and the rules that join sections.
+    pub fn validate(&self) -> Result<()> {
+        if self.name.trim().is_empty() {
+            return Err(Error::invalid("name", "\"\"", "must not be empty"));
+        }
+        self.chassis.validate(Section::new("chassis"))?;
+        self.aero.validate(Section::new("aero"))?;
+        self.tires.validate(Section::new("tires"))?;
+        self.engine.validate(Section::new("engine"))?;
+        self.torque_converter
+            .validate(Section::new("torque_converter"))?;
+        self.transmission.validate(Section::new("transmission"))?;
+        self.driveline.validate(Section::new("driveline"))?;
+        self.brakes.validate(Section::new("brakes"))?;
+        if let Some(motor) = &self.motor {
+            motor.validate(Section::new("motor"))?;
+        }
+        if let Some(battery) = &self.battery {
+            battery.validate(Section::new("battery"))?;
+        }
+        if let Some(ultracapacitor) = &self.ultracapacitor {
+            ultracapacitor.validate(Section::new("ultracapacitor"))?;
+        }
+        if let Some(dcdc) = &self.dcdc {
+            dcdc.validate(Section::new("dcdc"))?;
+        }
+        self.control.validate(Section::new("control"))?;
+        self.validate_hybrid_parts()
+    }
+
+    /// A hybrid layout needs the electric parts; a conventional one must not
+    /// carry a hybrid controller.
+    fn validate_hybrid_parts(&self) -> Result<()> {
+        let layout = self.driveline.layout;
+        if layout == DrivelineLayout::ThroughTheRoad {
+            for (section, present) in [
+                ("motor", self.motor.is_some()),
+                ("battery", self.battery.is_some()),
+                ("control.hybrid", self.control.hybrid.is_some()),
+            ] {
+                if !present {
+                    return Err(Error::invalid(
+                        "driveline.layout",
+                        "\"through-the-road\"",
+                        format!("a through-the-road hybrid needs a [{section}] section"),
+                    ));
+                }
+            }
+        } else if self.control.hybrid.is_some() {
+            return Err(Error::invalid(
+                "driveline.layout",
+                format!("\"{}\"", layout.name()),
+                "[control.hybrid] needs layout = \"through-the-road\"",
+            ));
+        }
+        if self.ultracapacitor.is_some() != self.dcdc.is_some() {
+            return Err(Error::invalid(
+                "dcdc",
+                if self.dcdc.is_some() {
+                    "present"
+                } else {
+                    "absent"
+                },
+                "an ultracapacitor and a DC/DC converter go together",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The quasi-static road load of this vehicle.
+    pub fn road_load(&self) -> RoadLoad {
+        RoadLoad {
+            mass_kg: self.chassis.mass_kg,
+            rotating_mass_factor: self.chassis.rotating_mass_factor,
+            drag_area_m2: self.aero.drag_coefficient * self.aero.frontal_area_m2,
+            air_density_kgpm3: self.aero.air_density_kgpm3,
+            rolling_resistance_coefficient: self.tires.rolling_resistance_coefficient,
+        }
+    }
+
+    /// Derived quantities worth showing a user, as (name, value) pairs.
+    pub fn derived(&self) -> Vec<(&'static str, f64)> {
+        let chassis = &self.chassis;
+        let wheelbase_m = chassis.cg_to_front_axle_m + chassis.cg_to_rear_axle_m;
+        let weight_n = chassis.mass_kg * crate::units::GRAVITY_MPS2;
+        let mut derived = vec![
+            ("wheelbase_m", wheelbase_m),
+            (
+                "static_front_axle_load_n",
+                weight_n * chassis.cg_to_rear_axle_m / wheelbase_m,
+            ),
+            (
+                "static_rear_axle_load_n",
+                weight_n * chassis.cg_to_front_axle_m / wheelbase_m,
+            ),
+            (
+                "drag_area_m2",
+                self.aero.drag_coefficient * self.aero.frontal_area_m2,
+            ),
+        ];
+        if let Some(battery) = &self.battery {
+            derived.push(("battery_nominal_voltage_v", battery.nominal_voltage_v()));
+            derived.push((
+                "battery_energy_kwh",
+                battery.nominal_energy_j() / crate::units::KWH_J,
+            ));
+        }
+        if let Some(ultracapacitor) = &self.ultracapacitor {
+            derived.push((
+                "ultracapacitor_charge_ah",
+                ultracapacitor.charge_c() / crate::units::HOUR_S,
+            ));
+            derived.push((
+                "ultracapacitor_energy_wh",
+                ultracapacitor.energy_j() / crate::units::HOUR_S,
+            ));
+        }
+        derived
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stock_text() -> &'static str {
+        BUILTINS[0].1
+    }
+
+    #[test]
+    fn builtins_load_and_validate() {
+        for name in builtin_names() {
+            let spec = VehicleSpec::builtin(name).unwrap().unwrap();
+            assert!(!spec.name.is_empty());
+        }
+        let phev = VehicleSpec::builtin("pacifica-phev").unwrap().unwrap();
+        assert!(phev.motor.is_some() && phev.ultracapacitor.is_some());
+        assert_eq!(phev.driveline.layout, DrivelineLayout::ThroughTheRoad);
+    }
+
+    #[test]
+    fn thesis_values_are_carried() {
+        // Table 3.2 and Table A.1.
+        let spec = VehicleSpec::builtin("pacifica-phev").unwrap().unwrap();
+        assert_eq!(spec.chassis.mass_kg, 2299.0);
+        assert_eq!(spec.chassis.cg_to_front_axle_m, 1.3293);
+        assert_eq!(spec.chassis.cg_to_rear_axle_m, 1.6247);
+        assert_eq!(spec.chassis.cg_height_m, 0.644);
+        assert_eq!(spec.chassis.yaw_inertia_kgm2, 3365.0);
+        assert_eq!(spec.chassis.roll_inertia_kgm2, 750.0);
+        assert_eq!(spec.tires.rolling_radius_m, 0.432);
+        assert_eq!(spec.aero.drag_coefficient, 0.355);
+        assert_eq!(spec.aero.frontal_area_m2, 2.84);
+        assert_eq!(spec.transmission.gear_ratios, vec![2.84, 1.57, 1.0, 0.69]);
+        let motor = spec.motor.as_ref().unwrap();
+        assert_eq!(
+            (motor.peak_torque_nm, motor.peak_power_w, motor.gear_ratio),
+            (190.0, 67_000.0, 17.5)
+        );
+        let battery = spec.battery.as_ref().unwrap();
+        assert_eq!(battery.capacity_ah, 35.0);
+        // 35 Ah at about 271 V is the thesis's 9.5 kWh.
+        assert!((battery.nominal_energy_j() / 3.6e6 - 9.5).abs() < 0.15);
+        let ultracapacitor = spec.ultracapacitor.as_ref().unwrap();
+        assert!((ultracapacitor.charge_c() / 3600.0 - 6.0).abs() < 0.05);
+        assert!((ultracapacitor.energy_j() / 3600.0 - 657.0).abs() < 5.0);
+    }
+
+    #[test]
+    fn validation_names_key_value_and_rule() {
+        let text = stock_text().replace("mass_kg = 2299.0", "mass_kg = -5.0");
+        let message = VehicleSpec::from_toml("v.toml", &text)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(message, "v.toml: chassis.mass_kg = -5: must be > 0");
+    }
+
+    #[test]
+    fn unknown_keys_and_wrong_types_name_the_line_and_key() {
+        let text = stock_text().replace("[chassis]\n", "[chassis]\nmass_lb = 3\n");
+        let message = VehicleSpec::from_toml("v.toml", &text)
+            .unwrap_err()
+            .to_string();
+        assert!(message.contains("unknown field `mass_lb`"), "{message}");
+        assert!(message.starts_with("v.toml:"), "{message}");
+        let text = stock_text().replace("mass_kg = 2299.0", "mass_kg = \"heavy\"");
+        let message = VehicleSpec::from_toml("v.toml", &text)
+            .unwrap_err()
+            .to_string();
+        assert!(message.contains("chassis.mass_kg"), "{message}");
+        assert!(message.contains("invalid type"), "{message}");
+    }
+
+    #[test]
+    fn hybrid_layout_requires_electric_parts() {
+        let text = stock_text().replace("layout = \"fwd\"", "layout = \"through-the-road\"");
+        let message = VehicleSpec::from_toml("v.toml", &text)
+            .unwrap_err()
+            .to_string();
+        assert!(message.contains("needs a [motor] section"), "{message}");
+    }
+
+    #[test]
+    fn specs_round_trip_through_toml() {
+        let spec = VehicleSpec::builtin("pacifica-phev").unwrap().unwrap();
+        let text = toml::to_string(&spec).unwrap();
+        assert_eq!(VehicleSpec::from_toml("again", &text).unwrap(), spec);
+    }
+}

@@ -1,0 +1,418 @@
+//! Engine, torque converter, transmission, driveline and brake sections.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::validate::Section;
+
+/// Checks a rectangular table `values[row][column]` against its axes.
+pub(crate) fn validate_grid(
+    section: Section,
+    key: &str,
+    values: &[Vec<f64>],
+    rows: usize,
+    columns: usize,
+) -> Result<()> {
+    if values.len() != rows {
+        return Err(section.fail(
+            key,
+            format!("{} rows", values.len()),
+            &format!("must have {rows} rows, one per value of its first axis"),
+        ));
+    }
+    for (row, row_values) in values.iter().enumerate() {
+        if row_values.len() != columns {
+            return Err(section.fail(
+                &format!("{key}[{row}]"),
+                format!("{} values", row_values.len()),
+                &format!("must have {columns} values, one per value of its second axis"),
+            ));
+        }
+        section.finite_list(&format!("{key}[{row}]"), row_values, columns)?;
+    }
+    Ok(())
+}
+
+/// Checks that an axis is finite and strictly increasing.
+pub(crate) fn validate_axis(
+    section: Section,
+    key: &str,
+    axis: &[f64],
+    min_len: usize,
+) -> Result<()> {
+    section.finite_list(key, axis, min_len)?;
+    if let Some(index) = axis.windows(2).position(|pair| pair[1] <= pair[0]) {
+        return Err(section.fail(
+            &format!("{key}[{}]", index + 1),
+            axis[index + 1],
+            "axis must be strictly increasing",
+        ));
+    }
+    Ok(())
+}
+
+/// The internal-combustion engine. The fuel map is generated from these
+/// parameters (a Willans line with friction mean effective pressure) unless
+/// a measured `fuel_map` table is given.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineSpec {
+    pub displacement_m3: f64,
+    pub rated_power_w: f64,
+    pub rated_speed_rpm: f64,
+    pub peak_torque_nm: f64,
+    pub peak_torque_speed_rpm: f64,
+    pub idle_speed_rpm: f64,
+    pub redline_rpm: f64,
+    pub inertia_kgm2: f64,
+    /// Indicated (gross) thermal efficiency of the Willans line.
+    pub indicated_efficiency: f64,
+    /// Friction mean effective pressure polynomial in engine speed:
+    /// fmep = c0 + c1·(n/1000 rpm) + c2·(n/1000 rpm)², Pa.
+    pub friction_mep_pa: Vec<f64>,
+    /// Lower heating value of the fuel, J/kg (isooctane: 44.3 MJ/kg).
+    pub fuel_lower_heating_value_j_per_kg: f64,
+    /// Fuel density, kg/L (Table A.1: isooctane, 0.688).
+    pub fuel_density_kg_per_l: f64,
+    /// Measured fuel map, replacing the generated one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fuel_map: Option<FuelMapTable>,
+}
+
+/// A fuel-rate table over engine speed and brake torque.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FuelMapTable {
+    pub speed_rpm: Vec<f64>,
+    pub torque_nm: Vec<f64>,
+    /// `fuel_rate_kg_per_s[speed][torque]`.
+    pub fuel_rate_kg_per_s: Vec<Vec<f64>>,
+}
+
+impl EngineSpec {
+    pub(crate) fn validate(&self, section: Section) -> Result<()> {
+        section.positive("displacement_m3", self.displacement_m3)?;
+        section.positive("rated_power_w", self.rated_power_w)?;
+        section.positive("peak_torque_nm", self.peak_torque_nm)?;
+        section.positive("idle_speed_rpm", self.idle_speed_rpm)?;
+        section.less(
+            "idle_speed_rpm",
+            self.idle_speed_rpm,
+            "peak_torque_speed_rpm",
+            self.peak_torque_speed_rpm,
+        )?;
+        section.less(
+            "peak_torque_speed_rpm",
+            self.peak_torque_speed_rpm,
+            "rated_speed_rpm",
+            self.rated_speed_rpm,
+        )?;
+        section.less(
+            "rated_speed_rpm",
+            self.rated_speed_rpm,
+            "redline_rpm",
+            self.redline_rpm + 1e-9,
+        )?;
+        // Rated power cannot exceed peak torque at rated speed.
+        let rated_torque_nm =
+            self.rated_power_w / crate::units::radps_from_rpm(self.rated_speed_rpm);
+        if rated_torque_nm > self.peak_torque_nm {
+            return Err(section.fail(
+                "rated_power_w",
+                self.rated_power_w,
+                &format!("implies {rated_torque_nm:.0} N·m at rated speed, above peak_torque_nm"),
+            ));
+        }
+        section.positive("inertia_kgm2", self.inertia_kgm2)?;
+        section.within("indicated_efficiency", self.indicated_efficiency, 0.1, 0.6)?;
+        section.finite_list("friction_mep_pa", &self.friction_mep_pa, 1)?;
+        section.positive(
+            "fuel_lower_heating_value_j_per_kg",
+            self.fuel_lower_heating_value_j_per_kg,
+        )?;
+        section.positive("fuel_density_kg_per_l", self.fuel_density_kg_per_l)?;
+        if let Some(map) = &self.fuel_map {
+            let map_section = Section::new("engine.fuel_map");
+            validate_axis(map_section, "speed_rpm", &map.speed_rpm, 2)?;
+            validate_axis(map_section, "torque_nm", &map.torque_nm, 2)?;
+            validate_grid(
+                map_section,
+                "fuel_rate_kg_per_s",
+                &map.fuel_rate_kg_per_s,
+                map.speed_rpm.len(),
+                map.torque_nm.len(),
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// The torque converter: capacity factor and torque ratio as fourth-order
+/// polynomials in speed ratio (section 3.3.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueConverterSpec {
+    /// K(SR) = Σ c_i·SR^i, in (rad/s)/√(N·m), five coefficients.
+    pub capacity_factor_coefficients: Vec<f64>,
+    /// TR(SR) = Σ c_i·SR^i, five coefficients; TR(0) is the stall ratio.
+    pub torque_ratio_coefficients: Vec<f64>,
+    /// Speed ratio above which the converter couples (TR = 1).
+    pub coupling_speed_ratio: f64,
+    pub impeller_inertia_kgm2: f64,
+    pub turbine_inertia_kgm2: f64,
+    /// Lowest gear (1-based) in which the lock-up clutch may engage; 0 never.
+    pub lockup_min_gear: usize,
+}
+
+impl TorqueConverterSpec {
+    pub(crate) fn validate(&self, section: Section) -> Result<()> {
+        for (key, coefficients) in [
+            (
+                "capacity_factor_coefficients",
+                &self.capacity_factor_coefficients,
+            ),
+            ("torque_ratio_coefficients", &self.torque_ratio_coefficients),
+        ] {
+            if coefficients.len() != 5 {
+                return Err(section.fail(
+                    key,
+                    format!("{} values", coefficients.len()),
+                    "must have 5 coefficients (fourth order)",
+                ));
+            }
+            section.finite_list(key, coefficients, 5)?;
+        }
+        section.within(
+            "torque_ratio_coefficients[0]",
+            self.torque_ratio_coefficients[0],
+            1.0,
+            4.0,
+        )?;
+        section.positive(
+            "capacity_factor_coefficients[0]",
+            self.capacity_factor_coefficients[0],
+        )?;
+        section.within("coupling_speed_ratio", self.coupling_speed_ratio, 0.5, 1.0)?;
+        section.non_negative("impeller_inertia_kgm2", self.impeller_inertia_kgm2)?;
+        section.positive("turbine_inertia_kgm2", self.turbine_inertia_kgm2)?;
+        Ok(())
+    }
+}
+
+/// The automatic transmission and its shift schedule.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransmissionSpec {
+    /// Gear ratios, first gear first (Table 3.2: 2.84, 1.57, 1.00, 0.69).
+    pub gear_ratios: Vec<f64>,
+    pub final_drive_ratio: f64,
+    /// Gear and differential efficiency (Table A.1 "drivetrain efficiency").
+    pub efficiency: f64,
+    /// Time the torque path is interrupted during a shift, s.
+    pub shift_time_s: f64,
+    pub shift_schedule: ShiftScheduleSpec,
+}
+
+/// Up-shift speeds against throttle, with down-shift hysteresis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShiftScheduleSpec {
+    /// Up-shift vehicle speed from gear i to i+1 at zero throttle, m/s.
+    pub upshift_light_throttle_mps: Vec<f64>,
+    /// Up-shift vehicle speed from gear i to i+1 at full throttle, m/s.
+    pub upshift_full_throttle_mps: Vec<f64>,
+    /// Down-shift happens this far below the up-shift speed, m/s.
+    pub downshift_hysteresis_mps: f64,
+}
+
+impl TransmissionSpec {
+    pub(crate) fn validate(&self, section: Section) -> Result<()> {
+        section.finite_list("gear_ratios", &self.gear_ratios, 1)?;
+        for (index, ratio) in self.gear_ratios.iter().enumerate() {
+            section.positive(&format!("gear_ratios[{index}]"), *ratio)?;
+        }
+        if let Some(index) = self
+            .gear_ratios
+            .windows(2)
+            .position(|pair| pair[1] >= pair[0])
+        {
+            return Err(section.fail(
+                &format!("gear_ratios[{}]", index + 1),
+                self.gear_ratios[index + 1],
+                "ratios must decrease from first gear up",
+            ));
+        }
+        section.positive("final_drive_ratio", self.final_drive_ratio)?;
+        section.efficiency("efficiency", self.efficiency)?;
+        section.non_negative("shift_time_s", self.shift_time_s)?;
+        let schedule = Section::new("transmission.shift_schedule");
+        let upshifts = self.gear_ratios.len() - 1;
+        for (key, speeds) in [
+            (
+                "upshift_light_throttle_mps",
+                &self.shift_schedule.upshift_light_throttle_mps,
+            ),
+            (
+                "upshift_full_throttle_mps",
+                &self.shift_schedule.upshift_full_throttle_mps,
+            ),
+        ] {
+            if speeds.len() != upshifts {
+                return Err(schedule.fail(
+                    key,
+                    format!("{} values", speeds.len()),
+                    &format!("must have {upshifts} values, one per up-shift"),
+                ));
+            }
+            validate_axis(schedule, key, speeds, upshifts.min(1))?;
+            if let Some(first) = speeds.first() {
+                schedule.positive(&format!("{key}[0]"), *first)?;
+            }
+        }
+        for (index, (light, full)) in self
+            .shift_schedule
+            .upshift_light_throttle_mps
+            .iter()
+            .zip(&self.shift_schedule.upshift_full_throttle_mps)
+            .enumerate()
+        {
+            if full < light {
+                return Err(schedule.fail(
+                    &format!("upshift_full_throttle_mps[{index}]"),
+                    full,
+                    "must be >= the light-throttle up-shift speed",
+                ));
+            }
+        }
+        schedule.positive(
+            "downshift_hysteresis_mps",
+            self.shift_schedule.downshift_hysteresis_mps,
+        )?;
+        if let Some(first) = self.shift_schedule.upshift_light_throttle_mps.first() {
+            schedule.less(
+                "downshift_hysteresis_mps",
+                self.shift_schedule.downshift_hysteresis_mps,
+                "upshift_light_throttle_mps[0]",
+                *first,
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// Which axles the engine drives, and whether a motor drives the other.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DrivelineLayout {
+    Fwd,
+    Rwd,
+    Awd,
+    /// Engine on the front axle, traction motor on the rear (section 5.1).
+    ThroughTheRoad,
+}
+
+impl DrivelineLayout {
+    /// The name used in spec files.
+    pub fn name(self) -> &'static str {
+        match self {
+            DrivelineLayout::Fwd => "fwd",
+            DrivelineLayout::Rwd => "rwd",
+            DrivelineLayout::Awd => "awd",
+            DrivelineLayout::ThroughTheRoad => "through-the-road",
+        }
+    }
+}
+
+/// The driveline layout.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrivelineSpec {
+    pub layout: DrivelineLayout,
+    /// Share of engine torque sent to the front axle with `layout = "awd"`.
+    pub awd_front_torque_fraction: f64,
+}
+
+impl DrivelineSpec {
+    pub(crate) fn validate(&self, section: Section) -> Result<()> {
+        section.within(
+            "awd_front_torque_fraction",
+            self.awd_front_torque_fraction,
+            0.0,
+            1.0,
+        )
+    }
+}
+
+/// Hydraulic brakes (eq. 3.14: T = n·μ_b·p_b·A_b·R_d) with ABS.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrakeSpec {
+    /// Friction surfaces per brake, n.
+    pub friction_surfaces: u32,
+    /// Pad-to-rotor friction coefficient μ_b.
+    pub pad_friction_coefficient: f64,
+    pub piston_area_front_m2: f64,
+    pub piston_area_rear_m2: f64,
+    /// Radius from the wheel centre to the centre of the pad, R_d, m.
+    pub pad_radius_front_m: f64,
+    pub pad_radius_rear_m: f64,
+    pub max_pressure_pa: f64,
+    /// First-order lag of the line pressure, s.
+    pub pressure_time_constant_s: f64,
+    pub abs: AbsSpec,
+}
+
+/// Anti-lock braking.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AbsSpec {
+    pub enabled: bool,
+    /// Braking slip magnitude above which pressure is released.
+    pub release_slip: f64,
+    /// Braking slip magnitude below which pressure is re-applied.
+    pub reapply_slip: f64,
+    /// No ABS intervention below this speed, m/s.
+    pub min_speed_mps: f64,
+}
+
+impl BrakeSpec {
+    pub(crate) fn validate(&self, section: Section) -> Result<()> {
+        if self.friction_surfaces == 0 {
+            return Err(section.fail("friction_surfaces", 0, "must be >= 1"));
+        }
+        section.within(
+            "pad_friction_coefficient",
+            self.pad_friction_coefficient,
+            0.05,
+            1.0,
+        )?;
+        section.positive("piston_area_front_m2", self.piston_area_front_m2)?;
+        section.positive("piston_area_rear_m2", self.piston_area_rear_m2)?;
+        section.positive("pad_radius_front_m", self.pad_radius_front_m)?;
+        section.positive("pad_radius_rear_m", self.pad_radius_rear_m)?;
+        section.positive("max_pressure_pa", self.max_pressure_pa)?;
+        section.positive("pressure_time_constant_s", self.pressure_time_constant_s)?;
+        let abs = Section::new("brakes.abs");
+        abs.within("release_slip", self.abs.release_slip, 0.01, 0.9)?;
+        abs.within("reapply_slip", self.abs.reapply_slip, 0.0, 0.9)?;
+        abs.less(
+            "reapply_slip",
+            self.abs.reapply_slip,
+            "release_slip",
+            self.abs.release_slip,
+        )?;
+        abs.non_negative("min_speed_mps", self.abs.min_speed_mps)
+    }
+
+    /// Brake torque per unit line pressure at a front and a rear wheel,
+    /// N·m/Pa (eq. 3.14 without p_b).
+    pub fn torque_per_pressure_nm_per_pa(&self) -> (f64, f64) {
+        let per = |area: f64, radius: f64| {
+            f64::from(self.friction_surfaces) * self.pad_friction_coefficient * area * radius
+        };
+        (
+            per(self.piston_area_front_m2, self.pad_radius_front_m),
+            per(self.piston_area_rear_m2, self.pad_radius_rear_m),
+        )
+    }
+}

@@ -1,0 +1,253 @@
+//! Drive cycles: the validated [`DriveCycle`] type, the built-in EPA
+//! schedules, loaders for phevsim CSV, EPA text and FASTSim CSV files,
+//! resampling, and the cycle statistics of the thesis's Tables 4.1–4.9.
+
+mod builtin;
+mod load;
+mod stats;
+
+pub use builtin::{builtin, builtin_names, resolve};
+pub use load::{load_path, parse_text};
+pub use stats::{
+    statistics, CycleReport, CycleStatistics, MeanSpeedConvention, ReportConvention, RoadLoad,
+};
+
+use crate::error::{Error, Result};
+
+/// Largest grade magnitude accepted, as a fraction (30 %).
+pub const MAX_GRADE_FRACTION: f64 = 0.30;
+
+/// A speed-against-time schedule with an optional road grade.
+///
+/// Invariants (checked on construction): at least 2 samples; time finite and
+/// strictly increasing; speed finite and non-negative (m/s); grade finite
+/// and within ±30 % (fraction, rise over run, positive uphill).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriveCycle {
+    name: String,
+    time_s: Vec<f64>,
+    speed_mps: Vec<f64>,
+    grade_fraction: Vec<f64>,
+    has_grade: bool,
+}
+
+/// Checks one sample against the previous sample's time. Returns the
+/// problem as text, so loaders can prefix it with file and line.
+pub(crate) fn check_sample(
+    previous_time_s: Option<f64>,
+    time_s: f64,
+    speed_mps: f64,
+    grade_fraction: f64,
+) -> std::result::Result<(), String> {
+    if !time_s.is_finite() {
+        return Err(format!("time {time_s} s is not a finite number"));
+    }
+    if let Some(previous) = previous_time_s {
+        if time_s <= previous {
+            return Err(format!(
+                "time {time_s:.1} s is not after the previous {previous:.1} s"
+            ));
+        }
+    }
+    if !speed_mps.is_finite() {
+        return Err(format!("speed {speed_mps} m/s is not a finite number"));
+    }
+    if speed_mps < 0.0 {
+        return Err(format!("speed {speed_mps} m/s is negative"));
+    }
+    if !grade_fraction.is_finite() || grade_fraction.abs() > MAX_GRADE_FRACTION {
+        return Err(format!(
+            "grade {} % is outside ±{} %",
+            grade_fraction * 100.0,
+            MAX_GRADE_FRACTION * 100.0
+        ));
+    }
+    Ok(())
+}
+
+impl DriveCycle {
+    /// Builds a validated cycle. `grade_fraction`, when given, must have one
+    /// value per sample.
+    pub fn new(
+        name: impl Into<String>,
+        time_s: Vec<f64>,
+        speed_mps: Vec<f64>,
+        grade_fraction: Option<Vec<f64>>,
+    ) -> Result<Self> {
+        let name = name.into();
+        let count = time_s.len();
+        if count < 2 {
+            return Err(Error::invalid(
+                format!("cycle `{name}`"),
+                format!("{count} samples"),
+                "needs at least 2 samples",
+            ));
+        }
+        let has_grade = grade_fraction.is_some();
+        let grade_fraction = grade_fraction.unwrap_or_else(|| vec![0.0; count]);
+        if speed_mps.len() != count || grade_fraction.len() != count {
+            return Err(Error::invalid(
+                format!("cycle `{name}`"),
+                format!(
+                    "{count} times, {} speeds, {} grades",
+                    speed_mps.len(),
+                    grade_fraction.len()
+                ),
+                "columns must have equal lengths",
+            ));
+        }
+        for index in 0..count {
+            let previous = index.checked_sub(1).map(|i| time_s[i]);
+            check_sample(
+                previous,
+                time_s[index],
+                speed_mps[index],
+                grade_fraction[index],
+            )
+            .map_err(|rule| Error::invalid(format!("cycle `{name}` sample {index}"), "", rule))?;
+        }
+        Ok(DriveCycle {
+            name,
+            time_s,
+            speed_mps,
+            grade_fraction,
+            has_grade,
+        })
+    }
+
+    /// The cycle's name (a built-in name or the file stem).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Sample times, s.
+    pub fn time_s(&self) -> &[f64] {
+        &self.time_s
+    }
+
+    /// Target speeds, m/s.
+    pub fn speed_mps(&self) -> &[f64] {
+        &self.speed_mps
+    }
+
+    /// Road grade as a fraction (rise over run), positive uphill.
+    pub fn grade_fraction(&self) -> &[f64] {
+        &self.grade_fraction
+    }
+
+    /// Whether the source gave a grade column.
+    pub fn has_grade(&self) -> bool {
+        self.has_grade
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// Always false: a valid cycle has at least two samples.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// Duration from the first to the last sample, s.
+    pub fn duration_s(&self) -> f64 {
+        self.time_s[self.len() - 1] - self.time_s[0]
+    }
+
+    /// Target speed and grade at time `t_s`, linearly interpolated and held
+    /// constant outside the cycle.
+    pub fn sample_at(&self, t_s: f64) -> (f64, f64) {
+        let times = &self.time_s;
+        if t_s <= times[0] {
+            return (self.speed_mps[0], self.grade_fraction[0]);
+        }
+        let last = self.len() - 1;
+        if t_s >= times[last] {
+            return (self.speed_mps[last], self.grade_fraction[last]);
+        }
+        // First index whose time exceeds t_s; it is in 1..=last here.
+        let upper = times.partition_point(|&time| time <= t_s);
+        let lower = upper - 1;
+        let weight = (t_s - times[lower]) / (times[upper] - times[lower]);
+        let lerp = |values: &[f64]| values[lower] + weight * (values[upper] - values[lower]);
+        (lerp(&self.speed_mps), lerp(&self.grade_fraction))
+    }
+
+    /// Linear resampling onto a uniform step `step_s` from the first sample
+    /// time; the last sample lands on or before the cycle's end.
+    pub fn resample(&self, step_s: f64) -> Result<DriveCycle> {
+        if !(step_s.is_finite() && step_s > 0.0) {
+            return Err(Error::invalid("step_s", step_s, "must be > 0"));
+        }
+        let start = self.time_s[0];
+        let duration = self.duration_s();
+        // A tolerance keeps the end sample when the duration is a whole
+        // number of steps up to rounding.
+        let steps = (duration / step_s + 1e-9).floor() as usize;
+        let mut time = Vec::with_capacity(steps + 1);
+        let mut speed = Vec::with_capacity(steps + 1);
+        let mut grade = Vec::with_capacity(steps + 1);
+        for step in 0..=steps {
+            let t = start + step as f64 * step_s;
+            let (v, g) = self.sample_at(t);
+            time.push(t);
+            speed.push(v);
+            grade.push(g);
+        }
+        DriveCycle::new(
+            self.name.clone(),
+            time,
+            speed,
+            self.has_grade.then_some(grade),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn triangle() -> DriveCycle {
+        DriveCycle::new("t", vec![0.0, 10.0, 20.0], vec![0.0, 10.0, 0.0], None).unwrap()
+    }
+
+    #[test]
+    fn construction_rejects_bad_samples() {
+        assert!(DriveCycle::new("a", vec![0.0], vec![0.0], None).is_err());
+        assert!(DriveCycle::new("a", vec![0.0, 0.0], vec![0.0, 1.0], None).is_err());
+        assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, -1.0], None).is_err());
+        assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, f64::NAN], None).is_err());
+        assert!(
+            DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, 0.31])).is_err()
+        );
+        assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0], None).is_err());
+        assert!(
+            DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, -0.3])).is_ok()
+        );
+    }
+
+    #[test]
+    fn interpolation_is_linear_and_held_outside() {
+        let cycle = triangle();
+        assert_relative_eq!(cycle.sample_at(5.0).0, 5.0);
+        assert_relative_eq!(cycle.sample_at(15.0).0, 5.0);
+        assert_relative_eq!(cycle.sample_at(-1.0).0, 0.0);
+        assert_relative_eq!(cycle.sample_at(25.0).0, 0.0);
+        assert_relative_eq!(cycle.sample_at(10.0).0, 10.0);
+    }
+
+    #[test]
+    fn resampling_to_half_a_second_keeps_the_end_points() {
+        let cycle = triangle().resample(0.5).unwrap();
+        assert_eq!(cycle.len(), 41);
+        assert_relative_eq!(cycle.time_s()[40], 20.0);
+        assert_relative_eq!(cycle.speed_mps()[1], 0.5);
+        assert!(triangle().resample(0.0).is_err());
+        // A step that does not divide the duration stops before the end.
+        let coarse = triangle().resample(3.0).unwrap();
+        assert_relative_eq!(*coarse.time_s().last().unwrap(), 18.0);
+        assert_relative_eq!(*coarse.speed_mps().last().unwrap(), 2.0);
+    }
+}

@@ -1,0 +1,23 @@
+//! phevsim: a simulator for plug-in hybrid electric vehicles with more than one
+//! peaking power source (a Li-ion battery and an ultracapacitor).
+//!
+//! The library follows the architecture of `GUIDE.md`: component modules
+//! (tire, chassis, powertrain, brakes, electric) depend only on [`units`] and
+//! [`error`]; `cycle` holds the drive cycles; `config` loads and validates the
+//! vehicle and scenario specs; `results` and `plot` write outputs; `study`
+//! runs scenarios and the thesis reproduction. Nothing in the library prints.
+//!
+//! Units are SI base units inside (m, s, kg, N, W, J, rad). Conversions to
+//! km/h, mph, kWh, L/100 km and mpg live in [`units`] alone.
+//!
+//! Sign conventions (ISO 8855): x forward, y left, z up; traction force and
+//! torque positive when driving; battery and ultracapacitor current positive
+//! when discharging; slip ratio positive under traction.
+
+pub mod config;
+pub mod cycle;
+pub mod error;
+pub mod units;
+mod validate;
+
+pub use error::{Error, Result};

@@ -1,0 +1,121 @@
+//! Small helpers for parameter validation. Each returns an [`Error::Invalid`]
+//! naming the full key path, the value and the rule it broke.
+
+use crate::error::{Error, Result};
+
+/// Builds key paths below a prefix, such as `chassis.mass_kg`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Section<'a> {
+    prefix: &'a str,
+}
+
+impl<'a> Section<'a> {
+    pub(crate) fn new(prefix: &'a str) -> Self {
+        Section { prefix }
+    }
+
+    pub(crate) fn key(&self, name: &str) -> String {
+        if self.prefix.is_empty() {
+            name.to_string()
+        } else {
+            format!("{}.{}", self.prefix, name)
+        }
+    }
+
+    pub(crate) fn fail(&self, name: &str, value: impl ToString, rule: &str) -> Error {
+        Error::invalid(self.key(name), value, rule)
+    }
+
+    pub(crate) fn finite(&self, name: &str, value: f64) -> Result<()> {
+        if value.is_finite() {
+            Ok(())
+        } else {
+            Err(self.fail(name, value, "must be a finite number"))
+        }
+    }
+
+    pub(crate) fn positive(&self, name: &str, value: f64) -> Result<()> {
+        self.finite(name, value)?;
+        if value > 0.0 {
+            Ok(())
+        } else {
+            Err(self.fail(name, value, "must be > 0"))
+        }
+    }
+
+    pub(crate) fn non_negative(&self, name: &str, value: f64) -> Result<()> {
+        self.finite(name, value)?;
+        if value >= 0.0 {
+            Ok(())
+        } else {
+            Err(self.fail(name, value, "must be >= 0"))
+        }
+    }
+
+    /// `low <= value <= high`.
+    pub(crate) fn within(&self, name: &str, value: f64, low: f64, high: f64) -> Result<()> {
+        self.finite(name, value)?;
+        if (low..=high).contains(&value) {
+            Ok(())
+        } else {
+            Err(self.fail(name, value, &format!("must be within [{low}, {high}]")))
+        }
+    }
+
+    /// `0 < value <= 1`, such as an efficiency.
+    pub(crate) fn efficiency(&self, name: &str, value: f64) -> Result<()> {
+        self.finite(name, value)?;
+        if value > 0.0 && value <= 1.0 {
+            Ok(())
+        } else {
+            Err(self.fail(name, value, "must be within (0, 1]"))
+        }
+    }
+
+    /// `a < b` for two keys of this section.
+    pub(crate) fn less(&self, name_a: &str, a: f64, name_b: &str, b: f64) -> Result<()> {
+        if a < b {
+            Ok(())
+        } else {
+            Err(self.fail(name_a, a, &format!("must be < {} = {b}", self.key(name_b))))
+        }
+    }
+
+    /// Every element finite, with at least `min_len` elements.
+    pub(crate) fn finite_list(&self, name: &str, values: &[f64], min_len: usize) -> Result<()> {
+        if values.len() < min_len {
+            return Err(self.fail(
+                name,
+                format!("{values:?}"),
+                &format!("needs at least {min_len} values"),
+            ));
+        }
+        for (index, value) in values.iter().enumerate() {
+            self.finite(&format!("{name}[{index}]"), *value)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_name_key_value_and_rule() {
+        let section = Section::new("chassis");
+        let message = section.positive("mass_kg", -5.0).unwrap_err().to_string();
+        assert_eq!(message, "chassis.mass_kg = -5: must be > 0");
+        let message = section
+            .efficiency("efficiency", 1.2)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(message, "chassis.efficiency = 1.2: must be within (0, 1]");
+        assert!(section.finite("x", f64::NAN).is_err());
+        assert!(section.within("x", 0.5, 0.0, 1.0).is_ok());
+        assert!(section.less("a", 2.0, "b", 1.0).is_err());
+        assert!(section
+            .finite_list("list", &[1.0, f64::INFINITY], 1)
+            .is_err());
+    }
+}
