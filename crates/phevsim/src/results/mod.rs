@@ -1,0 +1,8 @@
+//! Run results: history columns recorded during a run, the metrics summary,
+//! and writing them whole (atomically) into an output directory.
+
+mod history;
+mod output;
+
+pub use history::History;
+pub use output::{prepare_output_dir, write_atomic, write_json, Metrics};
