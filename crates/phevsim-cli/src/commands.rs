@@ -2,12 +2,18 @@
 
 use std::fmt::Write as _;
 use std::io::Write as _;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
+use phevsim::config::scenario::Scenario;
 use phevsim::config::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
 use phevsim::cycle::{self, CycleReport, ReportConvention};
+use phevsim::results::prepare_output_dir;
+use phevsim::study::{self, ReproduceOptions, ValidationRow};
+
+const DEFAULT_OUT_DIR: &str = "out/reproduce";
 
 /// A usage error found after parsing (exit code 2).
 #[derive(Debug)]
@@ -41,6 +47,42 @@ enum Command {
     Vehicle {
         #[command(subcommand)]
         command: VehicleCommand,
+    },
+    /// Run one scenario file; write summary.json, timeseries.csv and figures.
+    Run {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Output folder [default: out/<scenario file stem>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write into a non-empty output folder.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Run every thesis experiment in scenarios/thesis/; write their figures,
+    /// validation.json, report/index.html and docs/VALIDATION.md.
+    Reproduce {
+        /// Output folder.
+        #[arg(long, default_value = DEFAULT_OUT_DIR)]
+        out: PathBuf,
+        /// Run only the scenarios whose file name or experiment label contains this text.
+        #[arg(long)]
+        only: Option<String>,
+        /// Exit non-zero when a quantity is outside its tolerance.
+        #[arg(long)]
+        strict: bool,
+        /// Do not write the validation document: fail if it differs from what this run would write.
+        #[arg(long)]
+        check: bool,
+        /// Write into a non-empty output folder.
+        #[arg(long)]
+        force: bool,
+        /// Folder of scenario files.
+        #[arg(long, default_value = "scenarios/thesis")]
+        scenarios: PathBuf,
+        /// The generated validation document.
+        #[arg(long, default_value = "docs/VALIDATION.md")]
+        validation_doc: PathBuf,
     },
 }
 
@@ -132,6 +174,36 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 format!("{}: ok ({})\n", path.display(), spec.name)
             }
         },
+        Command::Run {
+            scenario,
+            out,
+            force,
+        } => run_one(&scenario, out, force)?,
+        Command::Reproduce {
+            out,
+            only,
+            strict,
+            check,
+            force,
+            scenarios,
+            validation_doc,
+        } => {
+            if check && only.is_some() {
+                return Err(UsageError(
+                    "--check compares the full validation document: it cannot go with --only"
+                        .into(),
+                )
+                .into());
+            }
+            let options = ReproduceOptions {
+                scenarios_dir: scenarios,
+                out_dir: out,
+                only,
+                validation_doc,
+                check,
+            };
+            return reproduce(&options, strict, force);
+        }
     };
     print_all(&text)?;
     Ok(ExitCode::SUCCESS)
@@ -235,4 +307,106 @@ fn vehicle_show(vehicle: &str, format: SpecFormat) -> Result<String> {
 
 fn toml_text(spec: &VehicleSpec) -> Result<String> {
     Ok(spec.to_toml()?)
+}
+
+fn format_rows(rows: &[ValidationRow]) -> String {
+    let mut text = format!(
+        "{:<32} {:>10} {:>12} {:>12} {:>14}  {}\n",
+        "quantity", "unit", "thesis", "empirical", "phevsim", "result"
+    );
+    let optional =
+        |value: Option<f64>| value.map_or_else(|| "-".to_string(), |value| format!("{value:.4}"));
+    for row in rows {
+        let result = match row.pass {
+            Some(true) => "pass",
+            Some(false) => "FAIL",
+            None => "-",
+        };
+        let _ = writeln!(
+            text,
+            "{:<32} {:>10} {:>12} {:>12} {:>14.4}  {result}",
+            row.quantity,
+            row.unit,
+            optional(row.thesis),
+            optional(row.empirical),
+            row.phevsim
+        );
+    }
+    text
+}
+
+fn run_one(path: &std::path::Path, out: Option<PathBuf>, force: bool) -> Result<String> {
+    let scenario = Scenario::load(path)?;
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join(scenario.stem()));
+    prepare_output_dir(&out, force)?;
+    let outcome = study::run_scenario(&scenario, &out)?;
+    let mut text = format!("{}: {}\n", scenario.spec.experiment, scenario.spec.title);
+    text.push_str(&format_rows(&outcome.rows));
+    let _ = writeln!(text, "wrote {}", out.join("summary.json").display());
+    if outcome.history.is_some() && scenario.spec.outputs.time_series {
+        let _ = writeln!(text, "wrote {}", out.join("timeseries.csv").display());
+    }
+    for figure in &outcome.figures {
+        let _ = writeln!(text, "wrote {}", out.join(&figure.file).display());
+    }
+    Ok(text)
+}
+
+fn reproduce(options: &ReproduceOptions, strict: bool, force: bool) -> Result<ExitCode> {
+    prepare_output_dir(&options.out_dir, force)?;
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let outcome = study::reproduce(options, &mut |done, total, name| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        bar.set_message(name.to_string());
+    })?;
+    bar.finish_and_clear();
+    let checked = outcome.rows.iter().filter(|row| row.pass.is_some()).count();
+    let misses: Vec<&ValidationRow> = outcome.out_of_tolerance().collect();
+    let mut text = format!(
+        "{} scenarios, {} figures; {} of {checked} checked quantities within tolerance\n",
+        outcome.scenarios_run,
+        outcome.figures_written,
+        checked - misses.len()
+    );
+    let _ = writeln!(
+        text,
+        "wrote {}",
+        options.out_dir.join("validation.json").display()
+    );
+    let _ = writeln!(
+        text,
+        "wrote {}",
+        options.out_dir.join("report/index.html").display()
+    );
+    if outcome.validation_doc_written {
+        let _ = writeln!(text, "wrote {}", options.validation_doc.display());
+    }
+    print_all(&text)?;
+    for row in &misses {
+        eprintln!(
+            "outside tolerance: {} {} = {} (thesis {:?}, empirical {:?})",
+            row.experiment, row.quantity, row.phevsim, row.thesis, row.empirical
+        );
+    }
+    for failure in &outcome.failures {
+        eprintln!("failed: {}: {}", failure.scenario, failure.message);
+    }
+    if !outcome.failures.is_empty() {
+        anyhow::bail!("{} scenario(s) failed to run", outcome.failures.len());
+    }
+    if outcome.validation_doc_stale {
+        anyhow::bail!(
+            "{} is not what the current code writes: run `phevsim reproduce` and commit it",
+            options.validation_doc.display()
+        );
+    }
+    if strict && !misses.is_empty() {
+        anyhow::bail!("{} quantities outside tolerance (--strict)", misses.len());
+    }
+    Ok(ExitCode::SUCCESS)
 }

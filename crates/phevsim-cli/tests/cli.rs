@@ -258,6 +258,8 @@ fn every_subcommand_has_help() {
         vec!["vehicle", "--help"],
         vec!["vehicle", "show", "--help"],
         vec!["vehicle", "check", "--help"],
+        vec!["run", "--help"],
+        vec!["reproduce", "--help"],
     ] {
         let output = phevsim(&args);
         assert_eq!(output.status.code(), Some(0), "{args:?}");

@@ -17,6 +17,9 @@
 pub mod config;
 pub mod cycle;
 pub mod error;
+pub mod plot;
+pub mod results;
+pub mod study;
 pub mod units;
 mod validate;
 

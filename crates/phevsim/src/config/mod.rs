@@ -3,6 +3,7 @@
 //! file, the line and the key path; validation errors name the key path,
 //! the value and the rule.
 
+pub mod scenario;
 pub mod vehicle;
 
 use std::path::Path;

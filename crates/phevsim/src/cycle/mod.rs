@@ -9,7 +9,8 @@ mod stats;
 pub use builtin::{builtin, builtin_names, resolve};
 pub use load::{load_path, parse_text};
 pub use stats::{
-    statistics, CycleReport, CycleStatistics, MeanSpeedConvention, ReportConvention, RoadLoad,
+    intervals, statistics, CycleReport, CycleStatistics, Interval, MeanSpeedConvention,
+    ReportConvention, RoadLoad,
 };
 
 use crate::error::{Error, Result};

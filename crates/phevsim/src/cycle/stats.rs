@@ -66,11 +66,52 @@ pub struct CycleStatistics {
     pub peak_braking_power_w: f64,
 }
 
-/// Computes the statistics of `cycle` under `road_load`.
-pub fn statistics(cycle: &DriveCycle, road_load: &RoadLoad) -> CycleStatistics {
+/// One interval [t_i, t_i+1] of a cycle under a road load.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    pub start_time_s: f64,
+    pub step_s: f64,
+    /// Speed at the start of the interval, m/s.
+    pub start_speed_mps: f64,
+    /// Midpoint speed (v_i + v_i+1)/2, m/s.
+    pub mean_speed_mps: f64,
+    pub acceleration_mps2: f64,
+    pub mean_grade_fraction: f64,
+    /// Road-load power at the wheels F·v̄, W: positive propelling.
+    pub wheel_power_w: f64,
+}
+
+/// The intervals of `cycle` under `road_load`, in time order.
+pub fn intervals<'a>(
+    cycle: &'a DriveCycle,
+    road_load: &'a RoadLoad,
+) -> impl Iterator<Item = Interval> + 'a {
     let time = cycle.time_s();
     let speed = cycle.speed_mps();
     let grade = cycle.grade_fraction();
+    (0..cycle.len() - 1).map(move |i| {
+        let step_s = time[i + 1] - time[i];
+        let mean_speed_mps = 0.5 * (speed[i] + speed[i + 1]);
+        let acceleration_mps2 = (speed[i + 1] - speed[i]) / step_s;
+        let mean_grade_fraction = 0.5 * (grade[i] + grade[i + 1]);
+        Interval {
+            start_time_s: time[i],
+            step_s,
+            start_speed_mps: speed[i],
+            mean_speed_mps,
+            acceleration_mps2,
+            mean_grade_fraction,
+            wheel_power_w: road_load.wheel_force_n(
+                mean_speed_mps,
+                acceleration_mps2,
+                mean_grade_fraction,
+            ) * mean_speed_mps,
+        }
+    })
+}
+
+/// Computes the statistics of `cycle` under `road_load`.
+pub fn statistics(cycle: &DriveCycle, road_load: &RoadLoad) -> CycleStatistics {
     let mut distance_m = 0.0;
     let mut propulsion_energy_j = 0.0;
     let mut braking_energy_j = 0.0;
@@ -78,23 +119,20 @@ pub fn statistics(cycle: &DriveCycle, road_load: &RoadLoad) -> CycleStatistics {
     let mut peak_braking_power_w: f64 = 0.0;
     let mut max_acceleration_mps2: f64 = 0.0;
     let mut max_deceleration_mps2: f64 = 0.0;
-    for i in 0..cycle.len() - 1 {
-        let step_s = time[i + 1] - time[i];
-        let mean_speed = 0.5 * (speed[i] + speed[i + 1]);
-        let acceleration = (speed[i + 1] - speed[i]) / step_s;
-        let mean_grade = 0.5 * (grade[i] + grade[i + 1]);
-        distance_m += mean_speed * step_s;
-        max_acceleration_mps2 = max_acceleration_mps2.max(acceleration);
-        max_deceleration_mps2 = max_deceleration_mps2.max(-acceleration);
-        let power_w = road_load.wheel_force_n(mean_speed, acceleration, mean_grade) * mean_speed;
+    for interval in intervals(cycle, road_load) {
+        distance_m += interval.mean_speed_mps * interval.step_s;
+        max_acceleration_mps2 = max_acceleration_mps2.max(interval.acceleration_mps2);
+        max_deceleration_mps2 = max_deceleration_mps2.max(-interval.acceleration_mps2);
+        let power_w = interval.wheel_power_w;
         if power_w > 0.0 {
-            propulsion_energy_j += power_w * step_s;
+            propulsion_energy_j += power_w * interval.step_s;
             peak_propulsion_power_w = peak_propulsion_power_w.max(power_w);
         } else {
-            braking_energy_j -= power_w * step_s;
+            braking_energy_j -= power_w * interval.step_s;
             peak_braking_power_w = peak_braking_power_w.max(-power_w);
         }
     }
+    let speed = cycle.speed_mps();
     let duration_s = cycle.duration_s();
     CycleStatistics {
         duration_s,
@@ -174,6 +212,24 @@ pub struct CycleReport {
 }
 
 impl CycleReport {
+    /// The report's keys, in table order.
+    pub const KEYS: [&'static str; 14] = [
+        "duration_s",
+        "duration_min",
+        "max_speed_kmph",
+        "mean_speed_kmph",
+        "distance_km",
+        "propulsion_energy_kwh",
+        "propulsion_energy_kwh_per_km",
+        "braking_energy_kwh",
+        "braking_energy_kwh_per_km",
+        "braking_to_propulsion_ratio",
+        "peak_propulsion_power_kw",
+        "peak_braking_power_kw",
+        "max_acceleration_mps2",
+        "max_deceleration_mps2",
+    ];
+
     /// Builds the report rows under a convention.
     pub fn new(statistics: &CycleStatistics, convention: ReportConvention) -> Self {
         let mean_speed_mps = match convention.mean_speed() {
@@ -204,62 +260,44 @@ impl CycleReport {
 
     /// The rows as (key, label, value) in table order.
     pub fn rows(&self) -> Vec<(&'static str, &'static str, f64)> {
-        vec![
-            ("duration_s", "Total time (s)", self.duration_s),
-            ("duration_min", "Total time (min)", self.duration_min),
-            ("max_speed_kmph", "Max. speed (km/h)", self.max_speed_kmph),
-            (
-                "mean_speed_kmph",
-                "Average speed (km/h)",
-                self.mean_speed_kmph,
-            ),
-            ("distance_km", "Distance travelled (km)", self.distance_km),
-            (
-                "propulsion_energy_kwh",
-                "Propulsion energy per cycle (kWh)",
-                self.propulsion_energy_kwh,
-            ),
-            (
-                "propulsion_energy_kwh_per_km",
-                "Propulsion energy per km (kWh/km)",
-                self.propulsion_energy_kwh_per_km,
-            ),
-            (
-                "braking_energy_kwh",
-                "Braking energy per cycle (kWh)",
-                self.braking_energy_kwh,
-            ),
-            (
-                "braking_energy_kwh_per_km",
-                "Braking energy per km (kWh/km)",
-                self.braking_energy_kwh_per_km,
-            ),
-            (
-                "braking_to_propulsion_ratio",
-                "Ratio of braking to propulsion energy",
-                self.braking_to_propulsion_ratio,
-            ),
-            (
-                "peak_propulsion_power_kw",
-                "Peak propulsion power (kW)",
-                self.peak_propulsion_power_kw,
-            ),
-            (
-                "peak_braking_power_kw",
-                "Peak braking power (kW)",
-                self.peak_braking_power_kw,
-            ),
-            (
-                "max_acceleration_mps2",
-                "Max. acceleration (m/s²)",
-                self.max_acceleration_mps2,
-            ),
-            (
-                "max_deceleration_mps2",
-                "Max. deceleration (m/s²)",
-                self.max_deceleration_mps2,
-            ),
-        ]
+        const LABELS: [&str; 14] = [
+            "Total time (s)",
+            "Total time (min)",
+            "Max. speed (km/h)",
+            "Average speed (km/h)",
+            "Distance travelled (km)",
+            "Propulsion energy per cycle (kWh)",
+            "Propulsion energy per km (kWh/km)",
+            "Braking energy per cycle (kWh)",
+            "Braking energy per km (kWh/km)",
+            "Ratio of braking to propulsion energy",
+            "Peak propulsion power (kW)",
+            "Peak braking power (kW)",
+            "Max. acceleration (m/s²)",
+            "Max. deceleration (m/s²)",
+        ];
+        let values = [
+            self.duration_s,
+            self.duration_min,
+            self.max_speed_kmph,
+            self.mean_speed_kmph,
+            self.distance_km,
+            self.propulsion_energy_kwh,
+            self.propulsion_energy_kwh_per_km,
+            self.braking_energy_kwh,
+            self.braking_energy_kwh_per_km,
+            self.braking_to_propulsion_ratio,
+            self.peak_propulsion_power_kw,
+            self.peak_braking_power_kw,
+            self.max_acceleration_mps2,
+            self.max_deceleration_mps2,
+        ];
+        Self::KEYS
+            .iter()
+            .zip(LABELS)
+            .zip(values)
+            .map(|((key, label), value)| (*key, label, value))
+            .collect()
     }
 }
 

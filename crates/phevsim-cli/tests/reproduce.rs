@@ -1,0 +1,214 @@
+//! `phevsim run` and `phevsim reproduce` end to end: outputs that other
+//! tools read back, the validation document kept fresh, and refusals.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn phevsim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_phevsim"))
+        .args(args)
+        .current_dir(workspace_root())
+        .output()
+        .expect("the phevsim binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// Runs a Python check; Python's own csv, json and xml modules are the
+/// independent readers.
+fn python(script: &str, args: &[&Path]) -> Output {
+    Command::new("python3")
+        .arg("-c")
+        .arg(script)
+        .args(args)
+        .output()
+        .expect("python3 runs")
+}
+
+const READ_BACK: &str = r#"
+import csv, json, sys, pathlib, xml.etree.ElementTree as ET
+out = pathlib.Path(sys.argv[1])
+rows = json.load(open(out / "validation.json"))
+assert isinstance(rows, list) and rows, "validation.json holds rows"
+for row in rows:
+    for key in ("experiment", "quantity", "unit", "thesis", "empirical", "phevsim", "tolerance", "pass"):
+        assert key in row, key
+    if row["tolerance"] is not None:
+        assert row["tolerance"]["against"] in ("thesis", "empirical")
+        assert row["tolerance"]["relative"] >= 0
+svgs = list(out.rglob("*.svg"))
+assert len(svgs) >= 20, len(svgs)
+for svg in svgs:
+    root = ET.parse(svg).getroot()
+    counts = [len(p.get("points", "").split()) for p in root.iter("{http://www.w3.org/2000/svg}polyline")]
+    assert counts and max(counts) > 10, (svg, counts)
+csvs = list(out.rglob("timeseries.csv"))
+assert csvs
+for path in csvs:
+    with open(path, newline="") as handle:
+        reader = csv.DictReader(handle)
+        assert reader.fieldnames[0] == "time_s", reader.fieldnames
+        assert all("_" in name for name in reader.fieldnames), reader.fieldnames
+        values = [float(row["speed_mps"]) for row in reader]
+        assert len(values) > 100
+for summary in out.rglob("summary.json"):
+    json.load(open(summary))
+html = (out / "report" / "index.html").read_text()
+assert html.count("<svg") >= 20
+print("ok")
+"#;
+
+#[test]
+fn reproduce_writes_readable_outputs_and_the_committed_validation_is_current() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let out_arg = out.path().to_str().expect("utf-8 path");
+    let output = phevsim(&["reproduce", "--out", out_arg, "--force", "--check"]);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "stdout: {}\nstderr: {}",
+        text(&output.stdout),
+        text(&output.stderr)
+    );
+    assert!(
+        text(&output.stdout).contains("20 scenarios"),
+        "{}",
+        text(&output.stdout)
+    );
+    let check = python(READ_BACK, &[out.path()]);
+    assert!(
+        check.status.success(),
+        "{}{}",
+        text(&check.stdout),
+        text(&check.stderr)
+    );
+}
+
+#[test]
+fn reproduce_only_runs_a_subset_and_refuses_check() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let out_arg = out.path().to_str().expect("utf-8 path");
+    let output = phevsim(&[
+        "reproduce",
+        "--out",
+        out_arg,
+        "--force",
+        "--only",
+        "table-4.1",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", text(&output.stderr));
+    assert!(
+        text(&output.stdout).starts_with("1 scenarios"),
+        "{}",
+        text(&output.stdout)
+    );
+    assert!(
+        !text(&output.stdout).contains("VALIDATION.md"),
+        "a subset never writes the document"
+    );
+    let output = phevsim(&[
+        "reproduce",
+        "--out",
+        out_arg,
+        "--force",
+        "--only",
+        "table",
+        "--check",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+}
+
+#[test]
+fn a_stale_validation_document_fails_the_check() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let stale = out.path().join("VALIDATION.md");
+    std::fs::write(&stale, "# Validation\n\nstale\n").expect("write");
+    let run_dir = out.path().join("run");
+    let output = phevsim(&[
+        "reproduce",
+        "--out",
+        run_dir.to_str().expect("utf-8"),
+        "--check",
+        "--validation-doc",
+        stale.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        text(&output.stderr).contains("is not what the current code writes"),
+        "{}",
+        text(&output.stderr)
+    );
+}
+
+#[test]
+fn run_writes_a_summary_a_time_series_and_a_figure_and_refuses_to_overwrite() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let run_dir = out.path().join("udds");
+    let run_arg = run_dir.to_str().expect("utf-8");
+    let output = phevsim(&["run", "scenarios/thesis/table-4.1.toml", "--out", run_arg]);
+    assert_eq!(output.status.code(), Some(0), "{}", text(&output.stderr));
+    assert!(text(&output.stdout).contains("braking_to_propulsion_ratio"));
+    for file in [
+        "summary.json",
+        "timeseries.csv",
+        "table-4.1-speed-and-power.svg",
+    ] {
+        assert!(run_dir.join(file).is_file(), "{file}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run_dir.join("summary.json")).expect("read"))
+            .expect("json");
+    assert_eq!(summary["metrics"]["duration_s"], 1369.0);
+    let again = phevsim(&["run", "scenarios/thesis/table-4.1.toml", "--out", run_arg]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(
+        text(&again.stderr).contains("not empty (use --force"),
+        "{}",
+        text(&again.stderr)
+    );
+    let forced = phevsim(&[
+        "run",
+        "scenarios/thesis/table-4.1.toml",
+        "--out",
+        run_arg,
+        "--force",
+    ]);
+    assert_eq!(forced.status.code(), Some(0));
+}
+
+#[test]
+fn bad_scenarios_exit_2_naming_the_key() {
+    let inputs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/inputs/scenarios");
+    let out = tempfile::tempdir().expect("temp dir");
+    for (file, expected) in [
+        // The tagged [analysis] table is read whole, so the error points at it.
+        (
+            "unknown_key.toml",
+            "unknown_key.toml:9: analysis: unknown field `speed_limit_kmph`",
+        ),
+        (
+            "bad_value.toml",
+            "outputs.output_interval_s = -1: must be > 0",
+        ),
+    ] {
+        let path = inputs.join(file);
+        let output = phevsim(&[
+            "run",
+            path.to_str().expect("utf-8"),
+            "--out",
+            out.path().join(file).to_str().expect("utf-8"),
+        ]);
+        assert_eq!(output.status.code(), Some(2), "{file}");
+        assert!(
+            text(&output.stderr).contains(expected),
+            "{file}: {}",
+            text(&output.stderr)
+        );
+    }
+}

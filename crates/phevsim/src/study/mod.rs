@@ -1,0 +1,92 @@
+//! Running scenarios: one with [`run_scenario`], or all of the thesis's
+//! with [`reproduce`]. A run writes, into its output folder, `summary.json`
+//! (the metrics), `timeseries.csv` (the history) and its figures, each file
+//! whole.
+
+mod cycle_runs;
+mod report;
+mod reproduce;
+mod validation;
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+pub use reproduce::{reproduce, ReproduceOptions, ReproduceOutcome, ScenarioFailure};
+pub use validation::{Tolerance, ValidationRow};
+
+use crate::config::scenario::{AnalysisSpec, Scenario};
+use crate::error::Result;
+use crate::results::{write_json, History, Metrics};
+
+/// A figure a run wrote.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Figure {
+    /// The thesis's label where the figure reproduces one, else a name.
+    pub label: String,
+    pub title: String,
+    /// The file, relative to the run's output folder.
+    pub file: PathBuf,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    pub metrics: Metrics,
+    pub figures: Vec<Figure>,
+    pub history: Option<History>,
+    /// One row per metric, with the scenario's references beside it.
+    pub rows: Vec<ValidationRow>,
+}
+
+/// The JSON summary of one run.
+#[derive(Debug, Serialize)]
+struct Summary<'a> {
+    experiment: &'a str,
+    title: &'a str,
+    vehicle: &'a str,
+    metrics: serde_json::Map<String, serde_json::Value>,
+    figures: &'a [Figure],
+    validation: &'a [ValidationRow],
+}
+
+/// Runs one scenario and writes its outputs into `out_dir`, which must
+/// exist (see [`crate::results::prepare_output_dir`]).
+pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
+    let vehicle = scenario.vehicle()?;
+    let (metrics, history, figures) = match &scenario.spec.analysis {
+        AnalysisSpec::CycleStatistics { convention } => {
+            cycle_runs::statistics(scenario, &vehicle, (*convention).into(), out_dir)?
+        }
+        AnalysisSpec::CycleKinematics { signal } => {
+            cycle_runs::kinematics(scenario, &vehicle, *signal, out_dir)?
+        }
+    };
+    if let (Some(history), true) = (&history, scenario.spec.outputs.time_series) {
+        history.save_csv(&out_dir.join("timeseries.csv"))?;
+    }
+    let rows = validation::rows(&scenario.spec, &metrics);
+    let summary = Summary {
+        experiment: &scenario.spec.experiment,
+        title: &scenario.spec.title,
+        vehicle: &vehicle.name,
+        metrics: metrics
+            .iter()
+            .map(|(name, value)| (name.clone(), json_number(*value)))
+            .collect(),
+        figures: &figures,
+        validation: &rows,
+    };
+    write_json(&out_dir.join("summary.json"), &summary)?;
+    Ok(RunOutcome {
+        metrics,
+        figures,
+        history,
+        rows,
+    })
+}
+
+/// A JSON number, or null for a non-finite value (JSON has no NaN).
+fn json_number(value: f64) -> serde_json::Value {
+    serde_json::Number::from_f64(value).map_or(serde_json::Value::Null, serde_json::Value::Number)
+}
