@@ -19,7 +19,9 @@ pub mod cycle;
 pub mod error;
 pub mod plot;
 pub mod results;
+pub mod solver;
 pub mod study;
+pub mod tire;
 pub mod units;
 mod validate;
 

@@ -123,7 +123,7 @@ pub const LONGITUDINAL_SETS: &[&str] = &["thesis-table-a2", "phevsim-default"];
 /// Names of the lateral Magic Formula coefficient sets.
 pub const LATERAL_SETS: &[&str] = &["bakker-1987"];
 /// Names of the combined-slip methods.
-pub const COMBINED_SLIP_METHODS: &[&str] = &["friction-ellipse", "pacejka-weighting"];
+pub const COMBINED_SLIP_METHODS: &[&str] = &["friction-ellipse"];
 
 /// Tires and wheels.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,329 @@
+//! Pacejka Magic Formula tires (the '89 form of Table 3.1) with slip
+//! relaxation and a smooth low-speed damping.
+//!
+//! Pure slip (Table 3.1), with Fz in kN, longitudinal slip κ in percent and
+//! slip angle α in degrees:
+//!
+//!   y(x) = D·sin(C·atan(B·x − E·(B·x − atan(B·x)))),  Y = y(x + S_h) + S_v
+//!
+//! Longitudinal: C = b0, D = (b1·Fz + b2)·Fz, BCD = (b3·Fz² + b4·Fz)·e^(−b5·Fz)
+//! (the thesis prints b8 for b4: a typo), E = b6·Fz² + b7·Fz + b8 (b13 = 0,
+//! missing from Table A.2), S_h = b9·Fz + b10, S_v = b11·Fz + b12.
+//!
+//! Lateral (Bakker, Nyborg & Pacejka 1987): C = a0, D = a1·Fz² + a2·Fz,
+//! BCD = a3·sin(a4·atan(a5·Fz)), E = a6·Fz² + a7·Fz + a8. In ISO axes
+//! (y to the left) F_y = −y(α) with α = atan(v_y / |v_x|).
+//!
+//! Combined slip: the pure forces are scaled back onto the friction ellipse
+//! (F_x/D_x)² + (F_y/D_y)² ≤ 1 when they lie outside it.
+//!
+//! Sign conventions: slip ratio κ > 0 under traction; F_x > 0 drives the
+//! vehicle forward; F_y > 0 pushes it to the left.
+
+mod coefficients;
+mod slip;
+
+pub use coefficients::{
+    lateral_set, longitudinal_set, BAKKER_1987_LATERAL, BAKKER_1987_LONGITUDINAL, THESIS_TABLE_A2,
+};
+pub use slip::{low_speed_damping_force_n, slip_angle_state_rate, slip_ratio_rate};
+
+use crate::config::vehicle::TireSpec;
+use crate::error::{Error, Result};
+
+/// Below this load (N) a tire carries no force: it has left the road.
+const MIN_LOAD_N: f64 = 1.0;
+
+/// The four Magic Formula factors and two shifts at one load.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shape {
+    pub stiffness: f64,
+    pub shape: f64,
+    pub peak: f64,
+    pub curvature: f64,
+    pub horizontal_shift: f64,
+    pub vertical_shift: f64,
+}
+
+impl Shape {
+    /// y(x + S_h) + S_v.
+    pub fn evaluate(&self, x: f64) -> f64 {
+        let bx = self.stiffness * (x + self.horizontal_shift);
+        self.peak * (self.shape * (bx - self.curvature * (bx - bx.atan())).atan()).sin()
+            + self.vertical_shift
+    }
+}
+
+/// A tire's force model: coefficients, relaxation lengths and low-speed
+/// damping.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TireParams {
+    /// Longitudinal coefficients b0…b13 (Table 3.1 form).
+    pub longitudinal: [f64; 14],
+    /// Lateral coefficients a0…a8 (Bakker 1987 form).
+    pub lateral: [f64; 9],
+    pub longitudinal_relaxation_length_m: f64,
+    pub lateral_relaxation_length_m: f64,
+    pub low_speed_damping_ratio: f64,
+    pub low_speed_damping_speed_mps: f64,
+    pub rolling_resistance_coefficient: f64,
+}
+
+/// Forces of one tire, N.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TireForces {
+    pub longitudinal_n: f64,
+    pub lateral_n: f64,
+}
+
+impl TireParams {
+    /// Builds validated parameters from a spec's tire section.
+    pub fn from_spec(spec: &TireSpec) -> Result<Self> {
+        let longitudinal = longitudinal_set(&spec.longitudinal_coefficients).ok_or_else(|| {
+            Error::invalid(
+                "tires.longitudinal_coefficients",
+                &spec.longitudinal_coefficients,
+                "unknown coefficient set",
+            )
+        })?;
+        let lateral = lateral_set(&spec.lateral_coefficients).ok_or_else(|| {
+            Error::invalid(
+                "tires.lateral_coefficients",
+                &spec.lateral_coefficients,
+                "unknown coefficient set",
+            )
+        })?;
+        Ok(TireParams {
+            longitudinal,
+            lateral,
+            longitudinal_relaxation_length_m: spec.longitudinal_relaxation_length_m,
+            lateral_relaxation_length_m: spec.lateral_relaxation_length_m,
+            low_speed_damping_ratio: spec.low_speed_damping_ratio,
+            low_speed_damping_speed_mps: spec.low_speed_damping_speed_mps,
+            rolling_resistance_coefficient: spec.rolling_resistance_coefficient,
+        })
+    }
+
+    /// The longitudinal shape at load `load_n` (x in percent slip).
+    pub fn longitudinal_shape(&self, load_n: f64) -> Shape {
+        let b = &self.longitudinal;
+        let fz = load_n / 1000.0;
+        let peak = (b[1] * fz + b[2]) * fz;
+        let bcd = (b[3] * fz * fz + b[4] * fz) * (-b[5] * fz).exp();
+        let horizontal_shift = b[9] * fz + b[10];
+        // b13 multiplies sgn(κ + S_h); Table A.2 omits it and phevsim takes
+        // it as 0, so E does not depend on the sign of the slip.
+        Shape {
+            stiffness: bcd / (b[0] * peak),
+            shape: b[0],
+            peak,
+            curvature: b[6] * fz * fz + b[7] * fz + b[8],
+            horizontal_shift,
+            vertical_shift: b[11] * fz + b[12],
+        }
+    }
+
+    /// The lateral shape at load `load_n` (x in degrees of slip angle).
+    pub fn lateral_shape(&self, load_n: f64) -> Shape {
+        let a = &self.lateral;
+        let fz = load_n / 1000.0;
+        let peak = a[1] * fz * fz + a[2] * fz;
+        let bcd = a[3] * (a[4] * (a[5] * fz).atan()).sin();
+        Shape {
+            stiffness: bcd / (a[0] * peak),
+            shape: a[0],
+            peak,
+            curvature: a[6] * fz * fz + a[7] * fz + a[8],
+            horizontal_shift: 0.0,
+            vertical_shift: 0.0,
+        }
+    }
+
+    /// Pure longitudinal force at a slip ratio, N.
+    pub fn pure_longitudinal_force_n(&self, load_n: f64, slip_ratio: f64) -> f64 {
+        if load_n < MIN_LOAD_N {
+            return 0.0;
+        }
+        self.longitudinal_shape(load_n).evaluate(100.0 * slip_ratio)
+    }
+
+    /// Pure lateral force at a slip angle (ISO: F_y opposes α), N.
+    pub fn pure_lateral_force_n(&self, load_n: f64, slip_angle_rad: f64) -> f64 {
+        if load_n < MIN_LOAD_N {
+            return 0.0;
+        }
+        -self
+            .lateral_shape(load_n)
+            .evaluate(slip_angle_rad.to_degrees())
+    }
+
+    /// Longitudinal slip stiffness dF_x/dκ at zero slip, N per unit slip.
+    pub fn longitudinal_stiffness_n(&self, load_n: f64) -> f64 {
+        let shape = self.longitudinal_shape(load_n.max(MIN_LOAD_N));
+        100.0 * shape.stiffness * shape.shape * shape.peak
+    }
+
+    /// Cornering stiffness −dF_y/dα at zero slip angle, N/rad.
+    pub fn cornering_stiffness_n_per_rad(&self, load_n: f64) -> f64 {
+        let shape = self.lateral_shape(load_n.max(MIN_LOAD_N));
+        shape.stiffness * shape.shape * shape.peak * 180.0 / std::f64::consts::PI
+    }
+
+    /// Combined-slip forces: the pure forces, scaled back onto the friction
+    /// ellipse when outside it.
+    pub fn forces(&self, load_n: f64, slip_ratio: f64, slip_angle_rad: f64) -> TireForces {
+        if load_n < MIN_LOAD_N {
+            return TireForces::default();
+        }
+        let longitudinal_shape = self.longitudinal_shape(load_n);
+        let lateral_shape = self.lateral_shape(load_n);
+        let longitudinal_n = longitudinal_shape.evaluate(100.0 * slip_ratio);
+        let lateral_n = -lateral_shape.evaluate(slip_angle_rad.to_degrees());
+        let usage = (longitudinal_n / longitudinal_shape.peak).powi(2)
+            + (lateral_n / lateral_shape.peak).powi(2);
+        if usage > 1.0 {
+            let scale = usage.sqrt().recip();
+            TireForces {
+                longitudinal_n: longitudinal_n * scale,
+                lateral_n: lateral_n * scale,
+            }
+        } else {
+            TireForces {
+                longitudinal_n,
+                lateral_n,
+            }
+        }
+    }
+}
+
+/// The first local maximum of a curve y(x) for x in (0, x_max], as
+/// (x at peak, y at peak). A scan brackets it, golden-section refines it.
+pub fn first_peak(curve: impl Fn(f64) -> f64, x_max: f64) -> (f64, f64) {
+    const SCAN_STEPS: usize = 4000;
+    let step = x_max / SCAN_STEPS as f64;
+    let mut previous = curve(0.0);
+    let mut bracket = (0.0, x_max);
+    for index in 1..=SCAN_STEPS {
+        let x = index as f64 * step;
+        let y = curve(x);
+        if y < previous {
+            bracket = ((x - 2.0 * step).max(0.0), x);
+            break;
+        }
+        previous = y;
+    }
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut low, mut high) = bracket;
+    for _ in 0..100 {
+        let left = high - ratio * (high - low);
+        let right = low + ratio * (high - low);
+        if curve(left) < curve(right) {
+            low = left;
+        } else {
+            high = right;
+        }
+    }
+    let x = 0.5 * (low + high);
+    (x, curve(x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn thesis_tire() -> TireParams {
+        TireParams {
+            longitudinal: THESIS_TABLE_A2,
+            lateral: BAKKER_1987_LATERAL,
+            longitudinal_relaxation_length_m: 0.3,
+            lateral_relaxation_length_m: 0.6,
+            low_speed_damping_ratio: 0.7,
+            low_speed_damping_speed_mps: 1.0,
+            rolling_resistance_coefficient: 0.009,
+        }
+    }
+
+    #[test]
+    fn thesis_curves_match_the_guide_table() {
+        // GUIDE section 3: peak Fx and slip at the peak for Table A.2.
+        let tire = thesis_tire();
+        for (load_kn, peak_n, slip_percent) in [
+            (2.0, 2510.0, 17.7),
+            (4.0, 4640.0, 14.5),
+            (6.0, 6390.0, 11.7),
+            (8.0, 7750.0, 9.3),
+        ] {
+            let (slip, force) = first_peak(
+                |slip| tire.pure_longitudinal_force_n(load_kn * 1000.0, slip),
+                1.0,
+            );
+            assert_relative_eq!(force, peak_n, max_relative = 0.01);
+            assert_relative_eq!(slip * 100.0, slip_percent, max_relative = 0.01);
+        }
+    }
+
+    #[test]
+    fn curve_shape_is_odd_zero_at_zero_and_saturates() {
+        let tire = TireParams {
+            longitudinal: BAKKER_1987_LONGITUDINAL,
+            ..thesis_tire()
+        };
+        let load = 4000.0;
+        assert_relative_eq!(tire.pure_longitudinal_force_n(load, 0.0), 0.0);
+        assert_relative_eq!(
+            tire.pure_longitudinal_force_n(load, 0.05),
+            -tire.pure_longitudinal_force_n(load, -0.05),
+            max_relative = 1e-12
+        );
+        // Slope at the origin is BCD: compare with a finite difference.
+        let slope = tire.pure_longitudinal_force_n(load, 1e-6) / 1e-6;
+        assert_relative_eq!(
+            slope,
+            tire.longitudinal_stiffness_n(load),
+            max_relative = 1e-4
+        );
+        // The Bakker set is single-humped: past the peak it falls monotonically.
+        let (slip_at_peak, peak) =
+            first_peak(|slip| tire.pure_longitudinal_force_n(load, slip), 1.0);
+        assert!(peak <= tire.longitudinal_shape(load).peak + 1e-9);
+        assert!(tire.pure_longitudinal_force_n(load, 1.0) < peak);
+        assert!(slip_at_peak > 0.05 && slip_at_peak < 0.2);
+    }
+
+    #[test]
+    fn lateral_set_matches_bakker_cornering_stiffness() {
+        // GUIDE: about 1030 N/deg at 4 kN and a peak μ near 0.92.
+        let tire = thesis_tire();
+        let per_degree = tire.cornering_stiffness_n_per_rad(4000.0) * std::f64::consts::PI / 180.0;
+        assert_relative_eq!(per_degree, 1030.0, max_relative = 0.01);
+        let (_, peak) = first_peak(|angle| -tire.pure_lateral_force_n(4000.0, angle), 0.5);
+        assert_relative_eq!(peak / 4000.0, 0.92, max_relative = 0.01);
+        // ISO sign: a positive slip angle (wheel sliding left) pushes right.
+        assert!(tire.pure_lateral_force_n(4000.0, 0.02) < 0.0);
+    }
+
+    #[test]
+    fn combined_forces_stay_inside_the_friction_ellipse() {
+        let tire = thesis_tire();
+        let load = 5000.0;
+        let (dx, dy) = (
+            tire.longitudinal_shape(load).peak,
+            tire.lateral_shape(load).peak,
+        );
+        for slip in [-1.0, -0.2, 0.0, 0.1, 0.3] {
+            for angle in [-0.3, -0.05, 0.0, 0.02, 0.2] {
+                let forces = tire.forces(load, slip, angle);
+                let usage = (forces.longitudinal_n / dx).powi(2) + (forces.lateral_n / dy).powi(2);
+                assert!(usage <= 1.0 + 1e-9, "{slip} {angle}: {usage}");
+            }
+        }
+        // Small combined slips are the pure forces.
+        let small = tire.forces(load, 0.01, 0.005);
+        assert_relative_eq!(
+            small.longitudinal_n,
+            tire.pure_longitudinal_force_n(load, 0.01)
+        );
+        assert_eq!(tire.forces(0.0, 0.1, 0.1), TireForces::default());
+    }
+}

@@ -1,0 +1,97 @@
+//! Slip dynamics.
+//!
+//! Longitudinal relaxation (eq. 3.4), with σ the relaxation length (the
+//! thesis's B), v_x the contact-point speed along the wheel and ω·r the
+//! wheel's circumferential speed:
+//!
+//!   σ·dκ/dt = ω·r − v_x − |v_x|·κ
+//!
+//! Its steady state is eq. 3.3, κ = (ω·r − v_x)/|v_x|, and it stays finite
+//! through zero speed and in reverse. The slip angle relaxes likewise on a
+//! state β = tan α:  σ_y·dβ/dt = v_y − |v_x|·β.
+//!
+//! Low-speed damping. Coupled to the wheel spin, the relaxation rings at
+//! ω_n = r·√(C_κ/(I_w·σ)) with damping ratio |v_x|/(2·σ·ω_n), under 0.02
+//! near 1 m/s. The thesis damps it with eq. 3.5, switching the term's sign at
+//! every step, which no adaptive integrator can follow. phevsim instead adds
+//! a smooth viscous force on the slip velocity,
+//!
+//!   F_d = 2·ζ·√(k·m)·(ω·r − v_x)·w(v_x),  k = C_κ/σ,  m = I_w/r²,
+//!   w = 1/(1 + (v_x/v_0)²),
+//!
+//! which gives the wheel mode a damping ratio near ζ at standstill and fades
+//! out above v_0. It always dissipates energy.
+
+/// dκ/dt of eq. 3.4, 1/s.
+pub fn slip_ratio_rate(
+    relaxation_length_m: f64,
+    contact_speed_mps: f64,
+    circumferential_speed_mps: f64,
+    slip_ratio: f64,
+) -> f64 {
+    (circumferential_speed_mps - contact_speed_mps - contact_speed_mps.abs() * slip_ratio)
+        / relaxation_length_m
+}
+
+/// dβ/dt for β = tan α, 1/s.
+pub fn slip_angle_state_rate(
+    relaxation_length_m: f64,
+    contact_speed_mps: f64,
+    lateral_speed_mps: f64,
+    slip_angle_state: f64,
+) -> f64 {
+    (lateral_speed_mps - contact_speed_mps.abs() * slip_angle_state) / relaxation_length_m
+}
+
+/// The smooth low-speed damping force on the slip velocity ω·r − v_x, N,
+/// positive forward.
+pub fn low_speed_damping_force_n(
+    damping_ratio: f64,
+    fade_speed_mps: f64,
+    slip_stiffness_n: f64,
+    relaxation_length_m: f64,
+    wheel_equivalent_mass_kg: f64,
+    contact_speed_mps: f64,
+    slip_velocity_mps: f64,
+) -> f64 {
+    let stiffness_n_per_m = slip_stiffness_n / relaxation_length_m;
+    let coefficient = 2.0 * damping_ratio * (stiffness_n_per_m * wheel_equivalent_mass_kg).sqrt();
+    let ratio = contact_speed_mps / fade_speed_mps;
+    coefficient * slip_velocity_mps / (1.0 + ratio * ratio)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn steady_state_is_eq_3_3_forward_and_reverse() {
+        // At κ = (ωr − v)/|v| the rate vanishes, in either direction.
+        for (speed, circumferential) in [(20.0, 21.0), (-5.0, -4.0), (3.0, 0.0)] {
+            let steady = (circumferential - speed) / f64::abs(speed);
+            assert_relative_eq!(
+                slip_ratio_rate(0.3, speed, circumferential, steady),
+                0.0,
+                epsilon = 1e-12
+            );
+        }
+        // At standstill the slip integrates the slip velocity: finite.
+        assert_relative_eq!(slip_ratio_rate(0.3, 0.0, 0.03, 0.5), 0.1);
+        assert_relative_eq!(slip_angle_state_rate(0.6, 10.0, 1.0, 0.1), 0.0);
+    }
+
+    #[test]
+    fn damping_opposes_the_slip_velocity_and_fades_with_speed() {
+        let at_rest = low_speed_damping_force_n(0.7, 1.0, 1.0e5, 0.3, 10.0, 0.0, -0.01);
+        assert!(at_rest < 0.0, "the force follows the sign of ωr − v");
+        let fast = low_speed_damping_force_n(0.7, 1.0, 1.0e5, 0.3, 10.0, 20.0, -0.01);
+        assert!(fast.abs() < at_rest.abs() / 100.0);
+        // ζ = 0.7 of √(k m): c = 2·0.7·√(1e5/0.3·10).
+        assert_relative_eq!(
+            at_rest,
+            -0.01 * 2.0 * 0.7 * (1.0e5f64 / 0.3 * 10.0).sqrt(),
+            max_relative = 1e-12
+        );
+    }
+}
