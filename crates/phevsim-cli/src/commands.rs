@@ -59,7 +59,7 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
-    /// Run every thesis experiment in scenarios/thesis/; write their figures,
+    /// Run every thesis experiment and model check (scenarios/thesis/, scenarios/checks/); write their figures,
     /// validation.json, report/index.html and docs/VALIDATION.md.
     Reproduce {
         /// Output folder.
@@ -77,9 +77,9 @@ enum Command {
         /// Write into a non-empty output folder.
         #[arg(long)]
         force: bool,
-        /// Folder of scenario files.
-        #[arg(long, default_value = "scenarios/thesis")]
-        scenarios: PathBuf,
+        /// Folders of scenario files (repeat for several).
+        #[arg(long, default_values = ["scenarios/thesis", "scenarios/checks"])]
+        scenarios: Vec<PathBuf>,
         /// The generated validation document.
         #[arg(long, default_value = "docs/VALIDATION.md")]
         validation_doc: PathBuf,
@@ -160,12 +160,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
     let text = match cli.command {
         Command::Cycle { command } => match command {
             CycleCommand::List => cycle_list(),
-            CycleCommand::Stats {
-                cycle,
-                vehicle,
-                format,
-                convention,
-            } => cycle_stats(&cycle, &vehicle, format, convention.into())?,
+            CycleCommand::Stats { cycle, vehicle, format, convention } => {
+                cycle_stats(&cycle, &vehicle, format, convention.into())?
+            }
         },
         Command::Vehicle { command } => match command {
             VehicleCommand::Show { vehicle, format } => vehicle_show(&vehicle, format)?,
@@ -174,34 +171,15 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 format!("{}: ok ({})\n", path.display(), spec.name)
             }
         },
-        Command::Run {
-            scenario,
-            out,
-            force,
-        } => run_one(&scenario, out, force)?,
-        Command::Reproduce {
-            out,
-            only,
-            strict,
-            check,
-            force,
-            scenarios,
-            validation_doc,
-        } => {
+        Command::Run { scenario, out, force } => run_one(&scenario, out, force)?,
+        Command::Reproduce { out, only, strict, check, force, scenarios, validation_doc } => {
             if check && only.is_some() {
                 return Err(UsageError(
-                    "--check compares the full validation document: it cannot go with --only"
-                        .into(),
+                    "--check compares the full validation document: it cannot go with --only".into(),
                 )
                 .into());
             }
-            let options = ReproduceOptions {
-                scenarios_dir: scenarios,
-                out_dir: out,
-                only,
-                validation_doc,
-                check,
-            };
+            let options = ReproduceOptions { scenario_dirs: scenarios, out_dir: out, only, validation_doc, check };
             return reproduce(&options, strict, force);
         }
     };
@@ -212,10 +190,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
 /// Writes to stdout; a closed pipe (e.g. `| head`) is not an error.
 fn print_all(text: &str) -> Result<()> {
     let mut stdout = std::io::stdout().lock();
-    match stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-    {
+    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
         Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         other => other.context("cannot write to stdout"),
     }
@@ -229,18 +204,10 @@ fn cycle_list() -> String {
     text
 }
 
-fn cycle_stats(
-    cycle_name: &str,
-    vehicle: &str,
-    format: Format,
-    convention: ReportConvention,
-) -> Result<String> {
+fn cycle_stats(cycle_name: &str, vehicle: &str, format: Format, convention: ReportConvention) -> Result<String> {
     let drive_cycle = cycle::resolve(cycle_name)?;
     let spec = VehicleSpec::resolve(vehicle)?;
-    let report = CycleReport::new(
-        &cycle::statistics(&drive_cycle, &spec.road_load()),
-        convention,
-    );
+    let report = CycleReport::new(&cycle::statistics(&drive_cycle, &spec.road_load()), convention);
     Ok(match format {
         Format::Json => {
             let mut value = serde_json::to_value(report)?;
@@ -258,19 +225,10 @@ fn cycle_stats(
             text
         }
         Format::Table => {
-            let mut text = format!(
-                "{:<40} {}\n{:<40} {}\n",
-                "Drive cycle",
-                drive_cycle.name(),
-                "Vehicle (road load)",
-                spec.name
-            );
+            let mut text =
+                format!("{:<40} {}\n{:<40} {}\n", "Drive cycle", drive_cycle.name(), "Vehicle (road load)", spec.name);
             for (key, label, value) in report.rows() {
-                let decimals = if key.contains("energy") || key.ends_with("ratio") {
-                    4
-                } else {
-                    2
-                };
+                let decimals = if key.contains("energy") || key.ends_with("ratio") { 4 } else { 2 };
                 let _ = writeln!(text, "{label:<40} {value:.decimals$}");
             }
             text
@@ -280,11 +238,8 @@ fn cycle_stats(
 
 fn vehicle_show(vehicle: &str, format: SpecFormat) -> Result<String> {
     let spec = VehicleSpec::resolve(vehicle)?;
-    let derived: serde_json::Map<String, serde_json::Value> = spec
-        .derived()
-        .into_iter()
-        .map(|(key, value)| (key.to_string(), value.into()))
-        .collect();
+    let derived: serde_json::Map<String, serde_json::Value> =
+        spec.derived().into_iter().map(|(key, value)| (key.to_string(), value.into())).collect();
     Ok(match format {
         SpecFormat::Json => {
             let mut value = serde_json::to_value(&spec)?;
@@ -314,8 +269,7 @@ fn format_rows(rows: &[ValidationRow]) -> String {
         "{:<32} {:>10} {:>12} {:>12} {:>14}  {}\n",
         "quantity", "unit", "thesis", "empirical", "phevsim", "result"
     );
-    let optional =
-        |value: Option<f64>| value.map_or_else(|| "-".to_string(), |value| format!("{value:.4}"));
+    let optional = |value: Option<f64>| value.map_or_else(|| "-".to_string(), |value| format!("{value:.4}"));
     for row in rows {
         let result = match row.pass {
             Some(true) => "pass",
@@ -324,11 +278,12 @@ fn format_rows(rows: &[ValidationRow]) -> String {
         };
         let _ = writeln!(
             text,
-            "{:<32} {:>10} {:>12} {:>12} {:>14.4}  {result}",
+            "{:<40} {:>10} {:>12} {:>12} {:>12} {:>14.4}  {result}",
             row.quantity,
             row.unit,
             optional(row.thesis),
             optional(row.empirical),
+            optional(row.analytic),
             row.phevsim
         );
     }
@@ -373,16 +328,8 @@ fn reproduce(options: &ReproduceOptions, strict: bool, force: bool) -> Result<Ex
         outcome.figures_written,
         checked - misses.len()
     );
-    let _ = writeln!(
-        text,
-        "wrote {}",
-        options.out_dir.join("validation.json").display()
-    );
-    let _ = writeln!(
-        text,
-        "wrote {}",
-        options.out_dir.join("report/index.html").display()
-    );
+    let _ = writeln!(text, "wrote {}", options.out_dir.join("validation.json").display());
+    let _ = writeln!(text, "wrote {}", options.out_dir.join("report/index.html").display());
     if outcome.validation_doc_written {
         let _ = writeln!(text, "wrote {}", options.validation_doc.display());
     }

@@ -23,9 +23,7 @@ fn main() -> ExitCode {
                 .chain()
                 .find_map(|cause| cause.downcast_ref::<phevsim::Error>())
                 .is_some_and(phevsim::Error::is_input_error)
-                || error
-                    .chain()
-                    .any(|cause| cause.is::<commands::UsageError>());
+                || error.chain().any(|cause| cause.is::<commands::UsageError>());
             if is_input {
                 ExitCode::from(2)
             } else {

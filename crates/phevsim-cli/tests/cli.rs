@@ -17,9 +17,7 @@ fn workspace_root() -> PathBuf {
 }
 
 fn inputs(folder: &str) -> Vec<PathBuf> {
-    let directory = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/inputs")
-        .join(folder);
+    let directory = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/inputs").join(folder);
     let mut files: Vec<PathBuf> = std::fs::read_dir(&directory)
         .expect("input folder exists")
         .map(|entry| entry.expect("readable entry").path())
@@ -36,25 +34,13 @@ fn stderr(output: &Output) -> String {
 /// file, and never a panic.
 fn assert_rejected(output: &Output, path: &Path, expected: &str) {
     let message = stderr(output);
-    assert_eq!(
-        output.status.code(),
-        Some(2),
-        "{}: {message}",
-        path.display()
-    );
+    assert_eq!(output.status.code(), Some(2), "{}: {message}", path.display());
     assert!(!message.contains("panicked"), "{message}");
     assert!(message.starts_with("error: "), "{message}");
     assert_eq!(message.trim_end().lines().count(), 1, "one line: {message}");
-    let file_name = path
-        .file_name()
-        .and_then(|name| name.to_str())
-        .unwrap_or_default();
+    let file_name = path.file_name().and_then(|name| name.to_str()).unwrap_or_default();
     assert!(message.contains(file_name), "names the file: {message}");
-    assert!(
-        message.contains(expected),
-        "{}: expected `{expected}` in: {message}",
-        path.display()
-    );
+    assert!(message.contains(expected), "{}: expected `{expected}` in: {message}", path.display());
 }
 
 #[test]
@@ -62,14 +48,8 @@ fn malformed_cycles_exit_2_with_file_line_and_problem() {
     let expectations = [
         ("binary.csv", "not UTF-8"),
         ("bom_bad_row.csv", ":3: speed_mps: `x` is not a number"),
-        (
-            "crlf_decreasing.csv",
-            ":4: time 1.0 s is not after the previous 2.0 s",
-        ),
-        (
-            "decreasing_time.csv",
-            ":4: time 40.0 s is not after the previous 41.0 s",
-        ),
+        ("crlf_decreasing.csv", ":4: time 1.0 s is not after the previous 2.0 s"),
+        ("decreasing_time.csv", ":4: time 40.0 s is not after the previous 41.0 s"),
         ("empty.csv", "file is empty"),
         ("epa_non_numeric.txt", ":4: speed: `fast` is not a number"),
         ("fastsim_short_row.csv", ":3: has 1 fields"),
@@ -77,31 +57,17 @@ fn malformed_cycles_exit_2_with_file_line_and_problem() {
         ("huge_time.csv", ":3: time inf s is not a finite number"),
         ("huge_value.csv", ":3: speed inf m/s is not a finite number"),
         ("nan_speed.csv", ":3: speed NaN m/s is not a finite number"),
-        (
-            "negative_speed.csv",
-            ":3: speed -0.8333333333333334 m/s is negative",
-        ),
+        ("negative_speed.csv", ":3: speed -0.8333333333333334 m/s is negative"),
         ("non_numeric.csv", ":3: speed_mps: `fast` is not a number"),
         ("single_sample.csv", "has 1 data rows"),
         ("steep_grade.csv", ":3: grade 45 % is outside ±30 %"),
-        (
-            "text_only.txt",
-            ":3: expected data (time s, speed mph) after at most 2 header lines",
-        ),
+        ("text_only.txt", ":3: expected data (time s, speed mph) after at most 2 header lines"),
         ("unknown_column.csv", ":1: unknown column `wind_mps`"),
     ];
     let files = inputs("malformed-cycles");
-    assert_eq!(
-        files.len(),
-        expectations.len(),
-        "every malformed file has an expectation"
-    );
+    assert_eq!(files.len(), expectations.len(), "every malformed file has an expectation");
     for path in files {
-        let name = path
-            .file_name()
-            .and_then(|name| name.to_str())
-            .unwrap_or_default()
-            .to_string();
+        let name = path.file_name().and_then(|name| name.to_str()).unwrap_or_default().to_string();
         let expected = expectations
             .iter()
             .find(|(file, _)| *file == name)
@@ -115,20 +81,8 @@ fn malformed_cycles_exit_2_with_file_line_and_problem() {
 #[test]
 fn byte_order_marks_and_crlf_line_ends_are_accepted() {
     for path in inputs("valid-cycles") {
-        let output = phevsim(&[
-            "cycle",
-            "stats",
-            path.to_str().expect("utf-8 path"),
-            "--format",
-            "json",
-        ]);
-        assert_eq!(
-            output.status.code(),
-            Some(0),
-            "{}: {}",
-            path.display(),
-            stderr(&output)
-        );
+        let output = phevsim(&["cycle", "stats", path.to_str().expect("utf-8 path"), "--format", "json"]);
+        assert_eq!(output.status.code(), Some(0), "{}: {}", path.display(), stderr(&output));
         let value: serde_json::Value = serde_json::from_slice(&output.stdout).expect("json");
         assert_eq!(value["duration_s"], 2.0);
     }
@@ -137,50 +91,24 @@ fn byte_order_marks_and_crlf_line_ends_are_accepted() {
 #[test]
 fn malformed_specs_exit_2_with_key_value_and_rule() {
     let expectations = [
-        (
-            "bad_gears.toml",
-            "transmission.gear_ratios[1] = 3: ratios must decrease",
-        ),
-        (
-            "bad_layout.toml",
-            "driveline.layout: unknown variant `sideways`",
-        ),
+        ("bad_gears.toml", "transmission.gear_ratios[1] = 3: ratios must decrease"),
+        ("bad_layout.toml", "driveline.layout: unknown variant `sideways`"),
         ("bom_unknown_key.toml", "unknown field `lift_coefficient`"),
-        (
-            "crlf_negative_mass.toml",
-            "chassis.mass_kg = -5: must be > 0",
-        ),
+        ("crlf_negative_mass.toml", "chassis.mass_kg = -5: must be > 0"),
         ("empty.toml", "missing field"),
-        ("huge_value.toml", ":28: invalid floating-point number"),
+        ("huge_value.toml", ":31: invalid floating-point number"),
         ("hybrid_without_motor.toml", "needs a [motor] section"),
         ("missing_section.toml", "missing field `aero`"),
-        (
-            "nan_value.toml",
-            "aero.drag_coefficient = NaN: must be a finite number",
-        ),
+        ("nan_value.toml", "aero.drag_coefficient = NaN: must be a finite number"),
         ("negative_mass.toml", "chassis.mass_kg = -5: must be > 0"),
         ("not_toml.toml", ":1:"),
-        (
-            "unknown_key.toml",
-            "chassis.mass_lb: unknown field `mass_lb`",
-        ),
-        (
-            "wrong_type.toml",
-            "chassis.mass_kg: invalid type: string \"heavy\"",
-        ),
+        ("unknown_key.toml", "chassis.mass_lb: unknown field `mass_lb`"),
+        ("wrong_type.toml", "chassis.mass_kg: invalid type: string \"heavy\""),
     ];
     let files = inputs("malformed-specs");
-    assert_eq!(
-        files.len(),
-        expectations.len(),
-        "every malformed spec has an expectation"
-    );
+    assert_eq!(files.len(), expectations.len(), "every malformed spec has an expectation");
     for path in files {
-        let name = path
-            .file_name()
-            .and_then(|name| name.to_str())
-            .unwrap_or_default()
-            .to_string();
+        let name = path.file_name().and_then(|name| name.to_str()).unwrap_or_default().to_string();
         let expected = expectations
             .iter()
             .find(|(file, _)| *file == name)
@@ -263,9 +191,6 @@ fn every_subcommand_has_help() {
     ] {
         let output = phevsim(&args);
         assert_eq!(output.status.code(), Some(0), "{args:?}");
-        assert!(
-            String::from_utf8_lossy(&output.stdout).contains("Usage:"),
-            "{args:?}"
-        );
+        assert!(String::from_utf8_lossy(&output.stdout).contains("Usage:"), "{args:?}");
     }
 }

@@ -23,12 +23,7 @@ fn text(bytes: &[u8]) -> String {
 /// Runs a Python check; Python's own csv, json and xml modules are the
 /// independent readers.
 fn python(script: &str, args: &[&Path]) -> Output {
-    Command::new("python3")
-        .arg("-c")
-        .arg(script)
-        .args(args)
-        .output()
-        .expect("python3 runs")
+    Command::new("python3").arg("-c").arg(script).args(args).output().expect("python3 runs")
 }
 
 const READ_BACK: &str = r#"
@@ -37,10 +32,10 @@ out = pathlib.Path(sys.argv[1])
 rows = json.load(open(out / "validation.json"))
 assert isinstance(rows, list) and rows, "validation.json holds rows"
 for row in rows:
-    for key in ("experiment", "quantity", "unit", "thesis", "empirical", "phevsim", "tolerance", "pass"):
+    for key in ("experiment", "quantity", "unit", "thesis", "empirical", "analytic", "phevsim", "tolerance", "pass"):
         assert key in row, key
     if row["tolerance"] is not None:
-        assert row["tolerance"]["against"] in ("thesis", "empirical")
+        assert row["tolerance"]["against"] in ("thesis", "empirical", "analytic")
         assert row["tolerance"]["relative"] >= 0
 svgs = list(out.rglob("*.svg"))
 assert len(svgs) >= 20, len(svgs)
@@ -55,8 +50,8 @@ for path in csvs:
         reader = csv.DictReader(handle)
         assert reader.fieldnames[0] == "time_s", reader.fieldnames
         assert all("_" in name for name in reader.fieldnames), reader.fieldnames
-        values = [float(row["speed_mps"]) for row in reader]
-        assert len(values) > 100
+        rows = [[float(value) for value in row.values()] for row in reader]
+        assert len(rows) > 2, path
 for summary in out.rglob("summary.json"):
     json.load(open(summary))
 html = (out / "report" / "index.html").read_text()
@@ -69,58 +64,25 @@ fn reproduce_writes_readable_outputs_and_the_committed_validation_is_current() {
     let out = tempfile::tempdir().expect("temp dir");
     let out_arg = out.path().to_str().expect("utf-8 path");
     let output = phevsim(&["reproduce", "--out", out_arg, "--force", "--check"]);
-    assert_eq!(
-        output.status.code(),
-        Some(0),
-        "stdout: {}\nstderr: {}",
-        text(&output.stdout),
-        text(&output.stderr)
-    );
-    assert!(
-        text(&output.stdout).contains("20 scenarios"),
-        "{}",
-        text(&output.stdout)
-    );
+    assert_eq!(output.status.code(), Some(0), "stdout: {}\nstderr: {}", text(&output.stdout), text(&output.stderr));
+    let scenarios: usize = ["scenarios/thesis", "scenarios/checks"]
+        .iter()
+        .map(|folder| std::fs::read_dir(workspace_root().join(folder)).expect("scenario folder").count())
+        .sum();
+    assert!(text(&output.stdout).starts_with(&format!("{scenarios} scenarios")), "{}", text(&output.stdout));
     let check = python(READ_BACK, &[out.path()]);
-    assert!(
-        check.status.success(),
-        "{}{}",
-        text(&check.stdout),
-        text(&check.stderr)
-    );
+    assert!(check.status.success(), "{}{}", text(&check.stdout), text(&check.stderr));
 }
 
 #[test]
 fn reproduce_only_runs_a_subset_and_refuses_check() {
     let out = tempfile::tempdir().expect("temp dir");
     let out_arg = out.path().to_str().expect("utf-8 path");
-    let output = phevsim(&[
-        "reproduce",
-        "--out",
-        out_arg,
-        "--force",
-        "--only",
-        "table-4.1",
-    ]);
+    let output = phevsim(&["reproduce", "--out", out_arg, "--force", "--only", "table-4.1"]);
     assert_eq!(output.status.code(), Some(0), "{}", text(&output.stderr));
-    assert!(
-        text(&output.stdout).starts_with("1 scenarios"),
-        "{}",
-        text(&output.stdout)
-    );
-    assert!(
-        !text(&output.stdout).contains("VALIDATION.md"),
-        "a subset never writes the document"
-    );
-    let output = phevsim(&[
-        "reproduce",
-        "--out",
-        out_arg,
-        "--force",
-        "--only",
-        "table",
-        "--check",
-    ]);
+    assert!(text(&output.stdout).starts_with("1 scenarios"), "{}", text(&output.stdout));
+    assert!(!text(&output.stdout).contains("VALIDATION.md"), "a subset never writes the document");
+    let output = phevsim(&["reproduce", "--out", out_arg, "--force", "--only", "table", "--check"]);
     assert_eq!(output.status.code(), Some(2));
 }
 
@@ -139,11 +101,7 @@ fn a_stale_validation_document_fails_the_check() {
         stale.to_str().expect("utf-8"),
     ]);
     assert_eq!(output.status.code(), Some(1));
-    assert!(
-        text(&output.stderr).contains("is not what the current code writes"),
-        "{}",
-        text(&output.stderr)
-    );
+    assert!(text(&output.stderr).contains("is not what the current code writes"), "{}", text(&output.stderr));
 }
 
 #[test]
@@ -154,31 +112,16 @@ fn run_writes_a_summary_a_time_series_and_a_figure_and_refuses_to_overwrite() {
     let output = phevsim(&["run", "scenarios/thesis/table-4.1.toml", "--out", run_arg]);
     assert_eq!(output.status.code(), Some(0), "{}", text(&output.stderr));
     assert!(text(&output.stdout).contains("braking_to_propulsion_ratio"));
-    for file in [
-        "summary.json",
-        "timeseries.csv",
-        "table-4.1-speed-and-power.svg",
-    ] {
+    for file in ["summary.json", "timeseries.csv", "table-4.1-speed-and-power.svg"] {
         assert!(run_dir.join(file).is_file(), "{file}");
     }
     let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(run_dir.join("summary.json")).expect("read"))
-            .expect("json");
+        serde_json::from_str(&std::fs::read_to_string(run_dir.join("summary.json")).expect("read")).expect("json");
     assert_eq!(summary["metrics"]["duration_s"], 1369.0);
     let again = phevsim(&["run", "scenarios/thesis/table-4.1.toml", "--out", run_arg]);
     assert_eq!(again.status.code(), Some(2));
-    assert!(
-        text(&again.stderr).contains("not empty (use --force"),
-        "{}",
-        text(&again.stderr)
-    );
-    let forced = phevsim(&[
-        "run",
-        "scenarios/thesis/table-4.1.toml",
-        "--out",
-        run_arg,
-        "--force",
-    ]);
+    assert!(text(&again.stderr).contains("not empty (use --force"), "{}", text(&again.stderr));
+    let forced = phevsim(&["run", "scenarios/thesis/table-4.1.toml", "--out", run_arg, "--force"]);
     assert_eq!(forced.status.code(), Some(0));
 }
 
@@ -188,27 +131,13 @@ fn bad_scenarios_exit_2_naming_the_key() {
     let out = tempfile::tempdir().expect("temp dir");
     for (file, expected) in [
         // The tagged [analysis] table is read whole, so the error points at it.
-        (
-            "unknown_key.toml",
-            "unknown_key.toml:9: analysis: unknown field `speed_limit_kmph`",
-        ),
-        (
-            "bad_value.toml",
-            "outputs.output_interval_s = -1: must be > 0",
-        ),
+        ("unknown_key.toml", "unknown_key.toml:9: analysis: unknown field `speed_limit_kmph`"),
+        ("bad_value.toml", "outputs.output_interval_s = -1: must be > 0"),
     ] {
         let path = inputs.join(file);
-        let output = phevsim(&[
-            "run",
-            path.to_str().expect("utf-8"),
-            "--out",
-            out.path().join(file).to_str().expect("utf-8"),
-        ]);
+        let output =
+            phevsim(&["run", path.to_str().expect("utf-8"), "--out", out.path().join(file).to_str().expect("utf-8")]);
         assert_eq!(output.status.code(), Some(2), "{file}");
-        assert!(
-            text(&output.stderr).contains(expected),
-            "{file}: {}",
-            text(&output.stderr)
-        );
+        assert!(text(&output.stderr).contains(expected), "{file}: {}", text(&output.stderr));
     }
 }

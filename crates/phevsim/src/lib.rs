@@ -14,11 +14,14 @@
 //! torque positive when driving; battery and ultracapacitor current positive
 //! when discharging; slip ratio positive under traction.
 
+pub mod chassis;
 pub mod config;
+pub mod control;
 pub mod cycle;
 pub mod error;
 pub mod plot;
 pub mod results;
+pub mod sim;
 pub mod solver;
 pub mod study;
 pub mod tire;

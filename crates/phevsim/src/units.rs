@@ -113,6 +113,9 @@ pub fn percent_from_fraction(fraction: f64) -> f64 {
 pub fn unit_of_name(name: &str) -> &'static str {
     const SUFFIXES: &[(&str, &str)] = &[
         ("_kwh_per_km", "kWh/km"),
+        ("_deg_per_g", "deg/g"),
+        ("_n_per_deg", "N/deg"),
+        ("_degps", "deg/s"),
         ("_l_per_100km", "L/100 km"),
         ("_mpg", "mpg"),
         ("_kmph", "km/h"),
@@ -141,10 +144,7 @@ pub fn unit_of_name(name: &str) -> &'static str {
         ("_percent", "%"),
         ("_g", "g"),
     ];
-    SUFFIXES
-        .iter()
-        .find(|(suffix, _)| name.ends_with(suffix))
-        .map_or("1", |(_, unit)| unit)
+    SUFFIXES.iter().find(|(suffix, _)| name.ends_with(suffix)).map_or("1", |(_, unit)| unit)
 }
 
 #[cfg(test)]
@@ -155,16 +155,8 @@ mod tests {
     #[test]
     fn speed_conversions_match_definitions() {
         // 100 km/h = 27.777... m/s by definition of the km and the hour.
-        assert_relative_eq!(
-            mps_from_kmph(100.0),
-            27.777_777_777_777_78,
-            max_relative = 1e-12
-        );
-        assert_relative_eq!(
-            kmph_from_mps(mps_from_kmph(91.25)),
-            91.25,
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(mps_from_kmph(100.0), 27.777_777_777_777_78, max_relative = 1e-12);
+        assert_relative_eq!(kmph_from_mps(mps_from_kmph(91.25)), 91.25, max_relative = 1e-12);
         // 60 mph = 26.8224 m/s exactly (1 mile = 1609.344 m).
         assert_relative_eq!(mps_from_mph(60.0), 26.8224, max_relative = 1e-12);
         assert_relative_eq!(mph_from_mps(26.8224), 60.0, max_relative = 1e-12);
@@ -175,32 +167,16 @@ mod tests {
         // Table 3.5: 22 mpg is 10.7 L/100 km; Table 3.6: 17 mpg is 13.8 L/100 km.
         assert!((l_per_100km_from_mpg(22.0) - 10.69).abs() < 0.01);
         assert!((l_per_100km_from_mpg(17.0) - 13.84).abs() < 0.01);
-        assert_relative_eq!(
-            mpg_from_l_per_100km(l_per_100km_from_mpg(20.6)),
-            20.6,
-            max_relative = 1e-12
-        );
-        assert_relative_eq!(
-            l_per_100km_from_volume(5.0, 50_000.0),
-            10.0,
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(mpg_from_l_per_100km(l_per_100km_from_mpg(20.6)), 20.6, max_relative = 1e-12);
+        assert_relative_eq!(l_per_100km_from_volume(5.0, 50_000.0), 10.0, max_relative = 1e-12);
     }
 
     #[test]
     fn energy_speed_and_fuel_conversions() {
         assert_relative_eq!(kwh_from_j(3.6e6), 1.0);
         assert_relative_eq!(j_from_kwh(kwh_from_j(1234.5)), 1234.5, max_relative = 1e-12);
-        assert_relative_eq!(
-            rpm_from_radps(std::f64::consts::PI * 2.0),
-            60.0,
-            max_relative = 1e-12
-        );
-        assert_relative_eq!(
-            radps_from_rpm(rpm_from_radps(400.0)),
-            400.0,
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(rpm_from_radps(std::f64::consts::PI * 2.0), 60.0, max_relative = 1e-12);
+        assert_relative_eq!(radps_from_rpm(rpm_from_radps(400.0)), 400.0, max_relative = 1e-12);
         // Table A.1: 0.688 kg/L isooctane.
         assert_relative_eq!(fuel_l_from_kg(0.688), 1.0, max_relative = 1e-12);
         assert_relative_eq!(fuel_kg_from_l(2.0), 1.376, max_relative = 1e-12);

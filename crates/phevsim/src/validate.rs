@@ -84,11 +84,7 @@ impl<'a> Section<'a> {
     /// Every element finite, with at least `min_len` elements.
     pub(crate) fn finite_list(&self, name: &str, values: &[f64], min_len: usize) -> Result<()> {
         if values.len() < min_len {
-            return Err(self.fail(
-                name,
-                format!("{values:?}"),
-                &format!("needs at least {min_len} values"),
-            ));
+            return Err(self.fail(name, format!("{values:?}"), &format!("needs at least {min_len} values")));
         }
         for (index, value) in values.iter().enumerate() {
             self.finite(&format!("{name}[{index}]"), *value)?;
@@ -106,16 +102,11 @@ mod tests {
         let section = Section::new("chassis");
         let message = section.positive("mass_kg", -5.0).unwrap_err().to_string();
         assert_eq!(message, "chassis.mass_kg = -5: must be > 0");
-        let message = section
-            .efficiency("efficiency", 1.2)
-            .unwrap_err()
-            .to_string();
+        let message = section.efficiency("efficiency", 1.2).unwrap_err().to_string();
         assert_eq!(message, "chassis.efficiency = 1.2: must be within (0, 1]");
         assert!(section.finite("x", f64::NAN).is_err());
         assert!(section.within("x", 0.5, 0.0, 1.0).is_ok());
         assert!(section.less("a", 2.0, "b", 1.0).is_err());
-        assert!(section
-            .finite_list("list", &[1.0, f64::INFINITY], 1)
-            .is_err());
+        assert!(section.finite_list("list", &[1.0, f64::INFINITY], 1).is_err());
     }
 }

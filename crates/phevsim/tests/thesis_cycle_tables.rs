@@ -20,9 +20,7 @@ const TABLES: &[ThesisRow] = &[
 ];
 
 fn shared_epa(file: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/cycles/epa")
-        .join(file)
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/cycles/epa").join(file)
 }
 
 fn load(name: &str) -> cycle::DriveCycle {
@@ -39,14 +37,9 @@ fn relative_error(value: f64, reference: f64) -> f64 {
 
 #[test]
 fn kinematics_within_half_a_percent_of_the_thesis() {
-    let vehicle = VehicleSpec::builtin("pacifica-stock")
-        .expect("built-in")
-        .expect("valid");
+    let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
     for &(name, minutes, max_kmph, mean_kmph, distance_km, ..) in TABLES {
-        let report = CycleReport::new(
-            &cycle::statistics(&load(name), &vehicle.road_load()),
-            ReportConvention::Thesis,
-        );
+        let report = CycleReport::new(&cycle::statistics(&load(name), &vehicle.road_load()), ReportConvention::Thesis);
         for (quantity, value, reference) in [
             ("duration_min", report.duration_min, minutes),
             ("max_speed_kmph", report.max_speed_kmph, max_kmph),
@@ -54,11 +47,7 @@ fn kinematics_within_half_a_percent_of_the_thesis() {
             ("distance_km", report.distance_km, distance_km),
         ] {
             let error = relative_error(value, reference);
-            assert!(
-                error < 0.005,
-                "{name} {quantity}: {value} vs thesis {reference} ({:.2} %)",
-                error * 100.0
-            );
+            assert!(error < 0.005, "{name} {quantity}: {value} vs thesis {reference} ({:.2} %)", error * 100.0);
         }
     }
 }
@@ -68,29 +57,18 @@ fn braking_ratio_within_15_percent_and_energy_factor_is_uniform() {
     // The thesis's energies are a uniform ~1.34x the road-load energies on
     // every cycle, for propulsion and braking alike: a scale (hp for kW,
     // 1/0.7457 = 1.341) rather than any physical term (docs/DECISIONS.md).
-    let vehicle = VehicleSpec::builtin("pacifica-stock")
-        .expect("built-in")
-        .expect("valid");
+    let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
     for &(name, .., propulsion_kwh, braking_kwh, ratio) in TABLES {
-        let report = CycleReport::new(
-            &cycle::statistics(&load(name), &vehicle.road_load()),
-            ReportConvention::Standard,
-        );
+        let report =
+            CycleReport::new(&cycle::statistics(&load(name), &vehicle.road_load()), ReportConvention::Standard);
         let error = relative_error(report.braking_to_propulsion_ratio, ratio);
-        assert!(
-            error < 0.15,
-            "{name}: ratio {} vs thesis {ratio}",
-            report.braking_to_propulsion_ratio
-        );
+        assert!(error < 0.15, "{name}: ratio {} vs thesis {ratio}", report.braking_to_propulsion_ratio);
         for (what, thesis, ours) in [
             ("propulsion", propulsion_kwh, report.propulsion_energy_kwh),
             ("braking", braking_kwh, report.braking_energy_kwh),
         ] {
             let factor = thesis / ours;
-            assert!(
-                (1.2..1.45).contains(&factor),
-                "{name} {what}: factor {factor}"
-            );
+            assert!((1.2..1.45).contains(&factor), "{name} {what}: factor {factor}");
         }
     }
 }
@@ -99,11 +77,7 @@ fn braking_ratio_within_15_percent_and_energy_factor_is_uniform() {
 fn builtins_match_epa_text_files() {
     // The FASTSim copies and EPA's files are the same schedules (to the
     // FASTSim file's rounding of mph to m/s).
-    for (name, file) in [
-        ("udds", "udds.txt"),
-        ("hwfet", "hwfet.txt"),
-        ("us06", "us06.txt"),
-    ] {
+    for (name, file) in [("udds", "udds.txt"), ("hwfet", "hwfet.txt"), ("us06", "us06.txt")] {
         let builtin = load(name);
         let epa = cycle::load_path(&shared_epa(file)).expect("EPA file");
         assert_eq!(builtin.len(), epa.len(), "{name}");

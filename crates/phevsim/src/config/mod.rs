@@ -19,20 +19,10 @@ pub(crate) fn parse_toml<T: DeserializeOwned>(label: &str, text: &str) -> Result
     serde_path_to_error::deserialize(deserializer).map_err(|error| {
         let key_path = error.path().to_string();
         let inner = error.into_inner();
-        let line = inner.span().map_or(1, |span| {
-            text[..span.start.min(text.len())].matches('\n').count() + 1
-        });
+        let line = inner.span().map_or(1, |span| text[..span.start.min(text.len())].matches('\n').count() + 1);
         let message = inner.message().trim().to_string();
-        let message = if key_path.is_empty() || key_path == "." {
-            message
-        } else {
-            format!("{key_path}: {message}")
-        };
-        Error::Parse {
-            path: label.to_string(),
-            line,
-            message,
-        }
+        let message = if key_path.is_empty() || key_path == "." { message } else { format!("{key_path}: {message}") };
+        Error::Parse { path: label.to_string(), line, message }
     })
 }
 
@@ -44,8 +34,5 @@ pub(crate) fn read_text(path: &Path) -> Result<String> {
         message: format!("not UTF-8 text ({error})"),
     })?;
     // Editors on Windows may write a byte-order mark; it is not TOML.
-    Ok(text
-        .strip_prefix('\u{feff}')
-        .map(str::to_string)
-        .unwrap_or(text))
+    Ok(text.strip_prefix('\u{feff}').map(str::to_string).unwrap_or(text))
 }

@@ -30,8 +30,12 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
+use crate::chassis::VehicleModel;
+use crate::control::prescribed::TorqueSchedule;
+use crate::control::steer::SteerInput;
 use crate::cycle::{self, CycleReport, DriveCycle};
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::solver::{Method, Tolerances};
 use crate::validate::Section;
 
 /// A whole scenario file.
@@ -45,8 +49,13 @@ pub struct ScenarioSpec {
     pub chapter: String,
     #[serde(default = "default_vehicle")]
     pub vehicle: String,
-    pub input: InputSpec,
+    /// A drive cycle, for the cycle analyses; the dynamic analyses define
+    /// their maneuver in `[analysis]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input: Option<InputSpec>,
     pub analysis: AnalysisSpec,
+    #[serde(default)]
+    pub solver: SolverSpec,
     #[serde(default)]
     pub initial: InitialSpec,
     #[serde(default)]
@@ -57,6 +66,11 @@ pub struct ScenarioSpec {
     /// Real-world numbers, by metric name, each with its source.
     #[serde(default)]
     pub empirical: BTreeMap<String, EmpiricalValue>,
+    /// Values from an analytic reference (a closed-form solution, a
+    /// linear model), by metric name, each with its source. A zero value
+    /// makes the tolerance absolute.
+    #[serde(default)]
+    pub analytic: BTreeMap<String, EmpiricalValue>,
 }
 
 fn default_vehicle() -> String {
@@ -108,6 +122,80 @@ impl KinematicSignal {
     }
 }
 
+/// Which body model a dynamic analysis integrates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelSpec {
+    /// The 5-mass longitudinal model (eqs. 3.1–3.2).
+    Longitudinal,
+    /// The 8-DOF equivalent-roll-stiffness model (eqs. 3.6–3.13).
+    Ers,
+}
+
+impl From<ModelSpec> for VehicleModel {
+    fn from(model: ModelSpec) -> Self {
+        match model {
+            ModelSpec::Longitudinal => VehicleModel::Longitudinal,
+            ModelSpec::Ers => VehicleModel::Ers,
+        }
+    }
+}
+
+/// The integrator of a dynamic analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum SolverSpec {
+    /// Adaptive Dormand–Prince 5(4); ode45's tolerances by default.
+    DormandPrince45 {
+        #[serde(default = "default_relative_tolerance")]
+        relative_tolerance: f64,
+        #[serde(default = "default_absolute_tolerance")]
+        absolute_tolerance: f64,
+        #[serde(default = "default_max_step_s")]
+        max_step_s: f64,
+    },
+    /// Fixed-step classical Runge–Kutta.
+    RungeKutta4 { step_s: f64 },
+}
+
+fn default_relative_tolerance() -> f64 {
+    1e-3
+}
+
+fn default_absolute_tolerance() -> f64 {
+    1e-6
+}
+
+fn default_max_step_s() -> f64 {
+    0.1
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec::DormandPrince45 {
+            relative_tolerance: default_relative_tolerance(),
+            absolute_tolerance: default_absolute_tolerance(),
+            max_step_s: default_max_step_s(),
+        }
+    }
+}
+
+impl SolverSpec {
+    /// The integration method.
+    pub fn method(&self) -> Method {
+        match *self {
+            SolverSpec::DormandPrince45 { relative_tolerance, absolute_tolerance, max_step_s } => {
+                Method::DormandPrince45 {
+                    tolerances: Tolerances { relative: relative_tolerance, absolute: absolute_tolerance },
+                    max_step_s,
+                    min_step_s: 1e-12,
+                }
+            }
+            SolverSpec::RungeKutta4 { step_s } => Method::RungeKutta4 { step_s },
+        }
+    }
+}
+
 /// What is computed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
@@ -116,7 +204,55 @@ pub enum AnalysisSpec {
     CycleStatistics { convention: ConventionSpec },
     /// One kinematic signal of the cycle against time (Appendix B).
     CycleKinematics { signal: KinematicSignal },
+    /// Magic Formula curves at several loads (Fig. 3.2).
+    TireCurves {
+        loads_n: Vec<f64>,
+        /// A coefficient set other than the vehicle's.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        longitudinal_coefficients: Option<String>,
+    },
+    /// A coast-down against its analytic solution.
+    CoastDown { model: ModelSpec, initial_speed_mps: f64, duration_s: f64 },
+    /// A slow ramp steer at constant speed: understeer and roll gradients
+    /// against the linear bicycle model and the roll statics.
+    SteadyCornering {
+        speed_mps: f64,
+        steer_rate_radps: f64,
+        duration_s: f64,
+        /// Gradients are fitted below this lateral acceleration, m/s².
+        fit_limit_mps2: f64,
+    },
+    /// Energy bookkeeping with no aero and no rolling resistance:
+    /// T + V lost against the tire-slip and roll-damper dissipation.
+    EnergyBalance { initial_speed_mps: f64, duration_s: f64, steer: SteerInput },
+    /// A brake-torque step beyond the friction limit.
+    BrakeLock { initial_speed_mps: f64, brake_torque_nm: f64, duration_s: f64 },
+    /// Braking to rest, then holding the brakes.
+    StopAndHold { initial_speed_mps: f64, brake_torque_nm: f64, duration_s: f64 },
+    /// The ISO 3888-1 course with the look-ahead path follower.
+    DoubleLaneChange { speed_mps: f64, min_lookahead_m: f64, lookahead_time_s: f64 },
+    /// A maneuver of prescribed wheel torques and an open-loop steer.
+    VehicleDynamics {
+        model: ModelSpec,
+        initial_speed_mps: f64,
+        duration_s: f64,
+        #[serde(default)]
+        steer: SteerInput,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        torque: Option<Box<TorqueSchedule>>,
+    },
 }
+
+/// Metrics every dynamic run reports.
+pub const DYNAMIC_METRICS: [&str; 7] = [
+    "final_speed_mps",
+    "max_yaw_rate_degps",
+    "max_lateral_acceleration_mps2",
+    "max_roll_angle_deg",
+    "max_sideslip_deg",
+    "min_slip_ratio",
+    "solver_steps_count",
+];
 
 impl AnalysisSpec {
     /// The analysis's name in scenario files.
@@ -124,15 +260,82 @@ impl AnalysisSpec {
         match self {
             AnalysisSpec::CycleStatistics { .. } => "cycle-statistics",
             AnalysisSpec::CycleKinematics { .. } => "cycle-kinematics",
+            AnalysisSpec::TireCurves { .. } => "tire-curves",
+            AnalysisSpec::CoastDown { .. } => "coast-down",
+            AnalysisSpec::SteadyCornering { .. } => "steady-cornering",
+            AnalysisSpec::EnergyBalance { .. } => "energy-balance",
+            AnalysisSpec::BrakeLock { .. } => "brake-lock",
+            AnalysisSpec::StopAndHold { .. } => "stop-and-hold",
+            AnalysisSpec::DoubleLaneChange { .. } => "double-lane-change",
+            AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
 
+    /// Whether the analysis reads a drive cycle from `[input]`.
+    pub fn needs_cycle(&self) -> bool {
+        matches!(self, AnalysisSpec::CycleStatistics { .. } | AnalysisSpec::CycleKinematics { .. })
+    }
+
     /// Every metric the analysis reports.
-    pub fn metric_names(&self) -> &'static [&'static str] {
-        match self {
-            AnalysisSpec::CycleStatistics { .. } => &CycleReport::KEYS,
-            AnalysisSpec::CycleKinematics { signal } => signal.metric_names(),
-        }
+    pub fn metric_names(&self) -> Vec<String> {
+        let own: Vec<String> = match self {
+            AnalysisSpec::CycleStatistics { .. } => {
+                return CycleReport::KEYS.iter().map(|key| key.to_string()).collect()
+            }
+            AnalysisSpec::CycleKinematics { signal } => {
+                return signal.metric_names().iter().map(|key| key.to_string()).collect()
+            }
+            AnalysisSpec::TireCurves { loads_n, .. } => {
+                return loads_n
+                    .iter()
+                    .flat_map(|load| {
+                        let label = load_label(*load);
+                        [
+                            format!("peak_longitudinal_force_{label}_n"),
+                            format!("slip_at_peak_{label}_percent"),
+                            format!("peak_lateral_force_{label}_n"),
+                            format!("cornering_stiffness_{label}_n_per_deg"),
+                        ]
+                    })
+                    .collect()
+            }
+            AnalysisSpec::CoastDown { .. } => {
+                vec!["analytic_final_speed_mps".into(), "max_speed_error_fraction".into()]
+            }
+            AnalysisSpec::SteadyCornering { .. } => vec![
+                "understeer_gradient_deg_per_g".into(),
+                "bicycle_understeer_gradient_deg_per_g".into(),
+                "understeer_gradient_ratio".into(),
+                "roll_gradient_deg_per_g".into(),
+                "roll_statics_gradient_deg_per_g".into(),
+                "roll_gradient_ratio".into(),
+            ],
+            AnalysisSpec::EnergyBalance { .. } => vec![
+                "mechanical_energy_lost_j".into(),
+                "dissipated_energy_j".into(),
+                "max_energy_drift_fraction".into(),
+                "energy_balance_error_fraction".into(),
+            ],
+            AnalysisSpec::BrakeLock { .. } => vec!["stopping_distance_m".into(), "stopping_time_s".into()],
+            AnalysisSpec::StopAndHold { .. } => {
+                vec!["stopping_time_s".into(), "max_speed_at_rest_mps".into(), "drift_at_rest_m".into()]
+            }
+            AnalysisSpec::DoubleLaneChange { .. } => {
+                vec!["max_path_deviation_m".into(), "rms_path_deviation_m".into(), "cone_violation_m".into()]
+            }
+            AnalysisSpec::VehicleDynamics { .. } => Vec::new(),
+        };
+        DYNAMIC_METRICS.iter().map(|key| key.to_string()).chain(own).collect()
+    }
+}
+
+/// A load as a metric-name label: 2000 N is `2kn`.
+pub fn load_label(load_n: f64) -> String {
+    let kilonewtons = load_n / 1000.0;
+    if kilonewtons.fract() == 0.0 {
+        format!("{kilonewtons:.0}kn")
+    } else {
+        format!("{}kn", kilonewtons.to_string().replace('.', "p"))
     }
 }
 
@@ -172,11 +375,7 @@ fn default_true() -> bool {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        OutputSpec {
-            output_interval_s: default_output_interval_s(),
-            time_series: true,
-            figures: true,
-        }
+        OutputSpec { output_interval_s: default_output_interval_s(), time_series: true, figures: true }
     }
 }
 
@@ -214,18 +413,12 @@ impl Scenario {
         let label = path.display().to_string();
         let spec: ScenarioSpec = super::parse_toml(&label, &text)?;
         spec.validate().map_err(|error| error.in_file(path))?;
-        Ok(Scenario {
-            spec,
-            path: path.to_path_buf(),
-        })
+        Ok(Scenario { spec, path: path.to_path_buf() })
     }
 
     /// The file's stem, used to name its output folder.
     pub fn stem(&self) -> String {
-        self.path.file_stem().map_or_else(
-            || self.spec.experiment.clone(),
-            |stem| stem.to_string_lossy().into_owned(),
-        )
+        self.path.file_stem().map_or_else(|| self.spec.experiment.clone(), |stem| stem.to_string_lossy().into_owned())
     }
 
     /// A name that is a built-in, or else a path relative to the scenario.
@@ -244,7 +437,9 @@ impl Scenario {
 
     /// The drive cycle of a cycle input.
     pub fn cycle(&self) -> Result<DriveCycle> {
-        let InputSpec::Cycle { cycle: name } = &self.spec.input;
+        let Some(InputSpec::Cycle { cycle: name }) = &self.spec.input else {
+            return Err(Error::invalid("input", "absent", "this analysis needs [input] kind = \"cycle\""));
+        };
         match cycle::builtin(name) {
             Some(cycle) => cycle,
             None => cycle::resolve(&self.relative(name)),
@@ -258,10 +453,7 @@ impl ScenarioSpec {
     pub fn validate(&self) -> Result<()> {
         let top = Section::new("");
         let label_ok = !self.experiment.is_empty()
-            && self
-                .experiment
-                .chars()
-                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-' || c == '.');
+            && self.experiment.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-' || c == '.');
         if !label_ok {
             return Err(top.fail(
                 "experiment",
@@ -277,26 +469,28 @@ impl ScenarioSpec {
         }
         let initial = Section::new("initial");
         initial.non_negative("speed_mps", self.initial.speed_mps)?;
-        for (key, soc) in [
-            ("battery_soc", self.initial.battery_soc),
-            ("ultracapacitor_soc", self.initial.ultracapacitor_soc),
-        ] {
+        for (key, soc) in
+            [("battery_soc", self.initial.battery_soc), ("ultracapacitor_soc", self.initial.ultracapacitor_soc)]
+        {
             if let Some(soc) = soc {
                 initial.within(key, soc, 0.0, 1.0)?;
             }
         }
         Section::new("outputs").positive("output_interval_s", self.outputs.output_interval_s)?;
+        if self.analysis.needs_cycle() != self.input.is_some() {
+            let rule = if self.analysis.needs_cycle() {
+                "a cycle analysis needs [input] kind = \"cycle\""
+            } else {
+                "a dynamic analysis defines its maneuver in [analysis]; remove [input]"
+            };
+            return Err(top.fail("input", if self.input.is_some() { "present" } else { "absent" }, rule));
+        }
+        self.validate_analysis()?;
         let known = self.analysis.metric_names();
-        let unknown_rule = || {
-            format!(
-                "is not a metric of {} (known: {})",
-                self.analysis.kind(),
-                known.join(", ")
-            )
-        };
+        let unknown_rule = || format!("is not a metric of {} (known: {})", self.analysis.kind(), known.join(", "));
         for (name, reference) in &self.thesis {
             let section = Section::new("thesis");
-            if !known.contains(&name.as_str()) {
+            if !known.contains(name) {
                 return Err(section.fail(name, reference.value, &unknown_rule()));
             }
             section.finite(&format!("{name}.value"), reference.value)?;
@@ -304,33 +498,93 @@ impl ScenarioSpec {
                 section.within(&format!("{name}.tolerance"), tolerance, 0.0, 10.0)?;
             }
         }
-        for (name, reference) in &self.empirical {
-            let section = Section::new("empirical");
-            if !known.contains(&name.as_str()) {
-                return Err(section.fail(name, reference.value, &unknown_rule()));
-            }
-            section.finite(&format!("{name}.value"), reference.value)?;
-            if let Some(tolerance) = reference.tolerance {
-                section.within(&format!("{name}.tolerance"), tolerance, 0.0, 10.0)?;
-                if self
-                    .thesis
-                    .get(name)
-                    .is_some_and(|thesis| thesis.tolerance.is_some())
-                {
-                    return Err(section.fail(
-                        &format!("{name}.tolerance"),
-                        tolerance,
-                        "only one of thesis and empirical may carry a tolerance",
-                    ));
+        let mut tolerances: BTreeMap<&str, &str> = self
+            .thesis
+            .iter()
+            .filter(|(_, reference)| reference.tolerance.is_some())
+            .map(|(name, _)| (name.as_str(), "thesis"))
+            .collect();
+        for (table, references) in [("empirical", &self.empirical), ("analytic", &self.analytic)] {
+            let section = Section::new(table);
+            for (name, reference) in references {
+                if !known.contains(name) {
+                    return Err(section.fail(name, reference.value, &unknown_rule()));
+                }
+                section.finite(&format!("{name}.value"), reference.value)?;
+                if let Some(tolerance) = reference.tolerance {
+                    section.within(&format!("{name}.tolerance"), tolerance, 0.0, 10.0)?;
+                    if let Some(other) = tolerances.insert(name, table) {
+                        return Err(section.fail(
+                            &format!("{name}.tolerance"),
+                            tolerance,
+                            &format!("{other}.{name} carries a tolerance already: only one reference may"),
+                        ));
+                    }
+                }
+                if reference.source.trim().is_empty() {
+                    return Err(section.fail(&format!("{name}.source"), "\"\"", "must name the source"));
                 }
             }
-            if reference.source.trim().is_empty() {
-                return Err(section.fail(
-                    &format!("{name}.source"),
-                    "\"\"",
-                    "must name the source",
-                ));
+        }
+        Ok(())
+    }
+}
+
+impl ScenarioSpec {
+    /// Checks the analysis's own numbers and the solver.
+    fn validate_analysis(&self) -> Result<()> {
+        let section = Section::new("analysis");
+        match &self.analysis {
+            AnalysisSpec::CycleStatistics { .. } | AnalysisSpec::CycleKinematics { .. } => {}
+            AnalysisSpec::TireCurves { loads_n, .. } => {
+                section.finite_list("loads_n", loads_n, 1)?;
+                for (index, load) in loads_n.iter().enumerate() {
+                    section.within(&format!("loads_n[{index}]"), *load, 100.0, 20_000.0)?;
+                }
             }
+            AnalysisSpec::CoastDown { initial_speed_mps, duration_s, .. } => {
+                section.within("initial_speed_mps", *initial_speed_mps, 1.0, 80.0)?;
+                section.within("duration_s", *duration_s, 0.1, 3600.0)?;
+            }
+            AnalysisSpec::SteadyCornering { speed_mps, steer_rate_radps, duration_s, fit_limit_mps2 } => {
+                section.within("speed_mps", *speed_mps, 1.0, 60.0)?;
+                section.within("steer_rate_radps", *steer_rate_radps, 1e-5, 0.1)?;
+                section.within("duration_s", *duration_s, 1.0, 3600.0)?;
+                section.within("fit_limit_mps2", *fit_limit_mps2, 0.5, 8.0)?;
+            }
+            AnalysisSpec::EnergyBalance { initial_speed_mps, duration_s, steer } => {
+                section.within("initial_speed_mps", *initial_speed_mps, 1.0, 80.0)?;
+                section.within("duration_s", *duration_s, 0.1, 3600.0)?;
+                steer.validate("analysis.steer")?;
+            }
+            AnalysisSpec::BrakeLock { initial_speed_mps, brake_torque_nm, duration_s }
+            | AnalysisSpec::StopAndHold { initial_speed_mps, brake_torque_nm, duration_s } => {
+                section.within("initial_speed_mps", *initial_speed_mps, 0.5, 80.0)?;
+                section.within("brake_torque_nm", *brake_torque_nm, 1.0, 50_000.0)?;
+                section.within("duration_s", *duration_s, 0.1, 3600.0)?;
+            }
+            AnalysisSpec::DoubleLaneChange { speed_mps, min_lookahead_m, lookahead_time_s } => {
+                section.within("speed_mps", *speed_mps, 1.0, 60.0)?;
+                section.within("min_lookahead_m", *min_lookahead_m, 0.5, 100.0)?;
+                section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;
+            }
+            AnalysisSpec::VehicleDynamics { initial_speed_mps, duration_s, steer, torque, .. } => {
+                section.within("initial_speed_mps", *initial_speed_mps, 0.0, 80.0)?;
+                section.within("duration_s", *duration_s, 0.01, 36_000.0)?;
+                steer.validate("analysis.steer")?;
+                if let Some(torque) = torque {
+                    torque.validate("analysis.torque")?;
+                }
+            }
+        }
+        let solver = Section::new("solver");
+        match self.solver {
+            SolverSpec::DormandPrince45 { relative_tolerance, absolute_tolerance, max_step_s } => {
+                solver.within("relative_tolerance", relative_tolerance, 1e-14, 0.1)?;
+                solver.within("absolute_tolerance", absolute_tolerance, 1e-16, 1.0)?;
+                solver.within("max_step_s", max_step_s, 1e-6, 10.0)?;
+            }
+            SolverSpec::RungeKutta4 { step_s } => solver.within("step_s", step_s, 1e-6, 1.0)?,
         }
         Ok(())
     }
@@ -370,41 +624,23 @@ distance_km = { value = 11.99, tolerance = 0.005 }
 
     #[test]
     fn unknown_keys_name_their_path() {
-        let message = parse(&VALID.replace(
-            "convention = \"thesis\"",
-            "convention = \"thesis\"\nspeed = 3",
-        ))
-        .unwrap_err()
-        .to_string();
-        assert!(message.contains("unknown field `speed`"), "{message}");
-        assert!(message.starts_with("s.toml:"), "{message}");
-        let message = parse(&VALID.replace("kind = \"cycle-statistics\"", "kind = \"magic\""))
+        let message = parse(&VALID.replace("convention = \"thesis\"", "convention = \"thesis\"\nspeed = 3"))
             .unwrap_err()
             .to_string();
+        assert!(message.contains("unknown field `speed`"), "{message}");
+        assert!(message.starts_with("s.toml:"), "{message}");
+        let message = parse(&VALID.replace("kind = \"cycle-statistics\"", "kind = \"magic\"")).unwrap_err().to_string();
         assert!(message.contains("unknown variant `magic`"), "{message}");
     }
 
     #[test]
     fn references_must_name_known_metrics_and_one_tolerance() {
-        let message = parse(&VALID.replace("distance_km = {", "distance_miles = {"))
-            .unwrap_err()
-            .to_string();
-        assert!(
-            message
-                .starts_with("thesis.distance_miles = 11.99: is not a metric of cycle-statistics"),
-            "{message}"
-        );
+        let message = parse(&VALID.replace("distance_km = {", "distance_miles = {")).unwrap_err().to_string();
+        assert!(message.starts_with("thesis.distance_miles = 11.99: is not a metric of cycle-statistics"), "{message}");
         let both = format!("{VALID}[empirical]\ndistance_km = {{ value = 12.0, tolerance = 0.1, source = \"x\" }}\n");
-        assert!(parse(&both)
-            .unwrap_err()
-            .to_string()
-            .contains("only one of thesis and empirical"));
-        let no_source =
-            format!("{VALID}[empirical]\ndistance_km = {{ value = 12.0, source = \" \" }}\n");
+        assert!(parse(&both).unwrap_err().to_string().contains("only one reference may"));
+        let no_source = format!("{VALID}[empirical]\ndistance_km = {{ value = 12.0, source = \" \" }}\n");
         assert!(parse(&no_source).is_err());
-        assert!(
-            parse(&VALID.replace("experiment = \"table-4.1\"", "experiment = \"Table 4.1\""))
-                .is_err()
-        );
+        assert!(parse(&VALID.replace("experiment = \"table-4.1\"", "experiment = \"Table 4.1\"")).is_err());
     }
 }

@@ -8,21 +8,9 @@ use super::{load, DriveCycle};
 use crate::error::{Error, Result};
 
 const BUILTINS: &[(&str, &str, &str)] = &[
-    (
-        "udds",
-        "Urban Dynamometer Driving Schedule",
-        include_str!("../../../../data/cycles/udds.csv"),
-    ),
-    (
-        "hwfet",
-        "EPA Highway Fuel Economy Test",
-        include_str!("../../../../data/cycles/hwfet.csv"),
-    ),
-    (
-        "us06",
-        "US06 Supplemental FTP Driving Schedule",
-        include_str!("../../../../data/cycles/us06.csv"),
-    ),
+    ("udds", "Urban Dynamometer Driving Schedule", include_str!("../../../../data/cycles/udds.csv")),
+    ("hwfet", "EPA Highway Fuel Economy Test", include_str!("../../../../data/cycles/hwfet.csv")),
+    ("us06", "US06 Supplemental FTP Driving Schedule", include_str!("../../../../data/cycles/us06.csv")),
 ];
 
 /// The built-in names with their titles.
@@ -50,10 +38,7 @@ pub fn resolve(name_or_path: &str) -> Result<DriveCycle> {
     Err(Error::UnknownName {
         what: "cycle",
         name: name_or_path.to_string(),
-        known: builtin_names()
-            .map(|(name, _)| name)
-            .collect::<Vec<_>>()
-            .join(", "),
+        known: builtin_names().map(|(name, _)| name).collect::<Vec<_>>().join(", "),
     })
 }
 
@@ -70,9 +55,6 @@ mod tests {
         }
         assert!(builtin("UDDS").is_some());
         assert!(builtin("nope").is_none());
-        assert!(matches!(
-            resolve("no-such-cycle"),
-            Err(Error::UnknownName { .. })
-        ));
+        assert!(matches!(resolve("no-such-cycle"), Err(Error::UnknownName { .. })));
     }
 }

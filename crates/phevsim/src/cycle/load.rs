@@ -19,13 +19,9 @@ use crate::units;
 pub fn load_path(path: &Path) -> Result<DriveCycle> {
     let bytes = std::fs::read(path).map_err(|source| Error::io(path, "cannot read", source))?;
     let label = path.display().to_string();
-    let text = std::str::from_utf8(&bytes).map_err(|error| Error::Format {
-        path: label.clone(),
-        message: format!("not UTF-8 text ({error})"),
-    })?;
-    let name = path
-        .file_stem()
-        .map_or_else(|| label.clone(), |stem| stem.to_string_lossy().into_owned());
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|error| Error::Format { path: label.clone(), message: format!("not UTF-8 text ({error})") })?;
+    let name = path.file_stem().map_or_else(|| label.clone(), |stem| stem.to_string_lossy().into_owned());
     parse_text(&name, &label, text)
 }
 
@@ -36,17 +32,11 @@ pub fn parse_text(name: &str, label: &str, text: &str) -> Result<DriveCycle> {
         .lines()
         .map(str::trim)
         .find(|line| !line.is_empty())
-        .ok_or_else(|| Error::Format {
-            path: label.to_string(),
-            message: "file is empty".to_string(),
-        })?;
+        .ok_or_else(|| Error::Format { path: label.to_string(), message: "file is empty".to_string() })?;
     let lowered = first_line.to_ascii_lowercase();
     let columns = if lowered.contains("cycsecs") {
         parse_csv(label, text, &FASTSIM_LAYOUT)?
-    } else if lowered
-        .split(',')
-        .any(|field| field.trim().trim_matches('"') == "time_s")
-    {
+    } else if lowered.split(',').any(|field| field.trim().trim_matches('"') == "time_s") {
         parse_csv(label, text, &PHEVSIM_LAYOUT)?
     } else {
         parse_epa(label, text)?
@@ -73,20 +63,11 @@ impl Columns {
         }
     }
 
-    fn push(
-        &mut self,
-        label: &str,
-        line: usize,
-        time_s: f64,
-        speed_mps: f64,
-        grade: f64,
-    ) -> Result<()> {
-        check_sample(self.time_s.last().copied(), time_s, speed_mps, grade).map_err(|message| {
-            Error::Parse {
-                path: label.to_string(),
-                line,
-                message,
-            }
+    fn push(&mut self, label: &str, line: usize, time_s: f64, speed_mps: f64, grade: f64) -> Result<()> {
+        check_sample(self.time_s.last().copied(), time_s, speed_mps, grade).map_err(|message| Error::Parse {
+            path: label.to_string(),
+            line,
+            message,
         })?;
         self.time_s.push(time_s);
         self.speed_mps.push(speed_mps);
@@ -101,10 +82,7 @@ impl Columns {
         if self.time_s.len() < 2 {
             return Err(Error::Format {
                 path: label.to_string(),
-                message: format!(
-                    "has {} data rows; a cycle needs at least 2",
-                    self.time_s.len()
-                ),
+                message: format!("has {} data rows; a cycle needs at least 2", self.time_s.len()),
             });
         }
         DriveCycle::new(name, self.time_s, self.speed_mps, self.grade_fraction)
@@ -124,11 +102,7 @@ struct CsvLayout {
 const PHEVSIM_LAYOUT: CsvLayout = CsvLayout {
     format: "phevsim CSV",
     time: &[("time_s", 1.0)],
-    speed: &[
-        ("speed_mps", 1.0),
-        ("speed_kmph", 1.0 / 3.6),
-        ("speed_mph", units::MILE_M / units::HOUR_S),
-    ],
+    speed: &[("speed_mps", 1.0), ("speed_kmph", 1.0 / 3.6), ("speed_mph", units::MILE_M / units::HOUR_S)],
     grade: &[("grade_percent", 0.01)],
     strict: true,
 };
@@ -153,18 +127,9 @@ fn find_column(
     let found: Vec<(usize, f64)> = headers
         .iter()
         .enumerate()
-        .filter_map(|(index, header)| {
-            choices
-                .iter()
-                .find(|(name, _)| name == header)
-                .map(|(_, scale)| (index, *scale))
-        })
+        .filter_map(|(index, header)| choices.iter().find(|(name, _)| name == header).map(|(_, scale)| (index, *scale)))
         .collect();
-    let names = choices
-        .iter()
-        .map(|(name, _)| *name)
-        .collect::<Vec<_>>()
-        .join(" or ");
+    let names = choices.iter().map(|(name, _)| *name).collect::<Vec<_>>().join(" or ");
     match found.as_slice() {
         [] if required => Err(Error::Parse {
             path: label.to_string(),
@@ -182,11 +147,8 @@ fn find_column(
 }
 
 fn parse_csv(label: &str, text: &str, layout: &CsvLayout) -> Result<Columns> {
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
+    let mut reader =
+        csv::ReaderBuilder::new().has_headers(true).flexible(true).trim(csv::Trim::All).from_reader(text.as_bytes());
     // Lines come from byte offsets: with CRLF line ends csv starts a record
     // at the '\n' of the line before, so its own line count is one short.
     let line_at = |byte: u64| {
@@ -198,21 +160,11 @@ fn parse_csv(label: &str, text: &str, layout: &CsvLayout) -> Result<Columns> {
         bytes[..start].iter().filter(|&&b| b == b'\n').count() + 1
     };
     let csv_error = |error: csv::Error| {
-        let line = error
-            .position()
-            .map_or(1, |position| line_at(position.byte()));
-        Error::Parse {
-            path: label.to_string(),
-            line,
-            message: format!("malformed CSV: {error}"),
-        }
+        let line = error.position().map_or(1, |position| line_at(position.byte()));
+        Error::Parse { path: label.to_string(), line, message: format!("malformed CSV: {error}") }
     };
-    let headers: Vec<String> = reader
-        .headers()
-        .map_err(csv_error)?
-        .iter()
-        .map(|header| header.trim_matches('"').to_string())
-        .collect();
+    let headers: Vec<String> =
+        reader.headers().map_err(csv_error)?.iter().map(|header| header.trim_matches('"').to_string()).collect();
     if layout.strict {
         let known = |header: &String| {
             [layout.time, layout.speed, layout.grade]
@@ -238,9 +190,7 @@ fn parse_csv(label: &str, text: &str, layout: &CsvLayout) -> Result<Columns> {
     let mut columns = Columns::new(grade.is_some());
     for record in reader.records() {
         let record = record.map_err(csv_error)?;
-        let line = record
-            .position()
-            .map_or(0, |position| line_at(position.byte()));
+        let line = record.position().map_or(0, |position| line_at(position.byte()));
         if record.iter().all(str::is_empty) {
             continue;
         }
@@ -248,16 +198,10 @@ fn parse_csv(label: &str, text: &str, layout: &CsvLayout) -> Result<Columns> {
             return Err(Error::Parse {
                 path: label.to_string(),
                 line,
-                message: format!(
-                    "has {} fields; the header has {}",
-                    record.len(),
-                    headers.len()
-                ),
+                message: format!("has {} fields; the header has {}", record.len(), headers.len()),
             });
         }
-        let field = |index: usize, what: &str| -> Result<f64> {
-            parse_number(label, line, &record[index], what)
-        };
+        let field = |index: usize, what: &str| -> Result<f64> { parse_number(label, line, &record[index], what) };
         let time_s = field(time_index, &headers[time_index])? * time_scale;
         let speed_mps = field(speed_index, &headers[speed_index])? * speed_scale;
         let grade_fraction = match grade {
@@ -270,14 +214,11 @@ fn parse_csv(label: &str, text: &str, layout: &CsvLayout) -> Result<Columns> {
 }
 
 fn parse_number(label: &str, line: usize, text: &str, what: &str) -> Result<f64> {
-    text.trim()
-        .trim_matches('"')
-        .parse::<f64>()
-        .map_err(|_| Error::Parse {
-            path: label.to_string(),
-            line,
-            message: format!("{what}: `{text}` is not a number"),
-        })
+    text.trim().trim_matches('"').parse::<f64>().map_err(|_| Error::Parse {
+        path: label.to_string(),
+        line,
+        message: format!("{what}: `{text}` is not a number"),
+    })
 }
 
 /// EPA schedules: at most two header lines, then `time_s<TAB>speed_mph`.
@@ -299,9 +240,7 @@ fn parse_epa(label: &str, text: &str) -> Result<Columns> {
         if fields.len() == 1 {
             fields = line.split_whitespace().collect();
         }
-        let first_is_number = fields
-            .first()
-            .is_some_and(|field| field.parse::<f64>().is_ok());
+        let first_is_number = fields.first().is_some_and(|field| field.parse::<f64>().is_ok());
         if !first_is_number && columns.time_s.is_empty() {
             header_lines += 1;
             if header_lines > MAX_HEADER_LINES {
@@ -320,22 +259,12 @@ fn parse_epa(label: &str, text: &str) -> Result<Columns> {
             return Err(Error::Parse {
                 path: label.to_string(),
                 line: line_number,
-                message: format!(
-                    "expected 2 fields (time s, speed mph), found {}: `{}`",
-                    fields.len(),
-                    truncate(line)
-                ),
+                message: format!("expected 2 fields (time s, speed mph), found {}: `{}`", fields.len(), truncate(line)),
             });
         }
         let time_s = parse_number(label, line_number, fields[0], "time")?;
         let speed_mph = parse_number(label, line_number, fields[1], "speed")?;
-        columns.push(
-            label,
-            line_number,
-            time_s,
-            units::mps_from_mph(speed_mph),
-            0.0,
-        )?;
+        columns.push(label, line_number, time_s, units::mps_from_mph(speed_mph), 0.0)?;
     }
     Ok(columns)
 }
@@ -364,8 +293,7 @@ mod tests {
     fn phevsim_csv_in_each_speed_unit() {
         let mps = parse_text("a", "a", "time_s,speed_mps\n0,0\n1,2.5\n").unwrap();
         assert_relative_eq!(mps.speed_mps()[1], 2.5);
-        let kmph =
-            parse_text("a", "a", "time_s,speed_kmph,grade_percent\n0,0,0\n1,36,2\n").unwrap();
+        let kmph = parse_text("a", "a", "time_s,speed_kmph,grade_percent\n0,0,0\n1,36,2\n").unwrap();
         assert_relative_eq!(kmph.speed_mps()[1], 10.0);
         assert_relative_eq!(kmph.grade_fraction()[1], 0.02);
         assert!(kmph.has_grade());
@@ -375,37 +303,18 @@ mod tests {
 
     #[test]
     fn epa_format_with_title_bom_quotes_and_commas() {
-        let tab = parse_text(
-            "u",
-            "u",
-            "UDDS.TXT\tUrban\nTest Time, secs Target Speed, mph\n0\t0\n1\t10\n",
-        )
-        .unwrap();
+        let tab = parse_text("u", "u", "UDDS.TXT\tUrban\nTest Time, secs Target Speed, mph\n0\t0\n1\t10\n").unwrap();
         assert_relative_eq!(tab.speed_mps()[1], 4.4704, max_relative = 1e-12);
-        let quoted = parse_text(
-            "s",
-            "s",
-            "\u{feff}\"Test Time, secs\",\"Target Speed, mph\"\n0,0\n1,10\n",
-        )
-        .unwrap();
+        let quoted = parse_text("s", "s", "\u{feff}\"Test Time, secs\",\"Target Speed, mph\"\n0,0\n1,10\n").unwrap();
         assert_eq!(quoted.len(), 2);
-        let us06 = parse_text(
-            "s",
-            "s",
-            "US06.TXT\tUS06\n\"Test Time, secs Target Speed, mph\"\t\n0\t0\n1\t1\n",
-        )
-        .unwrap();
+        let us06 =
+            parse_text("s", "s", "US06.TXT\tUS06\n\"Test Time, secs Target Speed, mph\"\t\n0\t0\n1\t1\n").unwrap();
         assert_eq!(us06.len(), 2);
     }
 
     #[test]
     fn fastsim_csv_reads_grade_as_fraction() {
-        let cycle = parse_text(
-            "f",
-            "f",
-            "cycSecs,cycMps,cycGrade,cycRoadType\n0,0,0,0\n1,1,0.01,0\n",
-        )
-        .unwrap();
+        let cycle = parse_text("f", "f", "cycSecs,cycMps,cycGrade,cycRoadType\n0,0,0,0\n1,1,0.01,0\n").unwrap();
         assert_relative_eq!(cycle.grade_fraction()[1], 0.01);
     }
 
@@ -416,29 +325,12 @@ mod tests {
             "bad.csv:4: time 40.0 s is not after the previous 41.0 s"
         );
         assert_eq!(error_of(""), "bad.csv: file is empty");
-        assert_eq!(
-            error_of("time_s,speed_mps\n"),
-            "bad.csv: has 0 data rows; a cycle needs at least 2"
-        );
-        assert_eq!(
-            error_of("time_s,speed_mps\n0,abc\n"),
-            "bad.csv:2: speed_mps: `abc` is not a number"
-        );
-        assert_eq!(
-            error_of("time_s,speed_mps\n0,NaN\n"),
-            "bad.csv:2: speed NaN m/s is not a finite number"
-        );
-        assert_eq!(
-            error_of("time_s,speed_mps\n0,-1\n"),
-            "bad.csv:2: speed -1 m/s is negative"
-        );
-        assert_eq!(
-            error_of("time_s,speed_mps\n0,1e400\n"),
-            "bad.csv:2: speed inf m/s is not a finite number"
-        );
-        assert!(
-            error_of("time_s,speed_mps,wind_mps\n0,0,0\n").contains("unknown column `wind_mps`")
-        );
+        assert_eq!(error_of("time_s,speed_mps\n"), "bad.csv: has 0 data rows; a cycle needs at least 2");
+        assert_eq!(error_of("time_s,speed_mps\n0,abc\n"), "bad.csv:2: speed_mps: `abc` is not a number");
+        assert_eq!(error_of("time_s,speed_mps\n0,NaN\n"), "bad.csv:2: speed NaN m/s is not a finite number");
+        assert_eq!(error_of("time_s,speed_mps\n0,-1\n"), "bad.csv:2: speed -1 m/s is negative");
+        assert_eq!(error_of("time_s,speed_mps\n0,1e400\n"), "bad.csv:2: speed inf m/s is not a finite number");
+        assert!(error_of("time_s,speed_mps,wind_mps\n0,0,0\n").contains("unknown column `wind_mps`"));
         assert!(error_of("time_s\n0\n").contains("no speed_mps or speed_kmph or speed_mph column"));
         assert!(error_of("time_s,speed_mps,speed_kmph\n0,0,0\n").contains("more than one"));
         assert!(error_of("time_s,speed_mps\n0,0\n1\n").starts_with("bad.csv:3: has 1 fields"));
@@ -447,7 +339,8 @@ mod tests {
         assert!(error_of("time_s,speed_mps,grade_percent\n0,0,40\n").contains("outside ±30 %"));
     }
 
-    const VALID_EPA: &str = "UDDS.TXT\tUrban\nTest Time, secs Target Speed, mph\n0\t0\n1\t3.5\n2\t7.0\n3\t12.25\n4\t0\n";
+    const VALID_EPA: &str =
+        "UDDS.TXT\tUrban\nTest Time, secs Target Speed, mph\n0\t0\n1\t3.5\n2\t7.0\n3\t12.25\n4\t0\n";
 
     fn check_invariants(result: Result<DriveCycle>) {
         if let Ok(cycle) = result {

@@ -9,8 +9,7 @@ mod stats;
 pub use builtin::{builtin, builtin_names, resolve};
 pub use load::{load_path, parse_text};
 pub use stats::{
-    intervals, statistics, CycleReport, CycleStatistics, Interval, MeanSpeedConvention,
-    ReportConvention, RoadLoad,
+    intervals, statistics, CycleReport, CycleStatistics, Interval, MeanSpeedConvention, ReportConvention, RoadLoad,
 };
 
 use crate::error::{Error, Result};
@@ -45,9 +44,7 @@ pub(crate) fn check_sample(
     }
     if let Some(previous) = previous_time_s {
         if time_s <= previous {
-            return Err(format!(
-                "time {time_s:.1} s is not after the previous {previous:.1} s"
-            ));
+            return Err(format!("time {time_s:.1} s is not after the previous {previous:.1} s"));
         }
     }
     if !speed_mps.is_finite() {
@@ -57,11 +54,7 @@ pub(crate) fn check_sample(
         return Err(format!("speed {speed_mps} m/s is negative"));
     }
     if !grade_fraction.is_finite() || grade_fraction.abs() > MAX_GRADE_FRACTION {
-        return Err(format!(
-            "grade {} % is outside ±{} %",
-            grade_fraction * 100.0,
-            MAX_GRADE_FRACTION * 100.0
-        ));
+        return Err(format!("grade {} % is outside ±{} %", grade_fraction * 100.0, MAX_GRADE_FRACTION * 100.0));
     }
     Ok(())
 }
@@ -89,31 +82,16 @@ impl DriveCycle {
         if speed_mps.len() != count || grade_fraction.len() != count {
             return Err(Error::invalid(
                 format!("cycle `{name}`"),
-                format!(
-                    "{count} times, {} speeds, {} grades",
-                    speed_mps.len(),
-                    grade_fraction.len()
-                ),
+                format!("{count} times, {} speeds, {} grades", speed_mps.len(), grade_fraction.len()),
                 "columns must have equal lengths",
             ));
         }
         for index in 0..count {
             let previous = index.checked_sub(1).map(|i| time_s[i]);
-            check_sample(
-                previous,
-                time_s[index],
-                speed_mps[index],
-                grade_fraction[index],
-            )
-            .map_err(|rule| Error::invalid(format!("cycle `{name}` sample {index}"), "", rule))?;
+            check_sample(previous, time_s[index], speed_mps[index], grade_fraction[index])
+                .map_err(|rule| Error::invalid(format!("cycle `{name}` sample {index}"), "", rule))?;
         }
-        Ok(DriveCycle {
-            name,
-            time_s,
-            speed_mps,
-            grade_fraction,
-            has_grade,
-        })
+        Ok(DriveCycle { name, time_s, speed_mps, grade_fraction, has_grade })
     }
 
     /// The cycle's name (a built-in name or the file stem).
@@ -196,12 +174,7 @@ impl DriveCycle {
             speed.push(v);
             grade.push(g);
         }
-        DriveCycle::new(
-            self.name.clone(),
-            time,
-            speed,
-            self.has_grade.then_some(grade),
-        )
+        DriveCycle::new(self.name.clone(), time, speed, self.has_grade.then_some(grade))
     }
 }
 
@@ -220,13 +193,9 @@ mod tests {
         assert!(DriveCycle::new("a", vec![0.0, 0.0], vec![0.0, 1.0], None).is_err());
         assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, -1.0], None).is_err());
         assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, f64::NAN], None).is_err());
-        assert!(
-            DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, 0.31])).is_err()
-        );
+        assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, 0.31])).is_err());
         assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0], None).is_err());
-        assert!(
-            DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, -0.3])).is_ok()
-        );
+        assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, -0.3])).is_ok());
     }
 
     #[test]

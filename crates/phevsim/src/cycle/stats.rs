@@ -29,21 +29,13 @@ pub struct RoadLoad {
 
 impl RoadLoad {
     /// Tractive force at the wheels, N, positive driving the vehicle forward.
-    pub fn wheel_force_n(
-        &self,
-        speed_mps: f64,
-        acceleration_mps2: f64,
-        grade_fraction: f64,
-    ) -> f64 {
+    pub fn wheel_force_n(&self, speed_mps: f64, acceleration_mps2: f64, grade_fraction: f64) -> f64 {
         let angle_rad = grade_fraction.atan();
         let weight_n = self.mass_kg * units::GRAVITY_MPS2;
         let inertia_n = self.rotating_mass_factor * self.mass_kg * acceleration_mps2;
         let aero_n = 0.5 * self.air_density_kgpm3 * self.drag_area_m2 * speed_mps * speed_mps;
-        let rolling_n = if speed_mps > 0.0 {
-            self.rolling_resistance_coefficient * weight_n * angle_rad.cos()
-        } else {
-            0.0
-        };
+        let rolling_n =
+            if speed_mps > 0.0 { self.rolling_resistance_coefficient * weight_n * angle_rad.cos() } else { 0.0 };
         inertia_n + aero_n + rolling_n + weight_n * angle_rad.sin()
     }
 }
@@ -82,10 +74,7 @@ pub struct Interval {
 }
 
 /// The intervals of `cycle` under `road_load`, in time order.
-pub fn intervals<'a>(
-    cycle: &'a DriveCycle,
-    road_load: &'a RoadLoad,
-) -> impl Iterator<Item = Interval> + 'a {
+pub fn intervals<'a>(cycle: &'a DriveCycle, road_load: &'a RoadLoad) -> impl Iterator<Item = Interval> + 'a {
     let time = cycle.time_s();
     let speed = cycle.speed_mps();
     let grade = cycle.grade_fraction();
@@ -101,11 +90,8 @@ pub fn intervals<'a>(
             mean_speed_mps,
             acceleration_mps2,
             mean_grade_fraction,
-            wheel_power_w: road_load.wheel_force_n(
-                mean_speed_mps,
-                acceleration_mps2,
-                mean_grade_fraction,
-            ) * mean_speed_mps,
+            wheel_power_w: road_load.wheel_force_n(mean_speed_mps, acceleration_mps2, mean_grade_fraction)
+                * mean_speed_mps,
         }
     })
 }
@@ -292,12 +278,7 @@ impl CycleReport {
             self.max_acceleration_mps2,
             self.max_deceleration_mps2,
         ];
-        Self::KEYS
-            .iter()
-            .zip(LABELS)
-            .zip(values)
-            .map(|((key, label), value)| (*key, label, value))
-            .collect()
+        Self::KEYS.iter().zip(LABELS).zip(values).map(|((key, label), value)| (*key, label, value)).collect()
     }
 }
 
@@ -318,13 +299,7 @@ mod tests {
 
     /// 0 → 10 m/s in 10 s, hold 10 s, 10 → 0 m/s in 10 s.
     fn trapezoid() -> DriveCycle {
-        DriveCycle::new(
-            "trap",
-            vec![0.0, 10.0, 20.0, 30.0],
-            vec![0.0, 10.0, 10.0, 0.0],
-            None,
-        )
-        .unwrap()
+        DriveCycle::new("trap", vec![0.0, 10.0, 20.0, 30.0], vec![0.0, 10.0, 10.0, 0.0], None).unwrap()
     }
 
     #[test]
@@ -356,27 +331,13 @@ mod tests {
         let cruise = DriveCycle::new("c", vec![0.0, 100.0], vec![20.0, 20.0], None).unwrap();
         let stats = statistics(&cruise, &road);
         // F = ½·1.2·1·400 + 0.01·1000·9.81 = 240 + 98.1 N over 2000 m.
-        assert_relative_eq!(
-            stats.propulsion_energy_j,
-            338.1 * 2000.0,
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(stats.propulsion_energy_j, 338.1 * 2000.0, max_relative = 1e-12);
         assert_eq!(stats.braking_energy_j, 0.0);
         // 5 % uphill adds m·g·sin(atan 0.05) and scales rolling by cos.
-        let hill = DriveCycle::new(
-            "h",
-            vec![0.0, 100.0],
-            vec![20.0, 20.0],
-            Some(vec![0.05, 0.05]),
-        )
-        .unwrap();
+        let hill = DriveCycle::new("h", vec![0.0, 100.0], vec![20.0, 20.0], Some(vec![0.05, 0.05])).unwrap();
         let angle = 0.05f64.atan();
         let expected = (240.0 + 98.1 * angle.cos() + 9810.0 * angle.sin()) * 2000.0;
-        assert_relative_eq!(
-            statistics(&hill, &road).propulsion_energy_j,
-            expected,
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(statistics(&hill, &road).propulsion_energy_j, expected, max_relative = 1e-12);
     }
 
     #[test]

@@ -14,10 +14,7 @@ pub struct Segment {
 pub fn contour_segments(grid: &Grid<'_>, level: f64) -> Vec<Segment> {
     let mut segments = Vec::new();
     let columns = grid.y.len();
-    if grid.x.len() < 2
-        || columns < 2
-        || grid.z.len() != grid.x.len()
-        || grid.z.iter().any(|row| row.len() != columns)
+    if grid.x.len() < 2 || columns < 2 || grid.z.len() != grid.x.len() || grid.z.iter().any(|row| row.len() != columns)
     {
         return segments;
     }
@@ -45,10 +42,7 @@ pub fn contour_segments(grid: &Grid<'_>, level: f64) -> Vec<Segment> {
                 }
             }
             for pair in crossings[..count].chunks_exact(2) {
-                segments.push(Segment {
-                    start: pair[0],
-                    end: pair[1],
-                });
+                segments.push(Segment { start: pair[0], end: pair[1] });
             }
         }
     }
@@ -65,36 +59,11 @@ mod tests {
         let x = [0.0, 1.0, 2.0];
         let y = [0.0, 1.0];
         let z = vec![vec![0.0, 0.0], vec![1.0, 1.0], vec![2.0, 2.0]];
-        let segments = contour_segments(
-            &Grid {
-                x: &x,
-                y: &y,
-                z: &z,
-            },
-            0.5,
-        );
+        let segments = contour_segments(&Grid { x: &x, y: &y, z: &z }, 0.5);
         assert_eq!(segments.len(), 1);
-        assert!(
-            (segments[0].start.0 - 0.5).abs() < 1e-12 && (segments[0].end.0 - 0.5).abs() < 1e-12
-        );
-        assert!(contour_segments(
-            &Grid {
-                x: &x,
-                y: &y,
-                z: &z
-            },
-            5.0
-        )
-        .is_empty());
+        assert!((segments[0].start.0 - 0.5).abs() < 1e-12 && (segments[0].end.0 - 0.5).abs() < 1e-12);
+        assert!(contour_segments(&Grid { x: &x, y: &y, z: &z }, 5.0).is_empty());
         let ragged = vec![vec![0.0], vec![1.0, 1.0], vec![2.0, 2.0]];
-        assert!(contour_segments(
-            &Grid {
-                x: &x,
-                y: &y,
-                z: &ragged
-            },
-            0.5
-        )
-        .is_empty());
+        assert!(contour_segments(&Grid { x: &x, y: &y, z: &ragged }, 0.5).is_empty());
     }
 }

@@ -55,40 +55,25 @@ fn color(index: usize) -> RGBColor {
 }
 
 fn plot_error(path: &Path, error: impl std::fmt::Display) -> Error {
-    Error::Plot {
-        path: path.display().to_string(),
-        message: error.to_string(),
-    }
+    Error::Plot { path: path.display().to_string(), message: error.to_string() }
 }
 
 /// The padded range of the finite values, never empty.
 fn range<'a>(values: impl Iterator<Item = &'a f64>) -> std::ops::Range<f64> {
     let (low, high) = values
         .filter(|value| value.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), value| {
-            (low.min(*value), high.max(*value))
-        });
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), value| (low.min(*value), high.max(*value)));
     if !low.is_finite() {
         return 0.0..1.0;
     }
     let span = high - low;
-    let pad = if span > 0.0 {
-        0.05 * span
-    } else {
-        0.5 * low.abs().max(1.0)
-    };
+    let pad = if span > 0.0 { 0.05 * span } else { 0.5 * low.abs().max(1.0) };
     (low - pad)..(high + pad)
 }
 
 /// Finite (x, y) pairs of a series.
 fn points(series: &Series<'_>) -> Vec<(f64, f64)> {
-    series
-        .x
-        .iter()
-        .zip(series.y)
-        .filter(|(x, y)| x.is_finite() && y.is_finite())
-        .map(|(x, y)| (*x, *y))
-        .collect()
+    series.x.iter().zip(series.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y)).collect()
 }
 
 fn save_svg(path: &Path, svg: &str) -> Result<()> {
@@ -106,16 +91,11 @@ fn draw_lines<DB: DrawingBackend>(
     let x_range = range(series.iter().flat_map(|line| line.x.iter()));
     let y_range = range(series.iter().flat_map(|line| line.y.iter()));
     let mut builder = ChartBuilder::on(area);
-    builder
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(64);
+    builder.margin(12).x_label_area_size(40).y_label_area_size(64);
     if let Some(caption) = caption {
         builder.caption(caption, ("sans-serif", 22));
     }
-    let mut chart = builder
-        .build_cartesian_2d(x_range, y_range)
-        .map_err(|error| error.to_string())?;
+    let mut chart = builder.build_cartesian_2d(x_range, y_range).map_err(|error| error.to_string())?;
     chart
         .configure_mesh()
         .x_desc(x_label)
@@ -131,9 +111,7 @@ fn draw_lines<DB: DrawingBackend>(
             .draw_series(LineSeries::new(points(line), line_color.stroke_width(2)))
             .map_err(|error| error.to_string())?
             .label(line.label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], line_color.stroke_width(2))
-            });
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], line_color.stroke_width(2)));
     }
     chart
         .configure_series_labels()
@@ -152,13 +130,10 @@ pub fn time_series(path: &Path, title: &str, x_label: &str, panels: &[Panel<'_>]
         let height = PANEL_HEIGHT_PX * panels.len().max(1) as u32 + 40;
         let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|error| plot_error(path, error))?;
-        let root = root
-            .titled(title, ("sans-serif", 24))
-            .map_err(|error| plot_error(path, error))?;
+        let root = root.titled(title, ("sans-serif", 24)).map_err(|error| plot_error(path, error))?;
         let areas = root.split_evenly((panels.len().max(1), 1));
         for (area, panel) in areas.iter().zip(panels) {
-            draw_lines(area, None, x_label, panel.y_label, &panel.series)
-                .map_err(|error| plot_error(path, error))?;
+            draw_lines(area, None, x_label, panel.y_label, &panel.series).map_err(|error| plot_error(path, error))?;
         }
         root.present().map_err(|error| plot_error(path, error))?;
     }
@@ -166,19 +141,12 @@ pub fn time_series(path: &Path, title: &str, x_label: &str, panels: &[Panel<'_>]
 }
 
 /// An x–y figure with several curves on one set of axes.
-pub fn xy_curves(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    curves: &[Series<'_>],
-) -> Result<()> {
+pub fn xy_curves(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Series<'_>]) -> Result<()> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, 640)).into_drawing_area();
         root.fill(&WHITE).map_err(|error| plot_error(path, error))?;
-        draw_lines(&root, Some(title), x_label, y_label, curves)
-            .map_err(|error| plot_error(path, error))?;
+        draw_lines(&root, Some(title), x_label, y_label, curves).map_err(|error| plot_error(path, error))?;
         root.present().map_err(|error| plot_error(path, error))?;
     }
     save_svg(path, &svg)
@@ -229,24 +197,17 @@ pub fn contour_map(
             let level_color = color(index);
             let segments = contour_segments(grid, *level);
             chart
-                .draw_series(segments.iter().map(|segment| {
-                    PathElement::new(
-                        vec![segment.start, segment.end],
-                        level_color.stroke_width(2),
-                    )
-                }))
+                .draw_series(
+                    segments
+                        .iter()
+                        .map(|segment| PathElement::new(vec![segment.start, segment.end], level_color.stroke_width(2))),
+                )
                 .map_err(|error| fail(&error))?
                 .label(format!("{} = {level}", labels.z_label))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], level_color.stroke_width(2))
-                });
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], level_color.stroke_width(2)));
         }
         chart
-            .draw_series(
-                operating_points
-                    .iter()
-                    .map(|point| Circle::new(*point, 2, BLACK.filled())),
-            )
+            .draw_series(operating_points.iter().map(|point| Circle::new(*point, 2, BLACK.filled())))
             .map_err(|error| fail(&error))?
             .label(labels.points_label)
             .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
@@ -289,54 +250,20 @@ mod tests {
             "A title",
             "time (s)",
             &[
-                Panel {
-                    y_label: "speed (m/s)",
-                    series: vec![Series {
-                        label: "speed",
-                        x: &x,
-                        y: &y,
-                    }],
-                },
-                Panel {
-                    y_label: "force (N)",
-                    series: vec![Series {
-                        label: "force",
-                        x: &x,
-                        y: &x,
-                    }],
-                },
+                Panel { y_label: "speed (m/s)", series: vec![Series { label: "speed", x: &x, y: &y }] },
+                Panel { y_label: "force (N)", series: vec![Series { label: "force", x: &x, y: &x }] },
             ],
         )
         .unwrap();
         let svg = std::fs::read_to_string(&path).unwrap();
         // plotters writes each text on a line of its own inside <text>.
-        for text in [
-            "A title",
-            "time (s)",
-            "speed (m/s)",
-            "force (N)",
-            "\nspeed\n",
-            "\nforce\n",
-        ] {
+        for text in ["A title", "time (s)", "speed (m/s)", "force (N)", "\nspeed\n", "\nforce\n"] {
             assert!(svg.contains(text), "missing {text}");
         }
         assert!(polyline_point_counts(&svg).iter().any(|count| *count > 10));
         let path = directory.path().join("xy.svg");
-        xy_curves(
-            &path,
-            "Curves",
-            "slip (-)",
-            "force (N)",
-            &[Series {
-                label: "Fz = 4 kN",
-                x: &x,
-                y: &y,
-            }],
-        )
-        .unwrap();
-        assert!(std::fs::read_to_string(&path)
-            .unwrap()
-            .contains("Fz = 4 kN"));
+        xy_curves(&path, "Curves", "slip (-)", "force (N)", &[Series { label: "Fz = 4 kN", x: &x, y: &y }]).unwrap();
+        assert!(std::fs::read_to_string(&path).unwrap().contains("Fz = 4 kN"));
     }
 
     #[test]
@@ -344,30 +271,11 @@ mod tests {
         let directory = tempfile::tempdir().unwrap();
         let x: Vec<f64> = (0..21).map(|i| f64::from(i) / 10.0 - 1.0).collect();
         let y = x.clone();
-        let z: Vec<Vec<f64>> = x
-            .iter()
-            .map(|a| y.iter().map(|b| a * a + b * b).collect())
-            .collect();
+        let z: Vec<Vec<f64>> = x.iter().map(|a| y.iter().map(|b| a * a + b * b).collect()).collect();
         let path = directory.path().join("map.svg");
-        let labels = MapLabels {
-            title: "Bowl",
-            x_label: "x (m)",
-            y_label: "y (m)",
-            z_label: "r2 (m2)",
-            points_label: "points",
-        };
-        contour_map(
-            &path,
-            &labels,
-            &Grid {
-                x: &x,
-                y: &y,
-                z: &z,
-            },
-            &[0.25, 0.5],
-            &[(0.0, 0.0), (0.5, 0.5)],
-        )
-        .unwrap();
+        let labels =
+            MapLabels { title: "Bowl", x_label: "x (m)", y_label: "y (m)", z_label: "r2 (m2)", points_label: "points" };
+        contour_map(&path, &labels, &Grid { x: &x, y: &y, z: &z }, &[0.25, 0.5], &[(0.0, 0.0), (0.5, 0.5)]).unwrap();
         let svg = std::fs::read_to_string(&path).unwrap();
         assert!(svg.contains("r2 (m2) = 0.25"));
         assert!(svg.contains("<circle"));

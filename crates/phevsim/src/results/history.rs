@@ -11,8 +11,7 @@ use std::path::Path;
 use crate::error::{Error, Result};
 
 /// Name endings of signals that carry no unit.
-const DIMENSIONLESS_SUFFIXES: &[&str] =
-    &["_ratio", "_fraction", "_soc", "_count", "_flag", "_index"];
+const DIMENSIONLESS_SUFFIXES: &[&str] = &["_ratio", "_fraction", "_soc", "_count", "_flag", "_index"];
 
 /// One column per signal, preallocated for the whole run.
 #[derive(Debug, Clone)]
@@ -36,9 +35,7 @@ impl History {
         }
         for (index, name) in names.iter().enumerate() {
             let has_unit = crate::units::unit_of_name(name) != "1";
-            let dimensionless = DIMENSIONLESS_SUFFIXES
-                .iter()
-                .any(|suffix| name.ends_with(suffix));
+            let dimensionless = DIMENSIONLESS_SUFFIXES.iter().any(|suffix| name.ends_with(suffix));
             if !(has_unit || dimensionless) {
                 return Err(Error::invalid(
                     format!("history.names[{index}]"),
@@ -47,26 +44,14 @@ impl History {
                 ));
             }
             if names[..index].contains(name) {
-                return Err(Error::invalid(
-                    format!("history.names[{index}]"),
-                    name,
-                    "duplicate signal name",
-                ));
+                return Err(Error::invalid(format!("history.names[{index}]"), name, "duplicate signal name"));
             }
         }
         if !(output_interval_s.is_finite() && output_interval_s > 0.0) {
-            return Err(Error::invalid(
-                "outputs.output_interval_s",
-                output_interval_s,
-                "must be > 0",
-            ));
+            return Err(Error::invalid("outputs.output_interval_s", output_interval_s, "must be > 0"));
         }
         if !(duration_s.is_finite() && duration_s >= 0.0) {
-            return Err(Error::invalid(
-                "history.duration_s",
-                duration_s,
-                "must be finite and >= 0",
-            ));
+            return Err(Error::invalid("history.duration_s", duration_s, "must be finite and >= 0"));
         }
         // One row per interval plus both ends, and a margin for rounding.
         let capacity = (duration_s / output_interval_s).ceil() as usize + 2;
@@ -91,11 +76,7 @@ impl History {
         for (column, value) in self.columns[1..].iter_mut().zip(values) {
             column.push(*value);
         }
-        let base = if self.next_output_time_s.is_finite() {
-            self.next_output_time_s
-        } else {
-            time_s
-        };
+        let base = if self.next_output_time_s.is_finite() { self.next_output_time_s } else { time_s };
         self.next_output_time_s = base + self.output_interval_s;
         true
     }
@@ -122,10 +103,7 @@ impl History {
 
     /// A column by signal name.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names
-            .iter()
-            .position(|candidate| candidate == name)
-            .map(|index| self.columns[index].as_slice())
+        self.names.iter().position(|candidate| candidate == name).map(|index| self.columns[index].as_slice())
     }
 
     /// Writes the columns as CSV with unit-suffixed headers.
@@ -156,12 +134,7 @@ mod tests {
         assert!(History::new(&["time_s", "speed"], 10.0, 1.0).is_err());
         assert!(History::new(&["speed_mps"], 10.0, 1.0).is_err());
         assert!(History::new(&["time_s", "speed_mps", "speed_mps"], 10.0, 1.0).is_err());
-        assert!(History::new(
-            &["time_s", "speed_mps", "battery_soc", "gear_index"],
-            10.0,
-            1.0
-        )
-        .is_ok());
+        assert!(History::new(&["time_s", "speed_mps", "battery_soc", "gear_index"], 10.0, 1.0).is_ok());
         assert!(History::new(&["time_s", "speed_mps"], 10.0, 0.0).is_err());
     }
 
@@ -189,9 +162,6 @@ mod tests {
         history.record(1.0, &[2.5]);
         let mut buffer = Vec::new();
         history.write_csv(&mut buffer).unwrap();
-        assert_eq!(
-            String::from_utf8(buffer).unwrap(),
-            "time_s,speed_mps\n0,1.5\n1,2.5\n"
-        );
+        assert_eq!(String::from_utf8(buffer).unwrap(), "time_s,speed_mps\n0,1.5\n1,2.5\n");
     }
 }

@@ -14,26 +14,12 @@ pub type Metrics = Vec<(String, f64)>;
 /// Writes `path` atomically: `write` fills a temporary file beside it,
 /// which is synced and renamed over `path` only if `write` succeeds. On any
 /// failure the temporary file is removed and `path` is left as it was.
-pub fn write_atomic(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> Result<()> {
-    let directory = path
-        .parent()
-        .filter(|parent| !parent.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let file_name = path.file_name().ok_or_else(|| {
-        Error::io(
-            path,
-            "cannot write",
-            std::io::Error::other("path has no file name"),
-        )
-    })?;
-    let temporary = directory.join(format!(
-        ".{}.partial-{}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
+pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()> {
+    let directory = path.parent().filter(|parent| !parent.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| Error::io(path, "cannot write", std::io::Error::other("path has no file name")))?;
+    let temporary = directory.join(format!(".{}.partial-{}", file_name.to_string_lossy(), std::process::id()));
     let result = (|| {
         let file = File::create(&temporary)?;
         let mut writer = BufWriter::new(file);
@@ -68,12 +54,9 @@ pub fn prepare_output_dir(directory: &Path, force: bool) -> Result<()> {
                 std::io::Error::other("not a directory"),
             ));
         }
-        let mut entries = fs::read_dir(directory)
-            .map_err(|source| Error::io(directory, "cannot read", source))?;
+        let mut entries = fs::read_dir(directory).map_err(|source| Error::io(directory, "cannot read", source))?;
         if entries.next().is_some() && !force {
-            return Err(Error::OutputNotEmpty {
-                path: directory.display().to_string(),
-            });
+            return Err(Error::OutputNotEmpty { path: directory.display().to_string() });
         }
         return Ok(());
     }
@@ -114,10 +97,7 @@ mod tests {
         let error = write_atomic(&fresh, interrupted).unwrap_err();
         assert!(error.to_string().contains("interrupted"), "{error}");
         assert!(!fresh.exists());
-        assert!(
-            entries(directory.path()).is_empty(),
-            "no temporary left behind"
-        );
+        assert!(entries(directory.path()).is_empty(), "no temporary left behind");
         let existing = directory.path().join("existing.csv");
         fs::write(&existing, "old").unwrap();
         assert!(write_atomic(&existing, interrupted).is_err());
@@ -132,10 +112,7 @@ mod tests {
         prepare_output_dir(&out, false).unwrap();
         prepare_output_dir(&out, false).unwrap();
         fs::write(out.join("x"), "x").unwrap();
-        assert!(matches!(
-            prepare_output_dir(&out, false),
-            Err(Error::OutputNotEmpty { .. })
-        ));
+        assert!(matches!(prepare_output_dir(&out, false), Err(Error::OutputNotEmpty { .. })));
         prepare_output_dir(&out, true).unwrap();
         let file = directory.path().join("file");
         fs::write(&file, "").unwrap();

@@ -65,15 +65,10 @@ impl Integrator {
         system.derivatives(time, state, &mut self.stages[0]);
         self.statistics.evaluations += 1;
         if !all_finite(&self.stages[0]) {
-            return Err(solver_error(
-                time,
-                "the right-hand side is not finite",
-                state,
-            ));
+            return Err(solver_error(time, "the right-hand side is not finite", state));
         }
         if self.next_step_s <= 0.0 {
-            self.next_step_s =
-                initial_step(state, &self.stages[0], tolerances, span.min(max_step_s));
+            self.next_step_s = initial_step(state, &self.stages[0], tolerances, span.min(max_step_s));
         }
         let mut step = self.next_step_s.min(max_step_s);
         let mut rejected_last = false;
@@ -90,11 +85,7 @@ impl Integrator {
                 step = this_step * MIN_SHRINK;
                 rejected_last = true;
                 if step < min_step_s {
-                    return Err(solver_error(
-                        time,
-                        "the state became non-finite and the step underflowed",
-                        state,
-                    ));
+                    return Err(solver_error(time, "the state became non-finite and the step underflowed", state));
                 }
                 continue;
             }
@@ -103,8 +94,7 @@ impl Integrator {
                 self.previous.copy_from_slice(state);
                 state.copy_from_slice(&self.trial);
                 time = if landing { end_s } else { time + this_step };
-                let mut factor =
-                    SAFETY * norm.max(1e-10).powf(-ALPHA) * self.previous_error.powf(BETA);
+                let mut factor = SAFETY * norm.max(1e-10).powf(-ALPHA) * self.previous_error.powf(BETA);
                 factor = factor.clamp(MIN_SHRINK, MAX_GROWTH);
                 if rejected_last {
                     factor = factor.min(1.0);
@@ -122,11 +112,7 @@ impl Integrator {
                     first[0].copy_from_slice(&rest[5]);
                 }
                 if time < end_s && !all_finite(&self.stages[0]) {
-                    return Err(solver_error(
-                        time,
-                        "the right-hand side is not finite",
-                        state,
-                    ));
+                    return Err(solver_error(time, "the right-hand side is not finite", state));
                 }
             } else {
                 self.statistics.rejected_steps += 1;
@@ -147,13 +133,7 @@ impl Integrator {
     }
 
     /// Fills stages 2..7, the fifth-order trial and the error estimate.
-    fn dormand_prince_stages<S: OdeSystem>(
-        &mut self,
-        system: &S,
-        time: f64,
-        step: f64,
-        state: &[f64],
-    ) {
+    fn dormand_prince_stages<S: OdeSystem>(&mut self, system: &S, time: f64, step: f64, state: &[f64]) {
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.stages;
         let trial = &mut self.trial;
         let n = state.len();
@@ -174,18 +154,15 @@ impl Integrator {
         }
         system.derivatives(time + C5 * step, trial, k5);
         for i in 0..n {
-            trial[i] = state[i]
-                + step * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            trial[i] = state[i] + step * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
         system.derivatives(time + step, trial, k6);
         for i in 0..n {
-            trial[i] =
-                state[i] + step * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+            trial[i] = state[i] + step * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
         }
         system.derivatives(time + step, trial, k7);
         for i in 0..n {
-            self.error[i] = step
-                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            self.error[i] = step * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
         self.statistics.evaluations += 6;
     }
@@ -215,10 +192,6 @@ fn initial_step(state: &[f64], rates: &[f64], tolerances: Tolerances, limit_s: f
         state_norm = state_norm.max(value.abs() / scale);
         rate_norm = rate_norm.max(rate.abs() / scale);
     }
-    let step = if state_norm < 1e-5 || rate_norm < 1e-5 {
-        1e-6
-    } else {
-        0.01 * state_norm / rate_norm
-    };
+    let step = if state_norm < 1e-5 || rate_norm < 1e-5 { 1e-6 } else { 0.01 * state_norm / rate_norm };
     step.min(limit_s)
 }

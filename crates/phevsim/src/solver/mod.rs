@@ -43,10 +43,7 @@ pub struct Tolerances {
 impl Default for Tolerances {
     /// ode45's defaults.
     fn default() -> Self {
-        Tolerances {
-            relative: 1e-3,
-            absolute: 1e-6,
-        }
+        Tolerances { relative: 1e-3, absolute: 1e-6 }
     }
 }
 
@@ -67,11 +64,7 @@ pub enum Method {
 
 impl Default for Method {
     fn default() -> Self {
-        Method::DormandPrince45 {
-            tolerances: Tolerances::default(),
-            max_step_s: 0.1,
-            min_step_s: 1e-10,
-        }
+        Method::DormandPrince45 { tolerances: Tolerances::default(), max_step_s: 0.1, min_step_s: 1e-10 }
     }
 }
 
@@ -103,11 +96,7 @@ impl Integrator {
     /// states.
     pub fn new(method: Method, dimension: usize) -> Result<Self> {
         match method {
-            Method::DormandPrince45 {
-                tolerances,
-                max_step_s,
-                min_step_s,
-            } => {
+            Method::DormandPrince45 { tolerances, max_step_s, min_step_s } => {
                 let positive = |key: &str, value: f64| {
                     if value.is_finite() && value > 0.0 {
                         Ok(())
@@ -120,11 +109,7 @@ impl Integrator {
                 positive("solver.max_step_s", max_step_s)?;
                 positive("solver.min_step_s", min_step_s)?;
                 if min_step_s >= max_step_s {
-                    return Err(Error::invalid(
-                        "solver.min_step_s",
-                        min_step_s,
-                        "must be < solver.max_step_s",
-                    ));
+                    return Err(Error::invalid("solver.min_step_s", min_step_s, "must be < solver.max_step_s"));
                 }
             }
             Method::RungeKutta4 { step_s } => {
@@ -136,15 +121,7 @@ impl Integrator {
         let buffer = || vec![0.0; dimension];
         Ok(Integrator {
             method,
-            stages: [
-                buffer(),
-                buffer(),
-                buffer(),
-                buffer(),
-                buffer(),
-                buffer(),
-                buffer(),
-            ],
+            stages: [buffer(), buffer(), buffer(), buffer(), buffer(), buffer(), buffer()],
             trial: buffer(),
             error: buffer(),
             previous: buffer(),
@@ -165,36 +142,20 @@ impl Integrator {
     }
 
     /// Integrates `state` from `start_s` to `end_s`.
-    pub fn advance<S: OdeSystem>(
-        &mut self,
-        system: &S,
-        start_s: f64,
-        end_s: f64,
-        state: &mut [f64],
-    ) -> Result<()> {
+    pub fn advance<S: OdeSystem>(&mut self, system: &S, start_s: f64, end_s: f64, state: &mut [f64]) -> Result<()> {
         debug_assert_eq!(state.len(), self.trial.len());
         match self.method {
-            Method::DormandPrince45 {
-                tolerances,
-                max_step_s,
-                min_step_s,
-            } => self.advance_dormand_prince(
-                system, start_s, end_s, state, tolerances, max_step_s, min_step_s,
-            ),
-            Method::RungeKutta4 { step_s } => {
-                self.advance_runge_kutta4(system, start_s, end_s, state, step_s)
+            Method::DormandPrince45 { tolerances, max_step_s, min_step_s } => {
+                self.advance_dormand_prince(system, start_s, end_s, state, tolerances, max_step_s, min_step_s)
             }
+            Method::RungeKutta4 { step_s } => self.advance_runge_kutta4(system, start_s, end_s, state, step_s),
         }
     }
 }
 
 /// The failure of a step: the time, why, and the state.
 pub(crate) fn solver_error(time_s: f64, message: &str, state: &[f64]) -> Error {
-    Error::Solver {
-        time_s,
-        message: message.to_string(),
-        state: state.to_vec(),
-    }
+    Error::Solver { time_s, message: message.to_string(), state: state.to_vec() }
 }
 
 fn all_finite(values: &[f64]) -> bool {
@@ -214,11 +175,7 @@ pub fn run_sampled<S: OdeSystem>(
     mut tick: impl FnMut(f64, &[f64], &mut S) -> Result<()>,
 ) -> Result<()> {
     if !(period_s.is_finite() && period_s > 0.0) {
-        return Err(Error::invalid(
-            "control.control_period_s",
-            period_s,
-            "must be > 0",
-        ));
+        return Err(Error::invalid("control.control_period_s", period_s, "must be > 0"));
     }
     let ticks = ((end_s - start_s) / period_s - 1e-9).ceil().max(0.0) as u64;
     for index in 0..ticks {

@@ -44,11 +44,7 @@ impl Integrator {
             self.statistics.evaluations += 4;
             self.statistics.accepted_steps += 1;
             if !all_finite(state) {
-                return Err(solver_error(
-                    time,
-                    "the state became non-finite",
-                    &self.previous,
-                ));
+                return Err(solver_error(time, "the state became non-finite", &self.previous));
             }
             system.after_step(&self.previous, state);
         }

@@ -45,11 +45,7 @@ impl OdeSystem for Blowup {
 }
 
 fn adaptive(relative: f64, absolute: f64) -> Method {
-    Method::DormandPrince45 {
-        tolerances: Tolerances { relative, absolute },
-        max_step_s: 1.0,
-        min_step_s: 1e-12,
-    }
+    Method::DormandPrince45 { tolerances: Tolerances { relative, absolute }, max_step_s: 1.0, min_step_s: 1e-12 }
 }
 
 #[test]
@@ -57,16 +53,10 @@ fn dormand_prince_follows_exponential_decay_within_its_tolerance() {
     for (relative, absolute) in [(1e-3, 1e-6), (1e-8, 1e-12)] {
         let mut integrator = Integrator::new(adaptive(relative, absolute), 1).unwrap();
         let mut state = [1.0];
-        integrator
-            .advance(&Decay { rate: 2.0 }, 0.0, 3.0, &mut state)
-            .unwrap();
+        integrator.advance(&Decay { rate: 2.0 }, 0.0, 3.0, &mut state).unwrap();
         let exact = (-6.0f64).exp();
         // Global error stays within a few times the local tolerance.
-        assert!(
-            (state[0] - exact).abs() < 20.0 * (absolute + relative * exact),
-            "{relative}: {} vs {exact}",
-            state[0]
-        );
+        assert!((state[0] - exact).abs() < 20.0 * (absolute + relative * exact), "{relative}: {} vs {exact}", state[0]);
     }
 }
 
@@ -75,32 +65,14 @@ fn dormand_prince_harmonic_oscillator_over_ten_periods() {
     let mut integrator = Integrator::new(adaptive(1e-9, 1e-12), 2).unwrap();
     let mut state = [1.0, 0.0];
     let omega = 2.0 * std::f64::consts::PI;
-    integrator
-        .advance(
-            &Oscillator {
-                frequency_radps: omega,
-            },
-            0.0,
-            10.0,
-            &mut state,
-        )
-        .unwrap();
+    integrator.advance(&Oscillator { frequency_radps: omega }, 0.0, 10.0, &mut state).unwrap();
     assert_relative_eq!(state[0], 1.0, epsilon = 1e-6);
     assert!(state[1].abs() < 1e-5);
     // Tighter tolerance, more steps.
     let steps = integrator.statistics().accepted_steps;
     let mut loose = Integrator::new(adaptive(1e-4, 1e-8), 2).unwrap();
     let mut state = [1.0, 0.0];
-    loose
-        .advance(
-            &Oscillator {
-                frequency_radps: omega,
-            },
-            0.0,
-            10.0,
-            &mut state,
-        )
-        .unwrap();
+    loose.advance(&Oscillator { frequency_radps: omega }, 0.0, 10.0, &mut state).unwrap();
     assert!(loose.statistics().accepted_steps < steps);
 }
 
@@ -114,9 +86,7 @@ fn chopped_intervals_land_exactly_and_agree_with_one_interval() {
     let mut many = [1.0];
     for tick in 0..200 {
         let start = f64::from(tick) * 0.01;
-        chopped
-            .advance(&system, start, start + 0.01, &mut many)
-            .unwrap();
+        chopped.advance(&system, start, start + 0.01, &mut many).unwrap();
     }
     assert_relative_eq!(once[0], many[0], max_relative = 1e-9);
     assert_relative_eq!(once[0], (-2.0f64).exp(), max_relative = 1e-9);
@@ -128,16 +98,7 @@ fn runge_kutta4_converges_at_fourth_order() {
     let error_at = |step_s: f64| {
         let mut integrator = Integrator::new(Method::RungeKutta4 { step_s }, 2).unwrap();
         let mut state = [1.0, 0.0];
-        integrator
-            .advance(
-                &Oscillator {
-                    frequency_radps: omega,
-                },
-                0.0,
-                1.0,
-                &mut state,
-            )
-            .unwrap();
+        integrator.advance(&Oscillator { frequency_radps: omega }, 0.0, 1.0, &mut state).unwrap();
         (state[0] - 1.0).abs().max(state[1].abs())
     };
     let coarse = error_at(0.02);
@@ -151,9 +112,7 @@ fn non_finite_right_hand_side_is_an_error_with_time_and_state() {
     for method in [adaptive(1e-6, 1e-9), Method::RungeKutta4 { step_s: 0.1 }] {
         let mut integrator = Integrator::new(method, 1).unwrap();
         let mut state = [0.0];
-        let error = integrator
-            .advance(&Blowup, 0.0, 2.0, &mut state)
-            .unwrap_err();
+        let error = integrator.advance(&Blowup, 0.0, 2.0, &mut state).unwrap_err();
         match error {
             Error::Solver { time_s, state, .. } => {
                 assert!((0.9..=1.1).contains(&time_s), "{time_s}");
@@ -170,11 +129,7 @@ fn settings_are_validated() {
     assert!(Integrator::new(Method::RungeKutta4 { step_s: 0.0 }, 1).is_err());
     assert!(Integrator::new(adaptive(-1.0, 1e-6), 1).is_err());
     assert!(Integrator::new(
-        Method::DormandPrince45 {
-            tolerances: Tolerances::default(),
-            max_step_s: 1e-3,
-            min_step_s: 1e-2
-        },
+        Method::DormandPrince45 { tolerances: Tolerances::default(), max_step_s: 1e-3, min_step_s: 1e-2 },
         1
     )
     .is_err());
@@ -198,20 +153,12 @@ fn the_sampled_loop_ticks_at_the_period_and_holds_commands() {
     let mut integrator = Integrator::new(Method::default(), 1).unwrap();
     let mut state = [0.0];
     let mut ticks = 0;
-    run_sampled(
-        &mut system,
-        &mut integrator,
-        &mut state,
-        0.0,
-        1.0,
-        0.1,
-        |time, _, plant| {
-            ticks += 1;
-            // A zero-order hold of u = floor(t/0.1): x(1) = 0.1·(0+1+…+9) = 4.5.
-            plant.input = (time / 0.1 + 1e-9).floor();
-            Ok(())
-        },
-    )
+    run_sampled(&mut system, &mut integrator, &mut state, 0.0, 1.0, 0.1, |time, _, plant| {
+        ticks += 1;
+        // A zero-order hold of u = floor(t/0.1): x(1) = 0.1·(0+1+…+9) = 4.5.
+        plant.input = (time / 0.1 + 1e-9).floor();
+        Ok(())
+    })
     .unwrap();
     assert_eq!(ticks, 11);
     assert_relative_eq!(state[0], 4.5, max_relative = 1e-9);

@@ -4,6 +4,7 @@
 //! whole.
 
 mod cycle_runs;
+mod dynamics;
 mod report;
 mod reproduce;
 mod validation;
@@ -58,9 +59,8 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
         AnalysisSpec::CycleStatistics { convention } => {
             cycle_runs::statistics(scenario, &vehicle, (*convention).into(), out_dir)?
         }
-        AnalysisSpec::CycleKinematics { signal } => {
-            cycle_runs::kinematics(scenario, &vehicle, *signal, out_dir)?
-        }
+        AnalysisSpec::CycleKinematics { signal } => cycle_runs::kinematics(scenario, &vehicle, *signal, out_dir)?,
+        _ => dynamics::run(scenario, &vehicle, out_dir)?,
     };
     if let (Some(history), true) = (&history, scenario.spec.outputs.time_series) {
         history.save_csv(&out_dir.join("timeseries.csv"))?;
@@ -70,20 +70,12 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
         experiment: &scenario.spec.experiment,
         title: &scenario.spec.title,
         vehicle: &vehicle.name,
-        metrics: metrics
-            .iter()
-            .map(|(name, value)| (name.clone(), json_number(*value)))
-            .collect(),
+        metrics: metrics.iter().map(|(name, value)| (name.clone(), json_number(*value))).collect(),
         figures: &figures,
         validation: &rows,
     };
     write_json(&out_dir.join("summary.json"), &summary)?;
-    Ok(RunOutcome {
-        metrics,
-        figures,
-        history,
-        rows,
-    })
+    Ok(RunOutcome { metrics, figures, history, rows })
 }
 
 /// A JSON number, or null for a non-finite value (JSON has no NaN).

@@ -22,16 +22,12 @@ pub(super) fn natural_key(label: &str) -> Vec<(u8, u64, String)> {
     let mut key = Vec::new();
     let mut rest = label;
     while !rest.is_empty() {
-        let digits = rest
-            .find(|c: char| !c.is_ascii_digit())
-            .unwrap_or(rest.len());
+        let digits = rest.find(|c: char| !c.is_ascii_digit()).unwrap_or(rest.len());
         if digits > 0 {
             key.push((0, rest[..digits].parse().unwrap_or(u64::MAX), String::new()));
             rest = &rest[digits..];
         } else {
-            let text = rest
-                .find(|c: char| c.is_ascii_digit())
-                .unwrap_or(rest.len());
+            let text = rest.find(|c: char| c.is_ascii_digit()).unwrap_or(rest.len());
             key.push((1, 0, rest[..text].to_string()));
             rest = &rest[text..];
         }
@@ -50,8 +46,10 @@ fn chapter_key(chapter: &str) -> (u8, u64, String) {
 fn chapter_heading(chapter: &str) -> String {
     if chapter.parse::<u64>().is_ok() {
         format!("Chapter {chapter}")
-    } else {
+    } else if chapter.len() == 1 {
         format!("Appendix {chapter}")
+    } else {
+        chapter.to_string()
     }
 }
 
@@ -81,13 +79,7 @@ fn optional(value: Option<f64>) -> String {
 fn tolerance_text(row: &ValidationRow) -> String {
     row.tolerance.as_ref().map_or_else(
         || "—".to_string(),
-        |tolerance| {
-            format!(
-                "±{}% of {}",
-                number(tolerance.relative * 100.0),
-                tolerance.against
-            )
-        },
+        |tolerance| format!("±{}% of {}", number(tolerance.relative * 100.0), tolerance.against),
     )
 }
 
@@ -100,19 +92,13 @@ fn pass_text(row: &ValidationRow) -> &'static str {
 }
 
 fn grouped(entries: &[Entry]) -> Vec<(String, Vec<&Entry>)> {
-    let mut chapters: Vec<String> = entries
-        .iter()
-        .map(|entry| entry.scenario.chapter.clone())
-        .collect();
+    let mut chapters: Vec<String> = entries.iter().map(|entry| entry.scenario.chapter.clone()).collect();
     chapters.sort_by_key(|chapter| chapter_key(chapter));
     chapters.dedup();
     chapters
         .into_iter()
         .map(|chapter| {
-            let members = entries
-                .iter()
-                .filter(|entry| entry.scenario.chapter == chapter)
-                .collect();
+            let members = entries.iter().filter(|entry| entry.scenario.chapter == chapter).collect();
             (chapter, members)
         })
         .collect()
@@ -130,66 +116,42 @@ pub(super) fn markdown(entries: &[Entry], failures: &[ScenarioFailure]) -> Strin
          `phevsim reproduce --check` fails when this file is not what the current code writes. \
          Figures are written under the output folder (default `{DEFAULT_OUT_DIR}/`); the links below point there.\n"
     );
-    let checked = entries
-        .iter()
-        .flat_map(|entry| &entry.outcome.rows)
-        .filter(|row| row.pass.is_some())
-        .count();
-    let passed = entries
-        .iter()
-        .flat_map(|entry| &entry.outcome.rows)
-        .filter(|row| row.pass == Some(true))
-        .count();
-    let _ = writeln!(
-        text,
-        "{} experiments; {passed} of {checked} checked quantities within tolerance.\n",
-        entries.len()
-    );
+    let checked = entries.iter().flat_map(|entry| &entry.outcome.rows).filter(|row| row.pass.is_some()).count();
+    let passed = entries.iter().flat_map(|entry| &entry.outcome.rows).filter(|row| row.pass == Some(true)).count();
+    let _ =
+        writeln!(text, "{} experiments; {passed} of {checked} checked quantities within tolerance.\n", entries.len());
     for failure in failures {
-        let _ = writeln!(
-            text,
-            "- **failed to run:** `{}`: {}\n",
-            failure.scenario, failure.message
-        );
+        let _ = writeln!(text, "- **failed to run:** `{}`: {}\n", failure.scenario, failure.message);
     }
     for (chapter, members) in grouped(entries) {
         let _ = writeln!(text, "## {}\n", chapter_heading(&chapter));
         for entry in members {
-            let _ = writeln!(
-                text,
-                "### {}: {}\n",
-                entry.scenario.experiment, entry.scenario.title
-            );
-            let _ = writeln!(
-                text,
-                "| quantity | unit | thesis | empirical | phevsim | tolerance | result |"
-            );
+            let _ = writeln!(text, "### {}: {}\n", entry.scenario.experiment, entry.scenario.title);
+            let _ = writeln!(text, "| quantity | unit | thesis | empirical | phevsim | tolerance | result |");
             let _ = writeln!(text, "|---|---|---|---|---|---|---|");
             for row in &entry.outcome.rows {
                 let _ = writeln!(
                     text,
-                    "| {} | {} | {} | {} | {} | {} | {} |",
+                    "| {} | {} | {} | {} | {} | {} | {} | {} |",
                     row.quantity,
                     row.unit,
                     optional(row.thesis),
                     optional(row.empirical),
+                    optional(row.analytic),
                     number(row.phevsim),
                     tolerance_text(row),
                     pass_text(row)
                 );
             }
             let mut sources: Vec<(&str, Vec<&str>)> = Vec::new();
-            for (name, reference) in &entry.scenario.empirical {
-                match sources
-                    .iter_mut()
-                    .find(|(source, _)| *source == reference.source)
-                {
+            for (name, reference) in entry.scenario.empirical.iter().chain(&entry.scenario.analytic) {
+                match sources.iter_mut().find(|(source, _)| *source == reference.source) {
                     Some((_, names)) => names.push(name),
                     None => sources.push((&reference.source, vec![name])),
                 }
             }
             for (source, names) in sources {
-                let _ = writeln!(text, "\nEmpirical {}: {source}.", names.join(", "));
+                let _ = writeln!(text, "\nReference for {}: {source}.", names.join(", "));
             }
             for figure in &entry.outcome.figures {
                 let _ = writeln!(
@@ -207,10 +169,7 @@ pub(super) fn markdown(entries: &[Entry], failures: &[ScenarioFailure]) -> Strin
 }
 
 fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 /// The self-contained HTML report with the figures inlined.
@@ -236,23 +195,20 @@ pub(super) fn html(entries: &[Entry], out_dir: &Path) -> String {
         for entry in members {
             let _ = writeln!(
                 page,
-                "<h3 id=\"{0}\">{0}: {1}</h3>\n<table><tr><th>quantity</th><th>unit</th><th>thesis</th><th>empirical</th><th>phevsim</th><th>tolerance</th><th>result</th></tr>",
+                "<h3 id=\"{0}\">{0}: {1}</h3>\n<table><tr><th>quantity</th><th>unit</th><th>thesis</th><th>empirical</th><th>analytic</th><th>phevsim</th><th>tolerance</th><th>result</th></tr>",
                 escape(&entry.scenario.experiment),
                 escape(&entry.scenario.title)
             );
             for row in &entry.outcome.rows {
-                let class = if row.pass == Some(false) {
-                    " class=\"fail\""
-                } else {
-                    ""
-                };
+                let class = if row.pass == Some(false) { " class=\"fail\"" } else { "" };
                 let _ = writeln!(
                     page,
-                    "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td{class}>{}</td></tr>",
+                    "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td{class}>{}</td></tr>",
                     escape(&row.quantity),
                     escape(row.unit),
                     optional(row.thesis),
                     optional(row.empirical),
+                    optional(row.analytic),
                     number(row.phevsim),
                     escape(&tolerance_text(row)),
                     pass_text(row).trim_matches('*')
@@ -261,23 +217,12 @@ pub(super) fn html(entries: &[Entry], out_dir: &Path) -> String {
             page.push_str("</table>\n");
             for figure in &entry.outcome.figures {
                 let path = out_dir.join(&entry.folder).join(&figure.file);
-                let svg = std::fs::read_to_string(&path).unwrap_or_else(|_| {
-                    format!(
-                        "<p>missing figure {}</p>",
-                        escape(&path.display().to_string())
-                    )
-                });
+                let svg = std::fs::read_to_string(&path)
+                    .unwrap_or_else(|_| format!("<p>missing figure {}</p>", escape(&path.display().to_string())));
                 let svg = svg.trim_start_matches(|c| c != '<');
-                let svg = if svg.starts_with("<?xml") {
-                    svg.split_once("?>").map_or(svg, |(_, rest)| rest)
-                } else {
-                    svg
-                };
-                let _ = writeln!(
-                    page,
-                    "<figure>{svg}<figcaption>{}</figcaption></figure>",
-                    escape(&figure.title)
-                );
+                let svg =
+                    if svg.starts_with("<?xml") { svg.split_once("?>").map_or(svg, |(_, rest)| rest) } else { svg };
+                let _ = writeln!(page, "<figure>{svg}<figcaption>{}</figcaption></figure>", escape(&figure.title));
             }
         }
     }
@@ -293,10 +238,7 @@ mod tests {
     fn natural_order_and_number_format() {
         let mut labels = vec!["figure-b.10", "figure-b.2", "table-4.1", "figure-3.2"];
         labels.sort_by_key(|label| natural_key(label));
-        assert_eq!(
-            labels,
-            vec!["figure-3.2", "figure-b.2", "figure-b.10", "table-4.1"]
-        );
+        assert_eq!(labels, vec!["figure-3.2", "figure-b.2", "figure-b.10", "table-4.1"]);
         assert_eq!(number(11.99043), "11.99");
         assert_eq!(number(0.46911), "0.46911");
         assert_eq!(number(0.5), "0.5");

@@ -1,4 +1,5 @@
-//! `phevsim reproduce`: every scenario in `scenarios/thesis/`, their
+//! `phevsim reproduce`: every scenario in `scenarios/thesis/` and
+//! `scenarios/checks/`, their
 //! figures, `validation.json`, `docs/VALIDATION.md` and `report/index.html`.
 
 use std::path::{Path, PathBuf};
@@ -15,7 +16,8 @@ pub const DEFAULT_OUT_DIR: &str = "out/reproduce";
 /// What to reproduce and where to write it.
 #[derive(Debug, Clone)]
 pub struct ReproduceOptions {
-    pub scenarios_dir: PathBuf,
+    /// Folders of scenario files, read in order.
+    pub scenario_dirs: Vec<PathBuf>,
     /// Must exist and be prepared (see [`prepare_output_dir`]).
     pub out_dir: PathBuf,
     /// Runs only scenarios whose file stem or experiment contains this.
@@ -54,17 +56,12 @@ impl ReproduceOutcome {
 }
 
 fn scenario_files(directory: &Path) -> Result<Vec<PathBuf>> {
-    let entries = std::fs::read_dir(directory)
-        .map_err(|source| Error::io(directory, "cannot read scenarios", source))?;
+    let entries =
+        std::fs::read_dir(directory).map_err(|source| Error::io(directory, "cannot read scenarios", source))?;
     let mut files = Vec::new();
     for entry in entries {
-        let path = entry
-            .map_err(|source| Error::io(directory, "cannot read scenarios", source))?
-            .path();
-        if path
-            .extension()
-            .is_some_and(|extension| extension == "toml")
-        {
+        let path = entry.map_err(|source| Error::io(directory, "cannot read scenarios", source))?.path();
+        if path.extension().is_some_and(|extension| extension == "toml") {
             files.push(path);
         }
     }
@@ -79,61 +76,46 @@ fn scenario_files(directory: &Path) -> Result<Vec<PathBuf>> {
 }
 
 /// Runs the scenarios. `progress(done, total, name)` is called before each.
-pub fn reproduce(
-    options: &ReproduceOptions,
-    progress: &mut dyn FnMut(usize, usize, &str),
-) -> Result<ReproduceOutcome> {
+pub fn reproduce(options: &ReproduceOptions, progress: &mut dyn FnMut(usize, usize, &str)) -> Result<ReproduceOutcome> {
     let mut scenarios = Vec::new();
     let mut failures = Vec::new();
-    for path in scenario_files(&options.scenarios_dir)? {
+    let mut paths = Vec::new();
+    for directory in &options.scenario_dirs {
+        paths.extend(scenario_files(directory)?);
+    }
+    for path in paths {
         match Scenario::load(&path) {
             Ok(scenario) => scenarios.push(scenario),
-            Err(error) => failures.push(ScenarioFailure {
-                scenario: path.display().to_string(),
-                message: error.to_string(),
-            }),
+            Err(error) => {
+                failures.push(ScenarioFailure { scenario: path.display().to_string(), message: error.to_string() })
+            }
         }
     }
     if let Some(pattern) = &options.only {
         scenarios.retain(|scenario| {
-            scenario.stem().contains(pattern.as_str())
-                || scenario.spec.experiment.contains(pattern.as_str())
+            scenario.stem().contains(pattern.as_str()) || scenario.spec.experiment.contains(pattern.as_str())
         });
     }
-    scenarios.sort_by(|a, b| {
-        report::natural_key(&a.spec.experiment).cmp(&report::natural_key(&b.spec.experiment))
-    });
+    scenarios.sort_by_key(|scenario| report::natural_key(&scenario.spec.experiment));
     let total = scenarios.len();
     let mut entries = Vec::new();
     for (done, scenario) in scenarios.iter().enumerate() {
         progress(done, total, &scenario.spec.experiment);
         let run_dir = options.out_dir.join(scenario.stem());
-        let outcome =
-            prepare_output_dir(&run_dir, true).and_then(|()| run_scenario(scenario, &run_dir));
+        let outcome = prepare_output_dir(&run_dir, true).and_then(|()| run_scenario(scenario, &run_dir));
         match outcome {
-            Ok(outcome) => entries.push(Entry {
-                scenario: scenario.spec.clone(),
-                folder: scenario.stem(),
-                outcome,
-            }),
-            Err(error) => failures.push(ScenarioFailure {
-                scenario: scenario.path.display().to_string(),
-                message: error.to_string(),
-            }),
+            Ok(outcome) => entries.push(Entry { scenario: scenario.spec.clone(), folder: scenario.stem(), outcome }),
+            Err(error) => failures
+                .push(ScenarioFailure { scenario: scenario.path.display().to_string(), message: error.to_string() }),
         }
     }
     progress(total, total, "");
-    let rows: Vec<ValidationRow> = entries
-        .iter()
-        .flat_map(|entry| entry.outcome.rows.iter().cloned())
-        .collect();
+    let rows: Vec<ValidationRow> = entries.iter().flat_map(|entry| entry.outcome.rows.iter().cloned()).collect();
     write_json(&options.out_dir.join("validation.json"), &rows)?;
     let report_dir = options.out_dir.join("report");
     prepare_output_dir(&report_dir, true)?;
     let html = report::html(&entries, &options.out_dir);
-    write_atomic(&report_dir.join("index.html"), |writer| {
-        writer.write_all(html.as_bytes())
-    })?;
+    write_atomic(&report_dir.join("index.html"), |writer| writer.write_all(html.as_bytes()))?;
     let markdown = report::markdown(&entries, &failures);
     let mut validation_doc_stale = false;
     let mut validation_doc_written = false;
@@ -143,18 +125,13 @@ pub fn reproduce(
             let committed = std::fs::read_to_string(&options.validation_doc).unwrap_or_default();
             validation_doc_stale = committed != markdown;
         } else {
-            write_atomic(&options.validation_doc, |writer| {
-                writer.write_all(markdown.as_bytes())
-            })?;
+            write_atomic(&options.validation_doc, |writer| writer.write_all(markdown.as_bytes()))?;
             validation_doc_written = true;
         }
     }
     Ok(ReproduceOutcome {
         scenarios_run: entries.len(),
-        figures_written: entries
-            .iter()
-            .map(|entry| entry.outcome.figures.len())
-            .sum(),
+        figures_written: entries.iter().map(|entry| entry.outcome.figures.len()).sum(),
         rows,
         failures,
         validation_doc_stale,

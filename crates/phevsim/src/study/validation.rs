@@ -10,7 +10,7 @@ use crate::units;
 /// The tolerance a row is checked against.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Tolerance {
-    /// `thesis` or `empirical`.
+    /// `thesis`, `empirical` or `analytic`.
     pub against: &'static str,
     /// Largest accepted |phevsim − reference| / |reference|.
     pub relative: f64,
@@ -24,13 +24,16 @@ pub struct ValidationRow {
     pub unit: &'static str,
     pub thesis: Option<f64>,
     pub empirical: Option<f64>,
+    /// An analytic reference value, where the check has one.
+    pub analytic: Option<f64>,
     pub phevsim: f64,
     pub tolerance: Option<Tolerance>,
     /// `None` when there is no tolerance to check.
     pub pass: Option<bool>,
 }
 
-/// Relative error of `value` against `reference`.
+/// Relative error of `value` against `reference`; against a zero
+/// reference, the absolute value.
 pub fn relative_error(value: f64, reference: f64) -> f64 {
     if reference == 0.0 {
         value.abs()
@@ -46,31 +49,18 @@ pub(super) fn rows(spec: &ScenarioSpec, metrics: &Metrics) -> Vec<ValidationRow>
         .map(|(name, value)| {
             let thesis = spec.thesis.get(name);
             let empirical = spec.empirical.get(name);
-            let tolerance = thesis
-                .and_then(|reference| {
-                    reference.tolerance.map(|relative| {
-                        (
-                            Tolerance {
-                                against: "thesis",
-                                relative,
-                            },
-                            reference.value,
-                        )
-                    })
-                })
-                .or_else(|| {
-                    empirical.and_then(|reference| {
-                        reference.tolerance.map(|relative| {
-                            (
-                                Tolerance {
-                                    against: "empirical",
-                                    relative,
-                                },
-                                reference.value,
-                            )
-                        })
-                    })
-                });
+            let analytic = spec.analytic.get(name);
+            // Validation allows at most one tolerance per quantity.
+            let tolerance = [
+                ("thesis", thesis.map(|r| (r.value, r.tolerance))),
+                ("empirical", empirical.map(|r| (r.value, r.tolerance))),
+                ("analytic", analytic.map(|r| (r.value, r.tolerance))),
+            ]
+            .into_iter()
+            .find_map(|(against, reference)| match reference {
+                Some((reference, Some(relative))) => Some((Tolerance { against, relative }, reference)),
+                _ => None,
+            });
             let pass = tolerance.as_ref().map(|(tolerance, reference)| {
                 value.is_finite() && relative_error(*value, *reference) <= tolerance.relative
             });
@@ -80,6 +70,7 @@ pub(super) fn rows(spec: &ScenarioSpec, metrics: &Metrics) -> Vec<ValidationRow>
                 unit: units::unit_of_name(name),
                 thesis: thesis.map(|reference| reference.value),
                 empirical: empirical.map(|reference| reference.value),
+                analytic: analytic.map(|reference| reference.value),
                 phevsim: *value,
                 tolerance: tolerance.map(|(tolerance, _)| tolerance),
                 pass,

@@ -23,9 +23,7 @@
 mod coefficients;
 mod slip;
 
-pub use coefficients::{
-    lateral_set, longitudinal_set, BAKKER_1987_LATERAL, BAKKER_1987_LONGITUDINAL, THESIS_TABLE_A2,
-};
+pub use coefficients::{lateral_set, longitudinal_set, BAKKER_1987_LATERAL, BAKKER_1987_LONGITUDINAL, THESIS_TABLE_A2};
 pub use slip::{low_speed_damping_force_n, slip_angle_state_rate, slip_ratio_rate};
 
 use crate::config::vehicle::TireSpec;
@@ -49,8 +47,7 @@ impl Shape {
     /// y(x + S_h) + S_v.
     pub fn evaluate(&self, x: f64) -> f64 {
         let bx = self.stiffness * (x + self.horizontal_shift);
-        self.peak * (self.shape * (bx - self.curvature * (bx - bx.atan())).atan()).sin()
-            + self.vertical_shift
+        self.peak * (self.shape * (bx - self.curvature * (bx - bx.atan())).atan()).sin() + self.vertical_shift
     }
 }
 
@@ -87,11 +84,7 @@ impl TireParams {
             )
         })?;
         let lateral = lateral_set(&spec.lateral_coefficients).ok_or_else(|| {
-            Error::invalid(
-                "tires.lateral_coefficients",
-                &spec.lateral_coefficients,
-                "unknown coefficient set",
-            )
+            Error::invalid("tires.lateral_coefficients", &spec.lateral_coefficients, "unknown coefficient set")
         })?;
         Ok(TireParams {
             longitudinal,
@@ -152,9 +145,7 @@ impl TireParams {
         if load_n < MIN_LOAD_N {
             return 0.0;
         }
-        -self
-            .lateral_shape(load_n)
-            .evaluate(slip_angle_rad.to_degrees())
+        -self.lateral_shape(load_n).evaluate(slip_angle_rad.to_degrees())
     }
 
     /// Longitudinal slip stiffness dF_x/dκ at zero slip, N per unit slip.
@@ -179,19 +170,12 @@ impl TireParams {
         let lateral_shape = self.lateral_shape(load_n);
         let longitudinal_n = longitudinal_shape.evaluate(100.0 * slip_ratio);
         let lateral_n = -lateral_shape.evaluate(slip_angle_rad.to_degrees());
-        let usage = (longitudinal_n / longitudinal_shape.peak).powi(2)
-            + (lateral_n / lateral_shape.peak).powi(2);
+        let usage = (longitudinal_n / longitudinal_shape.peak).powi(2) + (lateral_n / lateral_shape.peak).powi(2);
         if usage > 1.0 {
             let scale = usage.sqrt().recip();
-            TireForces {
-                longitudinal_n: longitudinal_n * scale,
-                lateral_n: lateral_n * scale,
-            }
+            TireForces { longitudinal_n: longitudinal_n * scale, lateral_n: lateral_n * scale }
         } else {
-            TireForces {
-                longitudinal_n,
-                lateral_n,
-            }
+            TireForces { longitudinal_n, lateral_n }
         }
     }
 }
@@ -248,16 +232,10 @@ mod tests {
     fn thesis_curves_match_the_guide_table() {
         // GUIDE section 3: peak Fx and slip at the peak for Table A.2.
         let tire = thesis_tire();
-        for (load_kn, peak_n, slip_percent) in [
-            (2.0, 2510.0, 17.7),
-            (4.0, 4640.0, 14.5),
-            (6.0, 6390.0, 11.7),
-            (8.0, 7750.0, 9.3),
-        ] {
-            let (slip, force) = first_peak(
-                |slip| tire.pure_longitudinal_force_n(load_kn * 1000.0, slip),
-                1.0,
-            );
+        for (load_kn, peak_n, slip_percent) in
+            [(2.0, 2510.0, 17.7), (4.0, 4640.0, 14.5), (6.0, 6390.0, 11.7), (8.0, 7750.0, 9.3)]
+        {
+            let (slip, force) = first_peak(|slip| tire.pure_longitudinal_force_n(load_kn * 1000.0, slip), 1.0);
             assert_relative_eq!(force, peak_n, max_relative = 0.01);
             assert_relative_eq!(slip * 100.0, slip_percent, max_relative = 0.01);
         }
@@ -265,10 +243,7 @@ mod tests {
 
     #[test]
     fn curve_shape_is_odd_zero_at_zero_and_saturates() {
-        let tire = TireParams {
-            longitudinal: BAKKER_1987_LONGITUDINAL,
-            ..thesis_tire()
-        };
+        let tire = TireParams { longitudinal: BAKKER_1987_LONGITUDINAL, ..thesis_tire() };
         let load = 4000.0;
         assert_relative_eq!(tire.pure_longitudinal_force_n(load, 0.0), 0.0);
         assert_relative_eq!(
@@ -278,14 +253,9 @@ mod tests {
         );
         // Slope at the origin is BCD: compare with a finite difference.
         let slope = tire.pure_longitudinal_force_n(load, 1e-6) / 1e-6;
-        assert_relative_eq!(
-            slope,
-            tire.longitudinal_stiffness_n(load),
-            max_relative = 1e-4
-        );
+        assert_relative_eq!(slope, tire.longitudinal_stiffness_n(load), max_relative = 1e-4);
         // The Bakker set is single-humped: past the peak it falls monotonically.
-        let (slip_at_peak, peak) =
-            first_peak(|slip| tire.pure_longitudinal_force_n(load, slip), 1.0);
+        let (slip_at_peak, peak) = first_peak(|slip| tire.pure_longitudinal_force_n(load, slip), 1.0);
         assert!(peak <= tire.longitudinal_shape(load).peak + 1e-9);
         assert!(tire.pure_longitudinal_force_n(load, 1.0) < peak);
         assert!(slip_at_peak > 0.05 && slip_at_peak < 0.2);
@@ -307,10 +277,7 @@ mod tests {
     fn combined_forces_stay_inside_the_friction_ellipse() {
         let tire = thesis_tire();
         let load = 5000.0;
-        let (dx, dy) = (
-            tire.longitudinal_shape(load).peak,
-            tire.lateral_shape(load).peak,
-        );
+        let (dx, dy) = (tire.longitudinal_shape(load).peak, tire.lateral_shape(load).peak);
         for slip in [-1.0, -0.2, 0.0, 0.1, 0.3] {
             for angle in [-0.3, -0.05, 0.0, 0.02, 0.2] {
                 let forces = tire.forces(load, slip, angle);
@@ -320,10 +287,7 @@ mod tests {
         }
         // Small combined slips are the pure forces.
         let small = tire.forces(load, 0.01, 0.005);
-        assert_relative_eq!(
-            small.longitudinal_n,
-            tire.pure_longitudinal_force_n(load, 0.01)
-        );
+        assert_relative_eq!(small.longitudinal_n, tire.pure_longitudinal_force_n(load, 0.01));
         assert_eq!(tire.forces(0.0, 0.1, 0.1), TireForces::default());
     }
 }

@@ -22,15 +22,31 @@
 //! which gives the wheel mode a damping ratio near ζ at standstill and fades
 //! out above v_0. It always dissipates energy.
 
-/// dκ/dt of eq. 3.4, 1/s.
+/// Slip beyond which the tread slides rather than deflects, for the
+/// standstill relaxation below.
+pub const SLIDING_SLIP_RATIO: f64 = 0.2;
+
+/// Speed at which slip beyond sliding relaxes at standstill, m/s: with
+/// σ = 0.3 m the excess decays in about 60 ms.
+pub const SLIDING_RELAXATION_SPEED_MPS: f64 = 5.0;
+
+/// dκ/dt of eq. 3.4, 1/s, with a standstill correction: at rest κ·σ is
+/// the tread's deflection, and a slip beyond sliding (|κ| > 0.2) is not a
+/// deflection the tire can store. The excess relaxes at
+/// `SLIDING_RELAXATION_SPEED_MPS`/σ, weighted by w = 1/(1 + (v/v₀)²) so that
+/// it vanishes at speed; without it a wheel locked at κ = −1 would spring
+/// the stopped car back as if its tread were deflected by σ = 0.3 m.
 pub fn slip_ratio_rate(
     relaxation_length_m: f64,
+    fade_speed_mps: f64,
     contact_speed_mps: f64,
     circumferential_speed_mps: f64,
     slip_ratio: f64,
 ) -> f64 {
-    (circumferential_speed_mps - contact_speed_mps - contact_speed_mps.abs() * slip_ratio)
-        / relaxation_length_m
+    let relaxation = circumferential_speed_mps - contact_speed_mps - contact_speed_mps.abs() * slip_ratio;
+    let excess = (slip_ratio.abs() - SLIDING_SLIP_RATIO).max(0.0) * slip_ratio.signum();
+    let ratio = contact_speed_mps / fade_speed_mps;
+    (relaxation - excess * SLIDING_RELAXATION_SPEED_MPS / (1.0 + ratio * ratio)) / relaxation_length_m
 }
 
 /// dβ/dt for β = tan α, 1/s.
@@ -68,16 +84,17 @@ mod tests {
     #[test]
     fn steady_state_is_eq_3_3_forward_and_reverse() {
         // At κ = (ωr − v)/|v| the rate vanishes, in either direction.
-        for (speed, circumferential) in [(20.0, 21.0), (-5.0, -4.0), (3.0, 0.0)] {
+        for (speed, circumferential) in [(20.0, 21.0), (-5.0, -4.0), (3.0, 2.8)] {
             let steady = (circumferential - speed) / f64::abs(speed);
-            assert_relative_eq!(
-                slip_ratio_rate(0.3, speed, circumferential, steady),
-                0.0,
-                epsilon = 1e-12
-            );
+            assert_relative_eq!(slip_ratio_rate(0.3, 1.0, speed, circumferential, steady), 0.0, epsilon = 1e-12);
         }
         // At standstill the slip integrates the slip velocity: finite.
-        assert_relative_eq!(slip_ratio_rate(0.3, 0.0, 0.03, 0.5), 0.1);
+        assert_relative_eq!(slip_ratio_rate(0.3, 1.0, 0.0, 0.03, 0.1), 0.1);
+        // A locked wheel at speed still tends to κ = −1 (the correction is
+        // 1/(1 + 400) of its standstill size at 20 m/s)...
+        assert!(slip_ratio_rate(0.3, 1.0, 20.0, 0.0, -0.99) < 0.0);
+        // ...while at rest a slip beyond sliding relaxes back.
+        assert!(slip_ratio_rate(0.3, 1.0, 0.0, 0.0, -1.0) > 0.0);
         assert_relative_eq!(slip_angle_state_rate(0.6, 10.0, 1.0, 0.1), 0.0);
     }
 
@@ -88,10 +105,6 @@ mod tests {
         let fast = low_speed_damping_force_n(0.7, 1.0, 1.0e5, 0.3, 10.0, 20.0, -0.01);
         assert!(fast.abs() < at_rest.abs() / 100.0);
         // ζ = 0.7 of √(k m): c = 2·0.7·√(1e5/0.3·10).
-        assert_relative_eq!(
-            at_rest,
-            -0.01 * 2.0 * 0.7 * (1.0e5f64 / 0.3 * 10.0).sqrt(),
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(at_rest, -0.01 * 2.0 * 0.7 * (1.0e5f64 / 0.3 * 10.0).sqrt(), max_relative = 1e-12);
     }
 }

@@ -26,6 +26,12 @@ pub struct ChassisSpec {
     pub roll_axis_to_cg_m: f64,
     pub track_width_front_m: f64,
     pub track_width_rear_m: f64,
+    /// Body width, for the ISO 3888-1 lane widths and cone checks, m.
+    pub overall_width_m: f64,
+    /// Body length ahead of the front axle, m.
+    pub front_overhang_m: f64,
+    /// Body length behind the rear axle, m.
+    pub rear_overhang_m: f64,
     pub unsprung_mass_front_kg: f64,
     pub unsprung_mass_rear_kg: f64,
     /// Roll stiffness of the front axle, springs plus anti-roll bar, N·m/rad.
@@ -42,22 +48,23 @@ impl ChassisSpec {
         section.within("rotating_mass_factor", self.rotating_mass_factor, 1.0, 2.0)?;
         section.positive("yaw_inertia_kgm2", self.yaw_inertia_kgm2)?;
         section.positive("roll_inertia_kgm2", self.roll_inertia_kgm2)?;
-        section.finite(
-            "roll_yaw_product_of_inertia_kgm2",
-            self.roll_yaw_product_of_inertia_kgm2,
-        )?;
+        section.finite("roll_yaw_product_of_inertia_kgm2", self.roll_yaw_product_of_inertia_kgm2)?;
         section.positive("cg_to_front_axle_m", self.cg_to_front_axle_m)?;
         section.positive("cg_to_rear_axle_m", self.cg_to_rear_axle_m)?;
         section.positive("cg_height_m", self.cg_height_m)?;
         section.non_negative("roll_axis_to_cg_m", self.roll_axis_to_cg_m)?;
-        section.less(
-            "roll_axis_to_cg_m",
-            self.roll_axis_to_cg_m,
-            "cg_height_m",
-            self.cg_height_m,
-        )?;
+        section.less("roll_axis_to_cg_m", self.roll_axis_to_cg_m, "cg_height_m", self.cg_height_m)?;
         section.positive("track_width_front_m", self.track_width_front_m)?;
         section.positive("track_width_rear_m", self.track_width_rear_m)?;
+        section.positive("overall_width_m", self.overall_width_m)?;
+        section.less(
+            "track_width_front_m",
+            self.track_width_front_m.max(self.track_width_rear_m),
+            "overall_width_m",
+            self.overall_width_m,
+        )?;
+        section.non_negative("front_overhang_m", self.front_overhang_m)?;
+        section.non_negative("rear_overhang_m", self.rear_overhang_m)?;
         section.non_negative("unsprung_mass_front_kg", self.unsprung_mass_front_kg)?;
         section.non_negative("unsprung_mass_rear_kg", self.unsprung_mass_rear_kg)?;
         section.less(
@@ -66,35 +73,19 @@ impl ChassisSpec {
             "mass_kg",
             self.mass_kg,
         )?;
-        section.positive(
-            "roll_stiffness_front_nm_per_rad",
-            self.roll_stiffness_front_nm_per_rad,
-        )?;
-        section.positive(
-            "roll_stiffness_rear_nm_per_rad",
-            self.roll_stiffness_rear_nm_per_rad,
-        )?;
-        section.non_negative(
-            "roll_damping_front_nms_per_rad",
-            self.roll_damping_front_nms_per_rad,
-        )?;
-        section.non_negative(
-            "roll_damping_rear_nms_per_rad",
-            self.roll_damping_rear_nms_per_rad,
-        )?;
+        section.positive("roll_stiffness_front_nm_per_rad", self.roll_stiffness_front_nm_per_rad)?;
+        section.positive("roll_stiffness_rear_nm_per_rad", self.roll_stiffness_rear_nm_per_rad)?;
+        section.non_negative("roll_damping_front_nms_per_rad", self.roll_damping_front_nms_per_rad)?;
+        section.non_negative("roll_damping_rear_nms_per_rad", self.roll_damping_rear_nms_per_rad)?;
         // The roll must be statically stable: K_total > m_s·g·h (eq. 3.13).
-        let sprung_mass_kg =
-            self.mass_kg - self.unsprung_mass_front_kg - self.unsprung_mass_rear_kg;
-        let overturning_nm_per_rad =
-            sprung_mass_kg * crate::units::GRAVITY_MPS2 * self.roll_axis_to_cg_m;
+        let sprung_mass_kg = self.mass_kg - self.unsprung_mass_front_kg - self.unsprung_mass_rear_kg;
+        let overturning_nm_per_rad = sprung_mass_kg * crate::units::GRAVITY_MPS2 * self.roll_axis_to_cg_m;
         let stiffness = self.roll_stiffness_front_nm_per_rad + self.roll_stiffness_rear_nm_per_rad;
         if stiffness <= overturning_nm_per_rad {
             return Err(section.fail(
                 "roll_stiffness_front_nm_per_rad",
                 self.roll_stiffness_front_nm_per_rad,
-                &format!(
-                    "front plus rear roll stiffness must exceed m_s·g·h = {overturning_nm_per_rad:.0} N·m/rad"
-                ),
+                &format!("front plus rear roll stiffness must exceed m_s·g·h = {overturning_nm_per_rad:.0} N·m/rad"),
             ));
         }
         Ok(())
@@ -154,54 +145,19 @@ impl TireSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
         section.positive("rolling_radius_m", self.rolling_radius_m)?;
         section.positive("wheel_inertia_kgm2", self.wheel_inertia_kgm2)?;
-        section.within(
-            "rolling_resistance_coefficient",
-            self.rolling_resistance_coefficient,
-            0.0,
-            0.1,
-        )?;
+        section.within("rolling_resistance_coefficient", self.rolling_resistance_coefficient, 0.0, 0.1)?;
         for (key, value, known) in [
-            (
-                "longitudinal_coefficients",
-                &self.longitudinal_coefficients,
-                LONGITUDINAL_SETS,
-            ),
-            (
-                "lateral_coefficients",
-                &self.lateral_coefficients,
-                LATERAL_SETS,
-            ),
+            ("longitudinal_coefficients", &self.longitudinal_coefficients, LONGITUDINAL_SETS),
+            ("lateral_coefficients", &self.lateral_coefficients, LATERAL_SETS),
             ("combined_slip", &self.combined_slip, COMBINED_SLIP_METHODS),
         ] {
             if !known.contains(&value.as_str()) {
-                return Err(section.fail(
-                    key,
-                    format!("\"{value}\""),
-                    &format!("must be one of {known:?}"),
-                ));
+                return Err(section.fail(key, format!("\"{value}\""), &format!("must be one of {known:?}")));
             }
         }
-        section.within(
-            "longitudinal_relaxation_length_m",
-            self.longitudinal_relaxation_length_m,
-            0.01,
-            1.0,
-        )?;
-        section.within(
-            "lateral_relaxation_length_m",
-            self.lateral_relaxation_length_m,
-            0.01,
-            2.0,
-        )?;
-        section.within(
-            "low_speed_damping_ratio",
-            self.low_speed_damping_ratio,
-            0.0,
-            2.0,
-        )?;
-        section.positive(
-            "low_speed_damping_speed_mps",
-            self.low_speed_damping_speed_mps,
-        )
+        section.within("longitudinal_relaxation_length_m", self.longitudinal_relaxation_length_m, 0.01, 1.0)?;
+        section.within("lateral_relaxation_length_m", self.lateral_relaxation_length_m, 0.01, 2.0)?;
+        section.within("low_speed_damping_ratio", self.low_speed_damping_ratio, 0.0, 2.0)?;
+        section.positive("low_speed_damping_speed_mps", self.low_speed_damping_speed_mps)
     }
 }

@@ -128,24 +128,15 @@ impl ControlSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
         section.within("control_period_s", self.control_period_s, 1e-4, 1.0)?;
         let driver = Section::new("control.driver");
-        driver.non_negative(
-            "proportional_gain_s_per_m",
-            self.driver.proportional_gain_s_per_m,
-        )?;
+        driver.non_negative("proportional_gain_s_per_m", self.driver.proportional_gain_s_per_m)?;
         driver.non_negative("integral_gain_per_m", self.driver.integral_gain_per_m)?;
-        driver.non_negative(
-            "derivative_gain_s2_per_m",
-            self.driver.derivative_gain_s2_per_m,
-        )?;
+        driver.non_negative("derivative_gain_s2_per_m", self.driver.derivative_gain_s2_per_m)?;
         driver.within("aggressiveness", self.driver.aggressiveness, 0.05, 20.0)?;
         driver.within("preview_time_s", self.driver.preview_time_s, 0.0, 10.0)?;
         if let Some(hybrid) = &self.hybrid {
             let hybrid_section = Section::new("control.hybrid");
             hybrid_section.non_negative("bsfc_battery_weight", hybrid.bsfc_battery_weight)?;
-            hybrid_section.non_negative(
-                "bsfc_ultracapacitor_weight",
-                hybrid.bsfc_ultracapacitor_weight,
-            )?;
+            hybrid_section.non_negative("bsfc_ultracapacitor_weight", hybrid.bsfc_ultracapacitor_weight)?;
             if hybrid.bsfc_battery_weight + hybrid.bsfc_ultracapacitor_weight <= 0.0 {
                 return Err(hybrid_section.fail(
                     "bsfc_battery_weight",
@@ -153,31 +144,15 @@ impl ControlSpec {
                     "c1 + c2 must be > 0",
                 ));
             }
-            hybrid_section.within(
-                "bsfc_shape_exponent",
-                hybrid.bsfc_shape_exponent,
-                -20.0,
-                20.0,
-            )?;
-            hybrid_section.within(
-                "charge_sustaining_soc",
-                hybrid.charge_sustaining_soc,
-                0.0,
-                1.0,
-            )?;
-            hybrid_section
-                .non_negative("engine_on_min_speed_mps", hybrid.engine_on_min_speed_mps)?;
+            hybrid_section.within("bsfc_shape_exponent", hybrid.bsfc_shape_exponent, -20.0, 20.0)?;
+            hybrid_section.within("charge_sustaining_soc", hybrid.charge_sustaining_soc, 0.0, 1.0)?;
+            hybrid_section.non_negative("engine_on_min_speed_mps", hybrid.engine_on_min_speed_mps)?;
             hybrid_section.non_negative("engine_min_dwell_s", hybrid.engine_min_dwell_s)?;
         }
         if let Some(regen) = &self.regen {
             let regen_section = Section::new("control.regen");
             regen_section.non_negative("min_speed_mps", regen.min_speed_mps)?;
-            regen_section.within(
-                "design_adhesion_coefficient",
-                regen.design_adhesion_coefficient,
-                0.05,
-                1.5,
-            )?;
+            regen_section.within("design_adhesion_coefficient", regen.design_adhesion_coefficient, 0.05, 1.5)?;
         }
         if let Some(pps) = &self.pps {
             let pps_section = Section::new("control.pps");
@@ -191,16 +166,8 @@ impl ControlSpec {
                     &format!("battery_share + ultracapacitor_share must be 1, is {total}"),
                 ));
             }
-            pps_section.positive(
-                "full_regeneration_speed_mps",
-                pps.full_regeneration_speed_mps,
-            )?;
-            pps_section.within(
-                "ultracapacitor_soc_min",
-                pps.ultracapacitor_soc_min,
-                0.0,
-                1.0,
-            )?;
+            pps_section.positive("full_regeneration_speed_mps", pps.full_regeneration_speed_mps)?;
+            pps_section.within("ultracapacitor_soc_min", pps.ultracapacitor_soc_min, 0.0, 1.0)?;
             pps_section.within("battery_soc_high", pps.battery_soc_high, 0.0, 1.0)?;
             pps_section.non_negative("max_recharge_current_a", pps.max_recharge_current_a)?;
         }

@@ -60,55 +60,31 @@ impl MotorSpec {
         section.positive("peak_torque_nm", self.peak_torque_nm)?;
         section.positive("peak_power_w", self.peak_power_w)?;
         section.positive("continuous_power_w", self.continuous_power_w)?;
-        section.less(
-            "continuous_power_w",
-            self.continuous_power_w,
-            "peak_power_w",
-            self.peak_power_w + 1e-9,
-        )?;
+        section.less("continuous_power_w", self.continuous_power_w, "peak_power_w", self.peak_power_w + 1e-9)?;
         section.positive("max_speed_rpm", self.max_speed_rpm)?;
         let base_speed_rpm = crate::units::rpm_from_radps(self.peak_power_w / self.peak_torque_nm);
         section.less("max_speed_rpm", base_speed_rpm, "max_speed_rpm", self.max_speed_rpm).map_err(|_| {
-            section.fail("max_speed_rpm", self.max_speed_rpm, &format!("must exceed the base speed {base_speed_rpm:.0} rpm = peak_power_w / peak_torque_nm"))
+            section.fail(
+                "max_speed_rpm",
+                self.max_speed_rpm,
+                &format!("must exceed the base speed {base_speed_rpm:.0} rpm = peak_power_w / peak_torque_nm"),
+            )
         })?;
         section.positive("gear_ratio", self.gear_ratio)?;
         section.efficiency("gear_efficiency", self.gear_efficiency)?;
         section.non_negative("rotor_inertia_kgm2", self.rotor_inertia_kgm2)?;
         section.non_negative("torque_time_constant_s", self.torque_time_constant_s)?;
         let losses = Section::new("motor.losses");
-        losses.non_negative(
-            "copper_loss_at_peak_torque_w",
-            self.losses.copper_loss_at_peak_torque_w,
-        )?;
-        losses.non_negative(
-            "iron_loss_at_max_speed_w",
-            self.losses.iron_loss_at_max_speed_w,
-        )?;
-        losses.non_negative(
-            "friction_loss_at_max_speed_w",
-            self.losses.friction_loss_at_max_speed_w,
-        )?;
-        losses.non_negative(
-            "inverter_constant_loss_w",
-            self.losses.inverter_constant_loss_w,
-        )?;
-        losses.within(
-            "inverter_loss_fraction",
-            self.losses.inverter_loss_fraction,
-            0.0,
-            0.2,
-        )?;
+        losses.non_negative("copper_loss_at_peak_torque_w", self.losses.copper_loss_at_peak_torque_w)?;
+        losses.non_negative("iron_loss_at_max_speed_w", self.losses.iron_loss_at_max_speed_w)?;
+        losses.non_negative("friction_loss_at_max_speed_w", self.losses.friction_loss_at_max_speed_w)?;
+        losses.non_negative("inverter_constant_loss_w", self.losses.inverter_constant_loss_w)?;
+        losses.within("inverter_loss_fraction", self.losses.inverter_loss_fraction, 0.0, 0.2)?;
         if let Some(map) = &self.efficiency_map {
             let map_section = Section::new("motor.efficiency_map");
             validate_axis(map_section, "speed_rpm", &map.speed_rpm, 2)?;
             validate_axis(map_section, "torque_nm", &map.torque_nm, 2)?;
-            validate_grid(
-                map_section,
-                "efficiency",
-                &map.efficiency,
-                map.speed_rpm.len(),
-                map.torque_nm.len(),
-            )?;
+            validate_grid(map_section, "efficiency", &map.efficiency, map.speed_rpm.len(), map.torque_nm.len())?;
             for (row, values) in map.efficiency.iter().enumerate() {
                 for (column, value) in values.iter().enumerate() {
                     map_section.efficiency(&format!("efficiency[{row}][{column}]"), *value)?;
@@ -167,27 +143,14 @@ impl BatterySpec {
         let tables = Section::new("battery.tables");
         validate_axis(tables, "soc", &self.tables.soc, 2)?;
         validate_axis(tables, "temperature_k", &self.tables.temperature_k, 1)?;
-        let (soc_first, soc_last) = (
-            self.tables.soc[0],
-            self.tables.soc[self.tables.soc.len() - 1],
-        );
+        let (soc_first, soc_last) = (self.tables.soc[0], self.tables.soc[self.tables.soc.len() - 1]);
         if soc_first > 0.0 || soc_last < 1.0 {
-            return Err(tables.fail(
-                "soc",
-                format!("[{soc_first}, …, {soc_last}]"),
-                "must span 0 to 1",
-            ));
+            return Err(tables.fail("soc", format!("[{soc_first}, …, {soc_last}]"), "must span 0 to 1"));
         }
         let (rows, columns) = (self.tables.temperature_k.len(), self.tables.soc.len());
         for (key, grid) in [
-            (
-                "open_circuit_voltage_v",
-                &self.tables.open_circuit_voltage_v,
-            ),
-            (
-                "discharge_resistance_ohm",
-                &self.tables.discharge_resistance_ohm,
-            ),
+            ("open_circuit_voltage_v", &self.tables.open_circuit_voltage_v),
+            ("discharge_resistance_ohm", &self.tables.discharge_resistance_ohm),
             ("charge_resistance_ohm", &self.tables.charge_resistance_ohm),
         ] {
             validate_grid(tables, key, grid, rows, columns)?;
@@ -217,20 +180,12 @@ impl BatterySpec {
             .temperature_k
             .iter()
             .enumerate()
-            .min_by(|(_, a), (_, b)| {
-                (*a - self.temperature_k)
-                    .abs()
-                    .total_cmp(&(*b - self.temperature_k).abs())
-            })
+            .min_by(|(_, a), (_, b)| (*a - self.temperature_k).abs().total_cmp(&(*b - self.temperature_k).abs()))
             .map_or(0, |(index, _)| index);
         let ocv = &self.tables.open_circuit_voltage_v[row];
         let soc = &self.tables.soc;
         // Trapezoidal mean over SOC from 0 to 1.
-        let integral: f64 = soc
-            .windows(2)
-            .zip(ocv.windows(2))
-            .map(|(s, v)| 0.5 * (v[0] + v[1]) * (s[1] - s[0]))
-            .sum();
+        let integral: f64 = soc.windows(2).zip(ocv.windows(2)).map(|(s, v)| 0.5 * (v[0] + v[1]) * (s[1] - s[0])).sum();
         integral * f64::from(self.cells_in_series)
     }
 

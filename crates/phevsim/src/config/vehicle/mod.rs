@@ -15,16 +15,13 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 pub use chassis::{AeroSpec, ChassisSpec, TireSpec};
-pub use control::{
-    ControlSpec, DriverSpec, HybridMode, HybridSpec, PpsSpec, PpsStrategy, RegenSpec, RegenStrategy,
-};
+pub use control::{ControlSpec, DriverSpec, HybridMode, HybridSpec, PpsSpec, PpsStrategy, RegenSpec, RegenStrategy};
 pub use electric::{
-    BatterySpec, BatteryTables, DcDcSpec, MotorEfficiencyTable, MotorLossSpec, MotorSpec,
-    UltracapacitorSpec,
+    BatterySpec, BatteryTables, DcDcSpec, MotorEfficiencyTable, MotorLossSpec, MotorSpec, UltracapacitorSpec,
 };
 pub use powertrain::{
-    AbsSpec, BrakeSpec, DrivelineLayout, DrivelineSpec, EngineSpec, FuelMapTable,
-    ShiftScheduleSpec, TorqueConverterSpec, TransmissionSpec,
+    AbsSpec, BrakeSpec, DrivelineLayout, DrivelineSpec, EngineSpec, FuelMapTable, ShiftScheduleSpec,
+    TorqueConverterSpec, TransmissionSpec,
 };
 
 use crate::cycle::RoadLoad;
@@ -57,14 +54,8 @@ pub struct VehicleSpec {
 }
 
 const BUILTINS: &[(&str, &str)] = &[
-    (
-        "pacifica-stock",
-        include_str!("../../../../../data/vehicles/pacifica-stock.toml"),
-    ),
-    (
-        "pacifica-phev",
-        include_str!("../../../../../data/vehicles/pacifica-phev.toml"),
-    ),
+    ("pacifica-stock", include_str!("../../../../../data/vehicles/pacifica-stock.toml")),
+    ("pacifica-phev", include_str!("../../../../../data/vehicles/pacifica-phev.toml")),
 ];
 
 /// The name of the default vehicle.
@@ -79,10 +70,7 @@ impl VehicleSpec {
     /// Parses and validates spec text; `label` names it in errors.
     pub fn from_toml(label: &str, text: &str) -> Result<Self> {
         let spec: VehicleSpec = super::parse_toml(label, text)?;
-        spec.validate().map_err(|error| Error::InFile {
-            path: label.to_string(),
-            source: Box::new(error),
-        })?;
+        spec.validate().map_err(|error| Error::InFile { path: label.to_string(), source: Box::new(error) })?;
         Ok(spec)
     }
 
@@ -133,8 +121,7 @@ impl VehicleSpec {
         self.aero.validate(Section::new("aero"))?;
         self.tires.validate(Section::new("tires"))?;
         self.engine.validate(Section::new("engine"))?;
-        self.torque_converter
-            .validate(Section::new("torque_converter"))?;
+        self.torque_converter.validate(Section::new("torque_converter"))?;
         self.transmission.validate(Section::new("transmission"))?;
         self.driveline.validate(Section::new("driveline"))?;
         self.brakes.validate(Section::new("brakes"))?;
@@ -182,11 +169,7 @@ impl VehicleSpec {
         if self.ultracapacitor.is_some() != self.dcdc.is_some() {
             return Err(Error::invalid(
                 "dcdc",
-                if self.dcdc.is_some() {
-                    "present"
-                } else {
-                    "absent"
-                },
+                if self.dcdc.is_some() { "present" } else { "absent" },
                 "an ultracapacitor and a DC/DC converter go together",
             ));
         }
@@ -211,35 +194,17 @@ impl VehicleSpec {
         let weight_n = chassis.mass_kg * crate::units::GRAVITY_MPS2;
         let mut derived = vec![
             ("wheelbase_m", wheelbase_m),
-            (
-                "static_front_axle_load_n",
-                weight_n * chassis.cg_to_rear_axle_m / wheelbase_m,
-            ),
-            (
-                "static_rear_axle_load_n",
-                weight_n * chassis.cg_to_front_axle_m / wheelbase_m,
-            ),
-            (
-                "drag_area_m2",
-                self.aero.drag_coefficient * self.aero.frontal_area_m2,
-            ),
+            ("static_front_axle_load_n", weight_n * chassis.cg_to_rear_axle_m / wheelbase_m),
+            ("static_rear_axle_load_n", weight_n * chassis.cg_to_front_axle_m / wheelbase_m),
+            ("drag_area_m2", self.aero.drag_coefficient * self.aero.frontal_area_m2),
         ];
         if let Some(battery) = &self.battery {
             derived.push(("battery_nominal_voltage_v", battery.nominal_voltage_v()));
-            derived.push((
-                "battery_energy_kwh",
-                battery.nominal_energy_j() / crate::units::KWH_J,
-            ));
+            derived.push(("battery_energy_kwh", battery.nominal_energy_j() / crate::units::KWH_J));
         }
         if let Some(ultracapacitor) = &self.ultracapacitor {
-            derived.push((
-                "ultracapacitor_charge_ah",
-                ultracapacitor.charge_c() / crate::units::HOUR_S,
-            ));
-            derived.push((
-                "ultracapacitor_energy_wh",
-                ultracapacitor.energy_j() / crate::units::HOUR_S,
-            ));
+            derived.push(("ultracapacitor_charge_ah", ultracapacitor.charge_c() / crate::units::HOUR_S));
+            derived.push(("ultracapacitor_energy_wh", ultracapacitor.energy_j() / crate::units::HOUR_S));
         }
         derived
     }
@@ -279,10 +244,7 @@ mod tests {
         assert_eq!(spec.aero.frontal_area_m2, 2.84);
         assert_eq!(spec.transmission.gear_ratios, vec![2.84, 1.57, 1.0, 0.69]);
         let motor = spec.motor.as_ref().unwrap();
-        assert_eq!(
-            (motor.peak_torque_nm, motor.peak_power_w, motor.gear_ratio),
-            (190.0, 67_000.0, 17.5)
-        );
+        assert_eq!((motor.peak_torque_nm, motor.peak_power_w, motor.gear_ratio), (190.0, 67_000.0, 17.5));
         let battery = spec.battery.as_ref().unwrap();
         assert_eq!(battery.capacity_ah, 35.0);
         // 35 Ah at about 271 V is the thesis's 9.5 kWh.
@@ -295,24 +257,18 @@ mod tests {
     #[test]
     fn validation_names_key_value_and_rule() {
         let text = stock_text().replace("mass_kg = 2299.0", "mass_kg = -5.0");
-        let message = VehicleSpec::from_toml("v.toml", &text)
-            .unwrap_err()
-            .to_string();
+        let message = VehicleSpec::from_toml("v.toml", &text).unwrap_err().to_string();
         assert_eq!(message, "v.toml: chassis.mass_kg = -5: must be > 0");
     }
 
     #[test]
     fn unknown_keys_and_wrong_types_name_the_line_and_key() {
         let text = stock_text().replace("[chassis]\n", "[chassis]\nmass_lb = 3\n");
-        let message = VehicleSpec::from_toml("v.toml", &text)
-            .unwrap_err()
-            .to_string();
+        let message = VehicleSpec::from_toml("v.toml", &text).unwrap_err().to_string();
         assert!(message.contains("unknown field `mass_lb`"), "{message}");
         assert!(message.starts_with("v.toml:"), "{message}");
         let text = stock_text().replace("mass_kg = 2299.0", "mass_kg = \"heavy\"");
-        let message = VehicleSpec::from_toml("v.toml", &text)
-            .unwrap_err()
-            .to_string();
+        let message = VehicleSpec::from_toml("v.toml", &text).unwrap_err().to_string();
         assert!(message.contains("chassis.mass_kg"), "{message}");
         assert!(message.contains("invalid type"), "{message}");
     }
@@ -320,9 +276,7 @@ mod tests {
     #[test]
     fn hybrid_layout_requires_electric_parts() {
         let text = stock_text().replace("layout = \"fwd\"", "layout = \"through-the-road\"");
-        let message = VehicleSpec::from_toml("v.toml", &text)
-            .unwrap_err()
-            .to_string();
+        let message = VehicleSpec::from_toml("v.toml", &text).unwrap_err().to_string();
         assert!(message.contains("needs a [motor] section"), "{message}");
     }
 

@@ -34,12 +34,7 @@ pub(crate) fn validate_grid(
 }
 
 /// Checks that an axis is finite and strictly increasing.
-pub(crate) fn validate_axis(
-    section: Section,
-    key: &str,
-    axis: &[f64],
-    min_len: usize,
-) -> Result<()> {
+pub(crate) fn validate_axis(section: Section, key: &str, axis: &[f64], min_len: usize) -> Result<()> {
     section.finite_list(key, axis, min_len)?;
     if let Some(index) = axis.windows(2).position(|pair| pair[1] <= pair[0]) {
         return Err(section.fail(
@@ -95,27 +90,11 @@ impl EngineSpec {
         section.positive("rated_power_w", self.rated_power_w)?;
         section.positive("peak_torque_nm", self.peak_torque_nm)?;
         section.positive("idle_speed_rpm", self.idle_speed_rpm)?;
-        section.less(
-            "idle_speed_rpm",
-            self.idle_speed_rpm,
-            "peak_torque_speed_rpm",
-            self.peak_torque_speed_rpm,
-        )?;
-        section.less(
-            "peak_torque_speed_rpm",
-            self.peak_torque_speed_rpm,
-            "rated_speed_rpm",
-            self.rated_speed_rpm,
-        )?;
-        section.less(
-            "rated_speed_rpm",
-            self.rated_speed_rpm,
-            "redline_rpm",
-            self.redline_rpm + 1e-9,
-        )?;
+        section.less("idle_speed_rpm", self.idle_speed_rpm, "peak_torque_speed_rpm", self.peak_torque_speed_rpm)?;
+        section.less("peak_torque_speed_rpm", self.peak_torque_speed_rpm, "rated_speed_rpm", self.rated_speed_rpm)?;
+        section.less("rated_speed_rpm", self.rated_speed_rpm, "redline_rpm", self.redline_rpm + 1e-9)?;
         // Rated power cannot exceed peak torque at rated speed.
-        let rated_torque_nm =
-            self.rated_power_w / crate::units::radps_from_rpm(self.rated_speed_rpm);
+        let rated_torque_nm = self.rated_power_w / crate::units::radps_from_rpm(self.rated_speed_rpm);
         if rated_torque_nm > self.peak_torque_nm {
             return Err(section.fail(
                 "rated_power_w",
@@ -126,10 +105,7 @@ impl EngineSpec {
         section.positive("inertia_kgm2", self.inertia_kgm2)?;
         section.within("indicated_efficiency", self.indicated_efficiency, 0.1, 0.6)?;
         section.finite_list("friction_mep_pa", &self.friction_mep_pa, 1)?;
-        section.positive(
-            "fuel_lower_heating_value_j_per_kg",
-            self.fuel_lower_heating_value_j_per_kg,
-        )?;
+        section.positive("fuel_lower_heating_value_j_per_kg", self.fuel_lower_heating_value_j_per_kg)?;
         section.positive("fuel_density_kg_per_l", self.fuel_density_kg_per_l)?;
         if let Some(map) = &self.fuel_map {
             let map_section = Section::new("engine.fuel_map");
@@ -167,10 +143,7 @@ pub struct TorqueConverterSpec {
 impl TorqueConverterSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
         for (key, coefficients) in [
-            (
-                "capacity_factor_coefficients",
-                &self.capacity_factor_coefficients,
-            ),
+            ("capacity_factor_coefficients", &self.capacity_factor_coefficients),
             ("torque_ratio_coefficients", &self.torque_ratio_coefficients),
         ] {
             if coefficients.len() != 5 {
@@ -182,16 +155,8 @@ impl TorqueConverterSpec {
             }
             section.finite_list(key, coefficients, 5)?;
         }
-        section.within(
-            "torque_ratio_coefficients[0]",
-            self.torque_ratio_coefficients[0],
-            1.0,
-            4.0,
-        )?;
-        section.positive(
-            "capacity_factor_coefficients[0]",
-            self.capacity_factor_coefficients[0],
-        )?;
+        section.within("torque_ratio_coefficients[0]", self.torque_ratio_coefficients[0], 1.0, 4.0)?;
+        section.positive("capacity_factor_coefficients[0]", self.capacity_factor_coefficients[0])?;
         section.within("coupling_speed_ratio", self.coupling_speed_ratio, 0.5, 1.0)?;
         section.non_negative("impeller_inertia_kgm2", self.impeller_inertia_kgm2)?;
         section.positive("turbine_inertia_kgm2", self.turbine_inertia_kgm2)?;
@@ -231,11 +196,7 @@ impl TransmissionSpec {
         for (index, ratio) in self.gear_ratios.iter().enumerate() {
             section.positive(&format!("gear_ratios[{index}]"), *ratio)?;
         }
-        if let Some(index) = self
-            .gear_ratios
-            .windows(2)
-            .position(|pair| pair[1] >= pair[0])
-        {
+        if let Some(index) = self.gear_ratios.windows(2).position(|pair| pair[1] >= pair[0]) {
             return Err(section.fail(
                 &format!("gear_ratios[{}]", index + 1),
                 self.gear_ratios[index + 1],
@@ -248,14 +209,8 @@ impl TransmissionSpec {
         let schedule = Section::new("transmission.shift_schedule");
         let upshifts = self.gear_ratios.len() - 1;
         for (key, speeds) in [
-            (
-                "upshift_light_throttle_mps",
-                &self.shift_schedule.upshift_light_throttle_mps,
-            ),
-            (
-                "upshift_full_throttle_mps",
-                &self.shift_schedule.upshift_full_throttle_mps,
-            ),
+            ("upshift_light_throttle_mps", &self.shift_schedule.upshift_light_throttle_mps),
+            ("upshift_full_throttle_mps", &self.shift_schedule.upshift_full_throttle_mps),
         ] {
             if speeds.len() != upshifts {
                 return Err(schedule.fail(
@@ -284,10 +239,7 @@ impl TransmissionSpec {
                 ));
             }
         }
-        schedule.positive(
-            "downshift_hysteresis_mps",
-            self.shift_schedule.downshift_hysteresis_mps,
-        )?;
+        schedule.positive("downshift_hysteresis_mps", self.shift_schedule.downshift_hysteresis_mps)?;
         if let Some(first) = self.shift_schedule.upshift_light_throttle_mps.first() {
             schedule.less(
                 "downshift_hysteresis_mps",
@@ -334,12 +286,7 @@ pub struct DrivelineSpec {
 
 impl DrivelineSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
-        section.within(
-            "awd_front_torque_fraction",
-            self.awd_front_torque_fraction,
-            0.0,
-            1.0,
-        )
+        section.within("awd_front_torque_fraction", self.awd_front_torque_fraction, 0.0, 1.0)
     }
 }
 
@@ -380,12 +327,7 @@ impl BrakeSpec {
         if self.friction_surfaces == 0 {
             return Err(section.fail("friction_surfaces", 0, "must be >= 1"));
         }
-        section.within(
-            "pad_friction_coefficient",
-            self.pad_friction_coefficient,
-            0.05,
-            1.0,
-        )?;
+        section.within("pad_friction_coefficient", self.pad_friction_coefficient, 0.05, 1.0)?;
         section.positive("piston_area_front_m2", self.piston_area_front_m2)?;
         section.positive("piston_area_rear_m2", self.piston_area_rear_m2)?;
         section.positive("pad_radius_front_m", self.pad_radius_front_m)?;
@@ -395,24 +337,15 @@ impl BrakeSpec {
         let abs = Section::new("brakes.abs");
         abs.within("release_slip", self.abs.release_slip, 0.01, 0.9)?;
         abs.within("reapply_slip", self.abs.reapply_slip, 0.0, 0.9)?;
-        abs.less(
-            "reapply_slip",
-            self.abs.reapply_slip,
-            "release_slip",
-            self.abs.release_slip,
-        )?;
+        abs.less("reapply_slip", self.abs.reapply_slip, "release_slip", self.abs.release_slip)?;
         abs.non_negative("min_speed_mps", self.abs.min_speed_mps)
     }
 
     /// Brake torque per unit line pressure at a front and a rear wheel,
     /// N·m/Pa (eq. 3.14 without p_b).
     pub fn torque_per_pressure_nm_per_pa(&self) -> (f64, f64) {
-        let per = |area: f64, radius: f64| {
-            f64::from(self.friction_surfaces) * self.pad_friction_coefficient * area * radius
-        };
-        (
-            per(self.piston_area_front_m2, self.pad_radius_front_m),
-            per(self.piston_area_rear_m2, self.pad_radius_rear_m),
-        )
+        let per =
+            |area: f64, radius: f64| f64::from(self.friction_surfaces) * self.pad_friction_coefficient * area * radius;
+        (per(self.piston_area_front_m2, self.pad_radius_front_m), per(self.piston_area_rear_m2, self.pad_radius_rear_m))
     }
 }

@@ -1,0 +1,399 @@
+//! The vehicle plant: body, wheels, tires and road loads.
+//!
+//! ERS body equations. With p_x = m·v_x + m_s·h·φ·r, p_y = m·v_y − m_s·h·p,
+//! the kinetic energy T = ½m(v_x² + v_y²) + m_s·h·φ·r·v_x − m_s·h·v_y·p +
+//! ½I_zz·r² + ½I_xx·p² − I_xz·p·r + Σ½I_w·ω² and the roll potential
+//! V = ½(K − m_s·g·h)·φ², Lagrange's equations in the yawing frame are
+//!
+//!   m·v̇_x + m_s·h·(φ·ṙ + 2·r·p) − m·r·v_y = ΣF_x                 (eqs. 3.6, 3.10)
+//!   m·(v̇_y + r·v_x) − m_s·h·ṗ + m_s·h·φ·r² = ΣF_y                (eqs. 3.7, 3.11)
+//!   I_zz·ṙ − I_xz·ṗ + m_s·h·φ·(v̇_x − r·v_y) − m_s·h·... = ΣM_z     (eqs. 3.8, 3.12)
+//!   I_xx·ṗ − I_xz·ṙ − m_s·h·(v̇_y + r·v_x) = (m_s·g·h − K)·φ − C·p    (eqs. 3.9, 3.13)
+//!
+//! solved each evaluation as a 4×4 linear system in (v̇_x, v̇_y, ṙ, ṗ); the
+//! exact form is in [`VehiclePlant::body_accelerations`]. The thesis's
+//! printed equations carry typos (3.6 and 3.10 both read ΣF_x); this form
+//! conserves T + V exactly when no force does work, which the tests check.
+//!
+//! Wheels (eq. 3.2): I_w·ω̇ = T_drive − r·F_x − M_rr − T_brake·sgn ω. A
+//! braked wheel that reaches ω = 0 is held there while the brake can hold
+//! it; the hold is a discrete state switched between steps (see
+//! [`OdeSystem::after_step`]), so no step straddles the switch.
+//!
+//! Loads: static axle loads, longitudinal transfer m·h_cg·a_x/L, and per
+//! axle lateral transfer (K_axle·φ + C_axle·p + m_s,axle·a_y·h_rc +
+//! m_u,axle·a_y·r)/t, with a_x, a_y lagged by a first-order filter.
+
+use super::params::ChassisParams;
+use super::road_loads::{aero_drag_force_n, rolling_resistance_moment_nm};
+use super::state::{StateIndex as S, STATE_DIMENSION};
+use crate::solver::OdeSystem;
+use crate::tire::{low_speed_damping_force_n, slip_angle_state_rate, slip_ratio_rate, TireParams};
+use crate::units::GRAVITY_MPS2;
+
+/// Which body model the plant integrates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VehicleModel {
+    /// The 5-mass longitudinal model: no lateral, yaw or roll motion.
+    Longitudinal,
+    /// The 8-DOF equivalent-roll-stiffness model.
+    Ers,
+}
+
+/// Commands held between control ticks.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelCommand {
+    /// Road-wheel steer angle of both front wheels, rad, positive left.
+    pub steer_angle_rad: f64,
+    /// Drive torque at each wheel, N·m, positive driving forward.
+    pub drive_torque_nm: [f64; 4],
+    /// Brake torque capacity at each wheel, N·m, ≥ 0.
+    pub brake_torque_nm: [f64; 4],
+}
+
+/// Everything one evaluation computes, for the rates and for recording.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Evaluation {
+    pub load_n: [f64; 4],
+    /// Tire forces in each wheel's frame, N.
+    pub longitudinal_force_n: [f64; 4],
+    pub lateral_force_n: [f64; 4],
+    pub slip_angle_rad: [f64; 4],
+    /// Torque on each wheel other than its brake: drive less tire and
+    /// rolling resistance, N·m.
+    pub wheel_torque_nm: [f64; 4],
+    /// Body-frame acceleration of the CG, m/s².
+    pub acceleration_x_mps2: f64,
+    pub acceleration_y_mps2: f64,
+    /// Power dissipated in tire slip, W (≥ 0 for a passive tire).
+    pub tire_slip_power_w: f64,
+}
+
+/// The plant: chassis, tires, commands and road grade.
+#[derive(Debug, Clone)]
+pub struct VehiclePlant {
+    pub chassis: ChassisParams,
+    pub tire: TireParams,
+    pub model: VehicleModel,
+    pub command: WheelCommand,
+    /// Road grade as a fraction, positive uphill.
+    pub grade_fraction: f64,
+}
+
+impl VehiclePlant {
+    /// A plant at rest with no commands.
+    pub fn new(chassis: ChassisParams, tire: TireParams, model: VehicleModel) -> Self {
+        VehiclePlant { chassis, tire, model, command: WheelCommand::default(), grade_fraction: 0.0 }
+    }
+
+    /// A state moving straight ahead at `speed_mps` with wheels rolling
+    /// freely.
+    pub fn initial_state(&self, speed_mps: f64) -> [f64; STATE_DIMENSION] {
+        let mut state = [0.0; STATE_DIMENSION];
+        state[S::SPEED_X] = speed_mps;
+        for wheel in 0..4 {
+            state[S::WHEEL_SPEED + wheel] = speed_mps / self.chassis.rolling_radius_m;
+            // Rolling forward, or at rest ready to roll: the brake acts backward.
+            state[S::BRAKE_MODE + wheel] = if speed_mps < 0.0 { -1.0 } else { 1.0 };
+        }
+        state
+    }
+
+    /// Kinetic plus roll potential energy of a state, J: the T + V the ERS
+    /// equations conserve.
+    pub fn mechanical_energy_j(&self, state: &[f64]) -> f64 {
+        let c = &self.chassis;
+        let (vx, vy, r, roll, p) =
+            (state[S::SPEED_X], state[S::SPEED_Y], state[S::YAW_RATE], state[S::ROLL], state[S::ROLL_RATE]);
+        let coupling = c.sprung_mass_kg * c.roll_axis_to_cg_m;
+        let wheels: f64 = (0..4).map(|wheel| 0.5 * c.wheel_inertia_kgm2 * state[S::WHEEL_SPEED + wheel].powi(2)).sum();
+        let kinetic = 0.5 * c.mass_kg * (vx * vx + vy * vy) + coupling * roll * r * vx - coupling * vy * p
+            + 0.5 * c.yaw_inertia_kgm2 * r * r
+            + 0.5 * c.roll_inertia_kgm2 * p * p
+            - c.roll_yaw_product_of_inertia_kgm2 * p * r
+            + wheels;
+        let potential = 0.5 * (c.roll_stiffness_nm_per_rad() - coupling * GRAVITY_MPS2) * roll * roll;
+        kinetic + potential
+    }
+
+    /// Net energy that has left the body and wheels since the start, J:
+    /// tire slip and roll damping, less the work of wheel torques and road
+    /// loads. T + V at time t equals its start value less this.
+    pub fn dissipated_energy_j(&self, state: &[f64]) -> f64 {
+        state[S::TIRE_SLIP_ENERGY] + state[S::ROLL_DAMPING_ENERGY]
+            - state[S::WHEEL_TORQUE_WORK]
+            - state[S::ROAD_LOAD_WORK]
+    }
+
+    /// Normal loads from static weight and lagged load transfer, N.
+    fn loads(&self, state: &[f64]) -> [f64; 4] {
+        let c = &self.chassis;
+        let wheelbase = c.wheelbase_m();
+        let angle = self.grade_fraction.atan();
+        let weight = c.mass_kg * GRAVITY_MPS2 * angle.cos();
+        let front_axle = weight * c.cg_to_rear_axle_m / wheelbase;
+        let rear_axle = weight * c.cg_to_front_axle_m / wheelbase;
+        let ax = state[S::FILTERED_ACCELERATION_X];
+        let longitudinal_transfer = c.mass_kg * c.cg_height_m * ax / wheelbase;
+        let (front_lateral, rear_lateral) = match self.model {
+            VehicleModel::Longitudinal => (0.0, 0.0),
+            VehicleModel::Ers => {
+                let ay = state[S::FILTERED_ACCELERATION_Y];
+                let (roll, roll_rate) = (state[S::ROLL], state[S::ROLL_RATE]);
+                let roll_centre = c.roll_axis_height_m();
+                let sprung_front = c.sprung_mass_kg * c.cg_to_rear_axle_m / wheelbase;
+                let sprung_rear = c.sprung_mass_kg * c.cg_to_front_axle_m / wheelbase;
+                let front = (c.roll_stiffness_front_nm_per_rad * roll
+                    + c.roll_damping_front_nms_per_rad * roll_rate
+                    + sprung_front * ay * roll_centre
+                    + c.unsprung_mass_front_kg * ay * c.rolling_radius_m)
+                    / c.track_width_front_m;
+                let rear = (c.roll_stiffness_rear_nm_per_rad * roll
+                    + c.roll_damping_rear_nms_per_rad * roll_rate
+                    + sprung_rear * ay * roll_centre
+                    + c.unsprung_mass_rear_kg * ay * c.rolling_radius_m)
+                    / c.track_width_rear_m;
+                (front, rear)
+            }
+        };
+        // A positive a_y (left turn) moves load to the right wheels.
+        let front_each = 0.5 * (front_axle - longitudinal_transfer);
+        let rear_each = 0.5 * (rear_axle + longitudinal_transfer);
+        [
+            (front_each - front_lateral).max(0.0),
+            (front_each + front_lateral).max(0.0),
+            (rear_each - rear_lateral).max(0.0),
+            (rear_each + rear_lateral).max(0.0),
+        ]
+    }
+
+    /// Solves the ERS body equations for (v̇_x, v̇_y, ṙ, ṗ).
+    fn body_accelerations(&self, state: &[f64], force_x: f64, force_y: f64, moment_z: f64) -> [f64; 4] {
+        let c = &self.chassis;
+        let (vx, vy, r, roll, p) =
+            (state[S::SPEED_X], state[S::SPEED_Y], state[S::YAW_RATE], state[S::ROLL], state[S::ROLL_RATE]);
+        let m = c.mass_kg;
+        let coupling = c.sprung_mass_kg * c.roll_axis_to_cg_m;
+        let momentum_x = m * vx + coupling * roll * r;
+        let momentum_y = m * vy - coupling * p;
+        let roll_moment = (coupling * GRAVITY_MPS2 - c.roll_stiffness_nm_per_rad()) * roll
+            - (c.roll_damping_front_nms_per_rad + c.roll_damping_rear_nms_per_rad) * p;
+        let ixz = c.roll_yaw_product_of_inertia_kgm2;
+        let matrix = [
+            [m, 0.0, coupling * roll, 0.0],
+            [0.0, m, 0.0, -coupling],
+            [coupling * roll, 0.0, c.yaw_inertia_kgm2, -ixz],
+            [0.0, -coupling, -ixz, c.roll_inertia_kgm2],
+        ];
+        let right = [
+            force_x + r * momentum_y - coupling * p * r,
+            force_y - r * momentum_x,
+            moment_z - vx * momentum_y + vy * momentum_x - coupling * p * vx,
+            roll_moment + coupling * r * vx,
+        ];
+        solve4(matrix, right)
+    }
+
+    /// Computes the rates into `rates` and returns the evaluation.
+    pub fn evaluate(&self, state: &[f64], rates: &mut [f64]) -> Evaluation {
+        let c = &self.chassis;
+        let tire = &self.tire;
+        let radius = c.rolling_radius_m;
+        let lateral = self.model == VehicleModel::Ers;
+        let (vx, vy, r) = if lateral {
+            (state[S::SPEED_X], state[S::SPEED_Y], state[S::YAW_RATE])
+        } else {
+            (state[S::SPEED_X], 0.0, 0.0)
+        };
+        let loads = self.loads(state);
+        let positions = c.corner_positions_m();
+        let wheel_mass_kg = c.wheel_inertia_kgm2 / (radius * radius);
+        let steer = if lateral { self.command.steer_angle_rad } else { 0.0 };
+        let mut evaluation = Evaluation { load_n: loads, ..Evaluation::default() };
+        let (mut force_x, mut force_y, mut moment_z) = (0.0, 0.0, 0.0);
+        let (mut slip_power, mut torque_power, mut road_power) = (0.0, 0.0, 0.0);
+        for wheel in 0..4 {
+            let (x, y) = positions[wheel];
+            let delta = if wheel < 2 { steer } else { 0.0 };
+            let (sin, cos) = delta.sin_cos();
+            let (contact_x, contact_y) = (vx - r * y, vy + r * x);
+            let along = contact_x * cos + contact_y * sin;
+            let across = -contact_x * sin + contact_y * cos;
+            let omega = state[S::WHEEL_SPEED + wheel];
+            let slip_ratio = state[S::SLIP_RATIO + wheel];
+            let slip_state = if lateral { state[S::SLIP_ANGLE_STATE + wheel] } else { 0.0 };
+            let slip_angle = slip_state.atan();
+            let forces = tire.forces(loads[wheel], slip_ratio, slip_angle);
+            let slip_velocity = omega * radius - along;
+            let damping = low_speed_damping_force_n(
+                tire.low_speed_damping_ratio,
+                tire.low_speed_damping_speed_mps,
+                tire.longitudinal_stiffness_n(loads[wheel]),
+                tire.longitudinal_relaxation_length_m,
+                wheel_mass_kg,
+                along,
+                slip_velocity,
+            );
+            let longitudinal = forces.longitudinal_n + if loads[wheel] > 0.0 { damping } else { 0.0 };
+            let lateral_force = if lateral { forces.lateral_n } else { 0.0 };
+            let body_x = longitudinal * cos - lateral_force * sin;
+            let body_y = longitudinal * sin + lateral_force * cos;
+            force_x += body_x;
+            force_y += body_y;
+            moment_z += x * body_y - y * body_x;
+            slip_power += longitudinal * slip_velocity - lateral_force * across;
+            // Wheel spin (eq. 3.2), with a brake that holds a stopped wheel.
+            let rolling = rolling_resistance_moment_nm(
+                tire.rolling_resistance_coefficient,
+                loads[wheel],
+                radius,
+                omega,
+                c.rolling_resistance_fade_speed_mps,
+            );
+            let drive = self.command.drive_torque_nm[wheel];
+            let brake = self.command.brake_torque_nm[wheel];
+            let other = drive - radius * longitudinal - rolling;
+            let mode = state[S::BRAKE_MODE + wheel];
+            let wheel_rate = (other - brake * mode) / c.wheel_inertia_kgm2 * mode.abs();
+            rates[S::BRAKE_MODE + wheel] = 0.0;
+            evaluation.wheel_torque_nm[wheel] = other;
+            rates[S::WHEEL_SPEED + wheel] = wheel_rate;
+            torque_power += omega * (drive - brake * mode);
+            road_power -= omega * rolling;
+            rates[S::SLIP_RATIO + wheel] = slip_ratio_rate(
+                tire.longitudinal_relaxation_length_m,
+                tire.low_speed_damping_speed_mps,
+                along,
+                omega * radius,
+                slip_ratio,
+            );
+            rates[S::SLIP_ANGLE_STATE + wheel] = if lateral {
+                slip_angle_state_rate(tire.lateral_relaxation_length_m, along, across, slip_state)
+            } else {
+                0.0
+            };
+            evaluation.longitudinal_force_n[wheel] = longitudinal;
+            evaluation.lateral_force_n[wheel] = lateral_force;
+            evaluation.slip_angle_rad[wheel] = slip_angle;
+        }
+        let aero = aero_drag_force_n(c.air_density_kgpm3, c.drag_area_m2, vx);
+        let grade = -c.mass_kg * GRAVITY_MPS2 * self.grade_fraction.atan().sin();
+        force_x += aero + grade;
+        road_power += (aero + grade) * vx;
+        let heading = state[S::HEADING];
+        let (sin_heading, cos_heading) = heading.sin_cos();
+        rates[S::POSITION_X] = vx * cos_heading - vy * sin_heading;
+        rates[S::POSITION_Y] = vx * sin_heading + vy * cos_heading;
+        let (acceleration_x, acceleration_y) = if lateral {
+            let [ax, ay, yaw, roll] = self.body_accelerations(state, force_x, force_y, moment_z);
+            rates[S::HEADING] = r;
+            rates[S::SPEED_X] = ax;
+            rates[S::SPEED_Y] = ay;
+            rates[S::YAW_RATE] = yaw;
+            rates[S::ROLL] = state[S::ROLL_RATE];
+            rates[S::ROLL_RATE] = roll;
+            (ax - r * vy, ay + r * vx)
+        } else {
+            let ax = force_x / c.mass_kg;
+            rates[S::HEADING] = 0.0;
+            rates[S::SPEED_X] = ax;
+            for index in [S::SPEED_Y, S::YAW_RATE, S::ROLL, S::ROLL_RATE] {
+                rates[index] = 0.0;
+            }
+            (ax, 0.0)
+        };
+        let lag = c.load_transfer_time_constant_s;
+        rates[S::FILTERED_ACCELERATION_X] = (acceleration_x - state[S::FILTERED_ACCELERATION_X]) / lag;
+        rates[S::FILTERED_ACCELERATION_Y] = (acceleration_y - state[S::FILTERED_ACCELERATION_Y]) / lag;
+        let roll_damping = c.roll_damping_front_nms_per_rad + c.roll_damping_rear_nms_per_rad;
+        rates[S::TIRE_SLIP_ENERGY] = slip_power;
+        rates[S::WHEEL_TORQUE_WORK] = torque_power;
+        rates[S::ROAD_LOAD_WORK] = road_power;
+        rates[S::ROLL_DAMPING_ENERGY] = if lateral { roll_damping * state[S::ROLL_RATE].powi(2) } else { 0.0 };
+        evaluation.acceleration_x_mps2 = acceleration_x;
+        evaluation.acceleration_y_mps2 = acceleration_y;
+        evaluation.tire_slip_power_w = slip_power;
+        evaluation
+    }
+}
+
+impl OdeSystem for VehiclePlant {
+    fn dimension(&self) -> usize {
+        STATE_DIMENSION
+    }
+
+    fn derivatives(&self, _time_s: f64, state: &[f64], rates: &mut [f64]) {
+        self.evaluate(state, rates);
+    }
+
+    /// Updates each wheel's brake mode between steps. A spinning wheel whose
+    /// spin reached or crossed zero stopped within the step: it is held at
+    /// exactly zero if its brake can hold it, else it spins on the other way.
+    /// A held wheel is released, in the direction of the torque on it, when
+    /// that torque exceeds what its brake can hold.
+    fn after_step(&self, _previous: &[f64], state: &mut [f64]) -> bool {
+        let mut rates = [0.0; STATE_DIMENSION];
+        let evaluation = self.evaluate(state, &mut rates);
+        let mut changed = false;
+        for wheel in 0..4 {
+            let (speed, mode) = (S::WHEEL_SPEED + wheel, S::BRAKE_MODE + wheel);
+            let brake = self.command.brake_torque_nm[wheel];
+            let torque = evaluation.wheel_torque_nm[wheel];
+            if state[mode] == 0.0 {
+                if torque.abs() > brake {
+                    state[mode] = torque.signum();
+                    changed = true;
+                }
+            } else if state[speed] * state[mode] <= 0.0 {
+                state[speed] = 0.0;
+                state[mode] = if torque.abs() <= brake { 0.0 } else { torque.signum() };
+                changed = true;
+            }
+        }
+        changed
+    }
+}
+
+/// Solves a 4×4 system by Gaussian elimination with partial pivoting. The
+/// ERS mass matrix is symmetric positive definite for small roll angles.
+fn solve4(mut matrix: [[f64; 4]; 4], mut right: [f64; 4]) -> [f64; 4] {
+    for column in 0..4 {
+        let pivot =
+            (column..4).max_by(|&a, &b| matrix[a][column].abs().total_cmp(&matrix[b][column].abs())).unwrap_or(column);
+        matrix.swap(column, pivot);
+        right.swap(column, pivot);
+        let pivot_row = matrix[column];
+        for row in column + 1..4 {
+            let factor = matrix[row][column] / pivot_row[column];
+            for (entry, pivot_entry) in matrix[row][column..].iter_mut().zip(&pivot_row[column..]) {
+                *entry -= factor * pivot_entry;
+            }
+            right[row] -= factor * right[column];
+        }
+    }
+    let mut solution = [0.0; 4];
+    for row in (0..4).rev() {
+        let mut sum = right[row];
+        for k in row + 1..4 {
+            sum -= matrix[row][k] * solution[k];
+        }
+        solution[row] = sum / matrix[row][row];
+    }
+    solution
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solve4_solves() {
+        let matrix = [[4.0, 1.0, 0.0, 0.0], [1.0, 3.0, 0.5, 0.0], [0.0, 0.5, 2.0, 0.1], [0.0, 0.0, 0.1, 1.0]];
+        let expected = [1.0, -2.0, 3.0, 0.5];
+        let right: Vec<f64> = matrix.iter().map(|row| row.iter().zip(&expected).map(|(a, x)| a * x).sum()).collect();
+        let solution = solve4(matrix, [right[0], right[1], right[2], right[3]]);
+        for (a, b) in solution.iter().zip(&expected) {
+            assert!((a - b).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,92 @@
+//! Recording into a preallocated history never allocates: a counting
+//! global allocator watches a whole 1369 s run at a 10 ms control tick.
+//! Only the test's own thread is counted, so the harness's other threads
+//! cannot make it flaky.
+
+// A global allocator needs `unsafe impl`; this test target alone allows it.
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use phevsim::results::History;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(Cell::get) {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        // SAFETY: forwards the caller's layout to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `alloc` above with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        // SAFETY: as for `alloc` and `dealloc`.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn recording_a_whole_run_does_not_allocate() {
+    let names = ["time_s", "speed_mps", "engine_speed_radps", "battery_soc", "fuel_kg"];
+    let mut history = History::new(&names, 1369.0, 0.1).expect("valid names");
+    let values = [0.0; 4];
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|counting| counting.set(true));
+    let mut kept = 0;
+    for tick in 0..=136_900u32 {
+        if history.record(f64::from(tick) * 0.01, &values) {
+            kept += 1;
+        }
+    }
+    COUNTING.with(|counting| counting.set(false));
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(after - before, 0, "allocations while recording");
+    assert_eq!(kept, 13_691, "one row per 0.1 s over 1369 s");
+}
+
+#[test]
+fn integrating_the_ers_plant_does_not_allocate() {
+    use phevsim::chassis::{ChassisParams, VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION};
+    use phevsim::config::vehicle::VehicleSpec;
+    use phevsim::solver::{Integrator, Method};
+    use phevsim::tire::TireParams;
+    let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+    let tire = TireParams::from_spec(&spec.tires).expect("valid tire");
+    let mut plant = VehiclePlant::new(ChassisParams::from_spec(&spec), tire, VehicleModel::Ers);
+    let mut state = plant.initial_state(20.0);
+    for method in [Method::default(), Method::RungeKutta4 { step_s: 0.005 }] {
+        let mut integrator = Integrator::new(method, STATE_DIMENSION).expect("valid method");
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        COUNTING.with(|counting| counting.set(true));
+        for tick in 0..1000u32 {
+            let time = f64::from(tick) * 0.01;
+            plant.command = WheelCommand { steer_angle_rad: 0.02 * (time * 3.0).sin(), ..WheelCommand::default() };
+            integrator.advance(&plant, time, time + 0.01, &mut state).expect("integrates");
+        }
+        COUNTING.with(|counting| counting.set(false));
+        assert_eq!(ALLOCATIONS.load(Ordering::SeqCst) - before, 0, "allocations while integrating");
+    }
+}
