@@ -230,7 +230,14 @@ pub enum AnalysisSpec {
     /// Braking to rest, then holding the brakes.
     StopAndHold { initial_speed_mps: f64, brake_torque_nm: f64, duration_s: f64 },
     /// The ISO 3888-1 course with the look-ahead path follower.
-    DoubleLaneChange { speed_mps: f64, min_lookahead_m: f64, lookahead_time_s: f64 },
+    DoubleLaneChange {
+        speed_mps: f64,
+        min_lookahead_m: f64,
+        lookahead_time_s: f64,
+        /// Preview of the path-curvature feed-forward, s (0: pure pursuit).
+        #[serde(default)]
+        feed_forward_preview_s: f64,
+    },
     /// A maneuver of prescribed wheel torques and an open-loop steer.
     VehicleDynamics {
         model: ModelSpec,
@@ -563,7 +570,8 @@ impl ScenarioSpec {
                 section.within("brake_torque_nm", *brake_torque_nm, 1.0, 50_000.0)?;
                 section.within("duration_s", *duration_s, 0.1, 3600.0)?;
             }
-            AnalysisSpec::DoubleLaneChange { speed_mps, min_lookahead_m, lookahead_time_s } => {
+            AnalysisSpec::DoubleLaneChange { speed_mps, min_lookahead_m, lookahead_time_s, feed_forward_preview_s } => {
+                section.within("feed_forward_preview_s", *feed_forward_preview_s, 0.0, 2.0)?;
                 section.within("speed_mps", *speed_mps, 1.0, 60.0)?;
                 section.within("min_lookahead_m", *min_lookahead_m, 0.5, 100.0)?;
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;

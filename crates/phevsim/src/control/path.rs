@@ -9,10 +9,15 @@
 //! (docs/DECISIONS.md). The reference path runs along the lane centres with
 //! half-cosine transitions.
 //!
-//! Follower (pure pursuit): from the rear axle, aim at the path point a
-//! look-ahead distance L_d = max(L_min, k·v) ahead; steer
-//! δ = atan(2·L·sin η / L_d), with η the bearing of that point from the
-//! heading and L the wheelbase.
+//! Follower: pure pursuit plus a curvature feed-forward. From the rear
+//! axle, aim at the path point a look-ahead distance L_d = max(L_min, k·v)
+//! ahead: δ_fb = atan(2·L·sin η / L_d), with η the bearing of that point
+//! from the heading and L the wheelbase. Pure pursuit alone cuts corners by
+//! about L_d²·κ/2; the feed-forward δ_ff = (L + K_us·v²)·κ(x + v·t_ff) steers
+//! for the path's own curvature κ, previewed by t_ff, with K_us the
+//! understeer gradient. The feedback then acts on the curvature error only:
+//! δ = δ_ff + δ_fb − atan(L·κ_la) with κ_la the curvature pure pursuit
+//! would ask for on the path itself.
 
 /// One coned lane of the course.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,6 +76,16 @@ impl DoubleLaneChange {
         }
     }
 
+    /// Curvature of the reference path at `x_m` (d²y/dx² over
+    /// (1 + (dy/dx)²)^1.5), 1/m, positive turning left.
+    pub fn path_curvature_per_m(&self, x_m: f64) -> f64 {
+        const STEP_M: f64 = 0.05;
+        let (before, here, after) = (self.path_y_m(x_m - STEP_M), self.path_y_m(x_m), self.path_y_m(x_m + STEP_M));
+        let slope = (after - before) / (2.0 * STEP_M);
+        let second = (after - 2.0 * here + before) / (STEP_M * STEP_M);
+        second / (1.0 + slope * slope).powf(1.5)
+    }
+
     /// How far a point at (x, y) lies outside the coned lane it is in, m
     /// (0 inside a lane or between lanes).
     pub fn cone_violation_m(&self, x_m: f64, y_m: f64) -> f64 {
@@ -82,12 +97,16 @@ impl DoubleLaneChange {
     }
 }
 
-/// Pure-pursuit gains.
+/// The follower's gains.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathFollower {
     pub min_lookahead_m: f64,
     pub lookahead_time_s: f64,
     pub max_steer_rad: f64,
+    /// Understeer gradient for the feed-forward, rad per m/s² (0: none).
+    pub understeer_gradient_rad_per_mps2: f64,
+    /// Preview of the curvature feed-forward, s (0: no feed-forward).
+    pub feed_forward_preview_s: f64,
 }
 
 impl PathFollower {
@@ -109,7 +128,20 @@ impl PathFollower {
         let target_y = course.path_y_m(target_x);
         let bearing = (target_y - rear_axle.1).atan2(target_x - rear_axle.0) - heading_rad;
         let distance = (target_x - rear_axle.0).hypot(target_y - rear_axle.1);
-        (2.0 * wheelbase_m * bearing.sin() / distance).atan().clamp(-self.max_steer_rad, self.max_steer_rad)
+        let feedback = (2.0 * wheelbase_m * bearing.sin() / distance).atan();
+        let steer = if self.feed_forward_preview_s > 0.0 {
+            let preview_x = rear_axle.0 + speed_mps * self.feed_forward_preview_s;
+            let curvature = course.path_curvature_per_m(preview_x);
+            let feed_forward =
+                (wheelbase_m + self.understeer_gradient_rad_per_mps2 * speed_mps * speed_mps) * curvature;
+            // What pure pursuit would already ask for on the path itself:
+            // the chord to a point L_d ahead on a curve of curvature κ.
+            let on_path = (wheelbase_m * course.path_curvature_per_m(rear_axle.0 + 0.5 * lookahead)).atan();
+            feed_forward + feedback - on_path
+        } else {
+            feedback
+        };
+        steer.clamp(-self.max_steer_rad, self.max_steer_rad)
     }
 }
 
@@ -136,10 +168,20 @@ mod tests {
     #[test]
     fn follower_steers_toward_the_path() {
         let course = DoubleLaneChange::iso_3888_1(2.0);
-        let follower = PathFollower { min_lookahead_m: 5.0, lookahead_time_s: 0.5, max_steer_rad: 0.5 };
+        let follower = PathFollower {
+            min_lookahead_m: 5.0,
+            lookahead_time_s: 0.5,
+            max_steer_rad: 0.5,
+            understeer_gradient_rad_per_mps2: 0.002,
+            feed_forward_preview_s: 0.1,
+        };
         // Right of the path: steer left (positive).
         assert!(follower.steer_rad(&course, (0.0, -1.0), 0.0, 20.0, 2.954) > 0.0);
         assert!(follower.steer_rad(&course, (0.0, 1.0), 0.0, 20.0, 2.954) < 0.0);
         assert_relative_eq!(follower.steer_rad(&course, (0.0, 0.0), 0.0, 20.0, 2.954), 0.0);
+        // On the straight lanes the path has no curvature; in a transition it does.
+        assert_relative_eq!(course.path_curvature_per_m(5.0), 0.0);
+        assert!(course.path_curvature_per_m(16.0) > 0.0, "turning left into lane B");
+        assert!(course.path_curvature_per_m(44.0) < 0.0, "straightening into lane B");
     }
 }

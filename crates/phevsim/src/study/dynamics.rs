@@ -181,8 +181,15 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
         AnalysisSpec::StopAndHold { initial_speed_mps, brake_torque_nm, duration_s } => {
             braking(scenario, vehicle, *initial_speed_mps, *brake_torque_nm, *duration_s, true, out_dir)
         }
-        AnalysisSpec::DoubleLaneChange { speed_mps, min_lookahead_m, lookahead_time_s } => {
-            double_lane_change(scenario, vehicle, *speed_mps, *min_lookahead_m, *lookahead_time_s, out_dir)
+        AnalysisSpec::DoubleLaneChange { speed_mps, min_lookahead_m, lookahead_time_s, feed_forward_preview_s } => {
+            let follower = PathFollower {
+                min_lookahead_m: *min_lookahead_m,
+                lookahead_time_s: *lookahead_time_s,
+                max_steer_rad: 0.6,
+                understeer_gradient_rad_per_mps2: 0.0,
+                feed_forward_preview_s: *feed_forward_preview_s,
+            };
+            double_lane_change(scenario, vehicle, *speed_mps, follower, out_dir)
         }
         AnalysisSpec::VehicleDynamics { model, initial_speed_mps, duration_s, steer, torque } => {
             let mut plant = plant(vehicle, (*model).into())?;
@@ -313,6 +320,20 @@ fn coast_down(
     Ok((metrics, Some(run.history), figures))
 }
 
+/// The linear bicycle model's understeer gradient, rad per m/s²:
+/// K = m/L·(b/C_f − a/C_r), with the axle cornering stiffnesses of the tire
+/// at the static loads.
+fn bicycle_understeer_gradient(plant: &VehiclePlant) -> f64 {
+    let chassis = &plant.chassis;
+    let wheelbase = chassis.wheelbase_m();
+    let weight = chassis.mass_kg * GRAVITY_MPS2;
+    let front_tire_load = 0.5 * weight * chassis.cg_to_rear_axle_m / wheelbase;
+    let rear_tire_load = 0.5 * weight * chassis.cg_to_front_axle_m / wheelbase;
+    let front = 2.0 * plant.tire.cornering_stiffness_n_per_rad(front_tire_load);
+    let rear = 2.0 * plant.tire.cornering_stiffness_n_per_rad(rear_tire_load);
+    chassis.mass_kg / wheelbase * (chassis.cg_to_rear_axle_m / front - chassis.cg_to_front_axle_m / rear)
+}
+
 fn steady_cornering(
     scenario: &Scenario,
     vehicle: &VehicleSpec,
@@ -361,13 +382,7 @@ fn steady_cornering(
             ),
         });
     }
-    // Linear bicycle: K = m/L·(b/C_f − a/C_r), axle stiffnesses at static loads.
-    let weight = chassis.mass_kg * GRAVITY_MPS2;
-    let front_tire_load = 0.5 * weight * chassis.cg_to_rear_axle_m / wheelbase;
-    let rear_tire_load = 0.5 * weight * chassis.cg_to_front_axle_m / wheelbase;
-    let front = 2.0 * plant.tire.cornering_stiffness_n_per_rad(front_tire_load);
-    let rear = 2.0 * plant.tire.cornering_stiffness_n_per_rad(rear_tire_load);
-    let bicycle = chassis.mass_kg / wheelbase * (chassis.cg_to_rear_axle_m / front - chassis.cg_to_front_axle_m / rear);
+    let bicycle = bicycle_understeer_gradient(&plant);
     let understeer = slope(&understeer_points);
     let roll = slope(&roll_points);
     let statics = chassis.roll_gradient_rad_per_mps2();
@@ -568,15 +583,14 @@ fn double_lane_change(
     scenario: &Scenario,
     vehicle: &VehicleSpec,
     speed_mps: f64,
-    min_lookahead_m: f64,
-    lookahead_time_s: f64,
+    mut follower: PathFollower,
     out_dir: &Path,
 ) -> Result<Outcome> {
     const APPROACH_M: f64 = 30.0;
     const COURSE_END_M: f64 = 130.0;
     let mut plant = plant(vehicle, VehicleModel::Ers)?;
     let course = DoubleLaneChange::iso_3888_1(vehicle.chassis.overall_width_m);
-    let follower = PathFollower { min_lookahead_m, lookahead_time_s, max_steer_rad: 0.6 };
+    follower.understeer_gradient_rad_per_mps2 = bicycle_understeer_gradient(&plant);
     let mut initial: [f64; STATE_DIMENSION] = plant.initial_state(speed_mps);
     initial[S::POSITION_X] = -APPROACH_M;
     let duration = (APPROACH_M + COURSE_END_M) / speed_mps;

@@ -290,4 +290,34 @@ mod tests {
         assert_relative_eq!(small.longitudinal_n, tire.pure_longitudinal_force_n(load, 0.01));
         assert_eq!(tire.forces(0.0, 0.1, 0.1), TireForces::default());
     }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+
+        proptest! {
+            /// For any load, slip ratio and slip angle (either set), the
+            /// forces are finite, inside the friction ellipse, and oppose
+            /// the slip direction laterally.
+            #[test]
+            fn forces_are_finite_bounded_and_signed(
+                load in 0.0f64..12_000.0,
+                slip in -1.0f64..1.0,
+                angle in -1.2f64..1.2,
+                default_set in any::<bool>(),
+            ) {
+                let tire = if default_set { TireParams { longitudinal: BAKKER_1987_LONGITUDINAL, ..thesis_tire() } } else { thesis_tire() };
+                let forces = tire.forces(load, slip, angle);
+                prop_assert!(forces.longitudinal_n.is_finite() && forces.lateral_n.is_finite());
+                if load >= 1.0 {
+                    let (dx, dy) = (tire.longitudinal_shape(load).peak, tire.lateral_shape(load).peak);
+                    let usage = (forces.longitudinal_n / dx).powi(2) + (forces.lateral_n / dy).powi(2);
+                    prop_assert!(usage <= 1.0 + 1e-9, "usage {}", usage);
+                    if angle.abs() > 1e-6 {
+                        prop_assert!(forces.lateral_n * angle <= 0.0);
+                    }
+                }
+            }
+        }
+    }
 }
