@@ -1,20 +1,12 @@
 //! End-to-end tests of the `phevsim` binary: exit codes, messages and
 //! output formats.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn phevsim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_phevsim"))
-        .args(args)
-        .current_dir(workspace_root())
-        .output()
-        .expect("the phevsim binary runs")
-}
-
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use common::phevsim;
 
 fn inputs(folder: &str) -> Vec<PathBuf> {
     let directory = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/inputs").join(folder);

@@ -1,20 +1,12 @@
 //! `phevsim run` and `phevsim reproduce` end to end: outputs that other
 //! tools read back, the validation document kept fresh, and refusals.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::{Command, Output};
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn phevsim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_phevsim"))
-        .args(args)
-        .current_dir(workspace_root())
-        .output()
-        .expect("the phevsim binary runs")
-}
+use common::{phevsim, workspace_root};
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()

@@ -7,6 +7,7 @@ mod contour;
 
 use std::path::Path;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 pub use contour::{contour_segments, Segment};
@@ -113,6 +114,13 @@ fn draw_lines<DB: DrawingBackend>(
             .label(line.label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], line_color.stroke_width(2)));
     }
+    draw_legend(&mut chart)
+}
+
+/// The legend every figure carries, top right.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+) -> std::result::Result<(), String> {
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
@@ -211,14 +219,7 @@ pub fn contour_map(
             .map_err(|error| fail(&error))?
             .label(labels.points_label)
             .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .draw()
-            .map_err(|error| fail(&error))?;
+        draw_legend(&mut chart).map_err(|error| fail(&error))?;
         root.present().map_err(|error| fail(&error))?;
     }
     save_svg(path, &svg)

@@ -3,12 +3,12 @@
 
 use std::path::Path;
 
-use super::Figure;
+use super::{write_figure, Figure, FigureKind};
 use crate::config::scenario::{KinematicSignal, Scenario};
 use crate::config::vehicle::VehicleSpec;
 use crate::cycle::{self, CycleReport, DriveCycle, ReportConvention};
 use crate::error::Result;
-use crate::plot::{self, Panel, Series};
+use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
 use crate::units;
 
@@ -52,32 +52,19 @@ pub(super) fn statistics(
         let time = column(&history, "time_s");
         let speed_kmph: Vec<f64> = column(&history, "speed_mps").iter().map(|v| units::kmph_from_mps(*v)).collect();
         let power_kw: Vec<f64> = column(&history, "wheel_power_w").iter().map(|p| p / 1000.0).collect();
-        let file = format!("{}-speed-and-power.svg", scenario.spec.experiment);
         let title = format!(
             "{}: speed and road-load power at the wheels ({})",
             drive_cycle.name().to_uppercase(),
             vehicle.name
         );
-        plot::time_series(
-            &out_dir.join(&file),
-            &title,
-            "time (s)",
-            &[
-                Panel {
-                    y_label: "speed (km/h)",
-                    series: vec![Series { label: "target speed", x: time, y: &speed_kmph }],
-                },
-                Panel {
-                    y_label: "power (kW)",
-                    series: vec![Series { label: "road-load power (+ propulsion, - braking)", x: time, y: &power_kw }],
-                },
-            ],
-        )?;
-        figures.push(Figure {
-            label: format!("{}-speed-and-power", scenario.spec.experiment),
-            title,
-            file: file.into(),
-        });
+        let panels = [
+            Panel { y_label: "speed (km/h)", series: vec![Series { label: "target speed", x: time, y: &speed_kmph }] },
+            Panel {
+                y_label: "power (kW)",
+                series: vec![Series { label: "road-load power (+ propulsion, - braking)", x: time, y: &power_kw }],
+            },
+        ];
+        figures.push(write_figure(scenario, out_dir, "speed-and-power", &title, FigureKind::TimeSeries(&panels))?);
     }
     Ok((metrics, Some(history), figures))
 }
@@ -117,15 +104,9 @@ pub(super) fn kinematics(
                 ("acceleration", "acceleration (m/s²)", column(&history, "acceleration_mps2").to_vec())
             }
         };
-        let file = format!("{}.svg", scenario.spec.experiment);
-        let title = format!("{} {}", drive_cycle.name().to_uppercase(), what);
-        plot::time_series(
-            &out_dir.join(&file),
-            &format!("{}: {title}", scenario.spec.experiment),
-            "time (s)",
-            &[Panel { y_label, series: vec![Series { label: what, x: time, y: &values }] }],
-        )?;
-        figures.push(Figure { label: scenario.spec.experiment.clone(), title, file: file.into() });
+        let title = format!("{}: {} {what}", scenario.spec.experiment, drive_cycle.name().to_uppercase());
+        let panels = [Panel { y_label, series: vec![Series { label: what, x: time, y: &values }] }];
+        figures.push(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
     }
     Ok((metrics, Some(history), figures))
 }

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use super::Figure;
+use super::{write_figure, Figure, FigureKind};
 use crate::chassis::{ChassisParams, StateIndex as S, VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION};
 use crate::config::scenario::{load_label, AnalysisSpec, Scenario};
 use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
@@ -13,7 +13,7 @@ use crate::control::path::{DoubleLaneChange, PathFollower};
 use crate::control::speed_hold::SpeedHold;
 use crate::control::steer::{SteerInput, SteerShape};
 use crate::error::{Error, Result};
-use crate::plot::{self, Panel, Series};
+use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
 use crate::sim::{run_dynamic, DynamicOptions, DynamicRun};
 use crate::tire::{first_peak, longitudinal_set, TireParams};
@@ -75,12 +75,12 @@ fn motion_figure(scenario: &Scenario, out_dir: &Path, history: &History, title: 
     let yaw_degps: Vec<f64> = column(history, "yaw_rate_radps").iter().map(|r| r.to_degrees()).collect();
     let steer_deg: Vec<f64> = column(history, "steer_angle_rad").iter().map(|d| d.to_degrees()).collect();
     let roll_deg: Vec<f64> = column(history, "roll_rad").iter().map(|d| d.to_degrees()).collect();
-    let file = format!("{}-motion.svg", scenario.spec.experiment);
-    plot::time_series(
-        &out_dir.join(&file),
+    write_figure(
+        scenario,
+        out_dir,
+        "motion",
         title,
-        "time (s)",
-        &[
+        FigureKind::TimeSeries(&[
             Panel {
                 y_label: "speed (m/s)",
                 series: vec![Series { label: "forward speed", x: time, y: column(history, "speed_x_mps") }],
@@ -100,9 +100,8 @@ fn motion_figure(scenario: &Scenario, out_dir: &Path, history: &History, title: 
                     Series { label: "lateral", x: time, y: column(history, "acceleration_y_mps2") },
                 ],
             },
-        ],
-    )?;
-    Ok(Figure { label: format!("{}-motion", scenario.spec.experiment), title: title.to_string(), file: file.into() })
+        ]),
+    )
 }
 
 /// Wheels driven by the engine, for the speed-holding controller.
@@ -251,17 +250,24 @@ fn tire_curves(
     }
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        let experiment = &scenario.spec.experiment;
         let series: Vec<Series> = longitudinal_curves.iter().map(|(label, y)| Series { label, x: &slips, y }).collect();
-        let file = format!("{experiment}.svg");
-        let title = "Longitudinal force against slip ratio (Magic Formula, Table A.2)".to_string();
-        plot::xy_curves(&out_dir.join(&file), &title, "slip ratio (%)", "longitudinal force Fx (N)", &series)?;
-        figures.push(Figure { label: experiment.clone(), title, file: file.into() });
+        let title = "Longitudinal force against slip ratio (Magic Formula, Table A.2)";
+        figures.push(write_figure(
+            scenario,
+            out_dir,
+            "",
+            title,
+            FigureKind::Curves { x_label: "slip ratio (%)", y_label: "longitudinal force Fx (N)", curves: &series },
+        )?);
         let series: Vec<Series> = lateral_curves.iter().map(|(label, y)| Series { label, x: &angles, y }).collect();
-        let file = format!("{experiment}-lateral.svg");
-        let title = "Lateral force against slip angle (Bakker, Nyborg & Pacejka 1987)".to_string();
-        plot::xy_curves(&out_dir.join(&file), &title, "slip angle (deg)", "lateral force -Fy (N)", &series)?;
-        figures.push(Figure { label: format!("{experiment}-lateral"), title, file: file.into() });
+        let title = "Lateral force against slip angle (Bakker, Nyborg & Pacejka 1987)";
+        figures.push(write_figure(
+            scenario,
+            out_dir,
+            "lateral",
+            title,
+            FigureKind::Curves { x_label: "slip angle (deg)", y_label: "lateral force -Fy (N)", curves: &series },
+        )?);
     }
     Ok((metrics, None, figures))
 }
@@ -298,24 +304,19 @@ fn coast_down(
     metrics.push(("max_speed_error_fraction".into(), error));
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        let file = format!("{}.svg", scenario.spec.experiment);
-        plot::time_series(
-            &out_dir.join(&file),
+        figures.push(write_figure(
+            scenario,
+            out_dir,
+            "",
             &scenario.spec.title,
-            "time (s)",
-            &[Panel {
+            FigureKind::TimeSeries(&[Panel {
                 y_label: "speed (m/s)",
                 series: vec![
                     Series { label: "phevsim", x: time, y: speed },
                     Series { label: "analytic", x: time, y: &expected },
                 ],
-            }],
-        )?;
-        figures.push(Figure {
-            label: scenario.spec.experiment.clone(),
-            title: scenario.spec.title.clone(),
-            file: file.into(),
-        });
+            }]),
+        )?);
     }
     Ok((metrics, Some(run.history), figures))
 }
@@ -406,23 +407,21 @@ fn steady_cornering(
             .zip(column(history, "speed_x_mps"))
             .map(|(r, v)| (wheelbase * r / v).to_degrees())
             .collect();
-        let file = format!("{}.svg", scenario.spec.experiment);
-        plot::xy_curves(
-            &out_dir.join(&file),
+        figures.push(write_figure(
+            scenario,
+            out_dir,
+            "",
             &scenario.spec.title,
-            "lateral acceleration (g)",
-            "angle (deg)",
-            &[
-                Series { label: "road-wheel steer", x: &ay_g, y: &steer_deg },
-                Series { label: "kinematic steer L/R", x: &ay_g, y: &kinematic_deg },
-                Series { label: "roll angle", x: &ay_g, y: &roll_deg },
-            ],
-        )?;
-        figures.push(Figure {
-            label: scenario.spec.experiment.clone(),
-            title: scenario.spec.title.clone(),
-            file: file.into(),
-        });
+            FigureKind::Curves {
+                x_label: "lateral acceleration (g)",
+                y_label: "angle (deg)",
+                curves: &[
+                    Series { label: "road-wheel steer", x: &ay_g, y: &steer_deg },
+                    Series { label: "kinematic steer L/R", x: &ay_g, y: &kinematic_deg },
+                    Series { label: "roll angle", x: &ay_g, y: &roll_deg },
+                ],
+            },
+        )?);
     }
     Ok((metrics, Some(run.history), figures))
 }
@@ -469,24 +468,19 @@ fn energy_balance(
         let time = column(history, "time_s");
         let lost_kj: Vec<f64> = energy.iter().map(|e| (start - e) / 1000.0).collect();
         let removed_kj: Vec<f64> = dissipated.iter().map(|d| d / 1000.0).collect();
-        let file = format!("{}.svg", scenario.spec.experiment);
-        plot::time_series(
-            &out_dir.join(&file),
+        figures.push(write_figure(
+            scenario,
+            out_dir,
+            "",
             &scenario.spec.title,
-            "time (s)",
-            &[Panel {
+            FigureKind::TimeSeries(&[Panel {
                 y_label: "energy (kJ)",
                 series: vec![
                     Series { label: "kinetic + roll potential energy lost", x: time, y: &lost_kj },
                     Series { label: "tire slip + roll damper dissipation", x: time, y: &removed_kj },
                 ],
-            }],
-        )?;
-        figures.push(Figure {
-            label: scenario.spec.experiment.clone(),
-            title: scenario.spec.title.clone(),
-            file: file.into(),
-        });
+            }]),
+        )?);
     }
     Ok((metrics, Some(run.history), figures))
 }
@@ -536,12 +530,12 @@ fn braking(
         let wheel_front: Vec<f64> =
             column(history, "front_left_wheel_speed_radps").iter().map(|w| w * radius).collect();
         let wheel_rear: Vec<f64> = column(history, "rear_left_wheel_speed_radps").iter().map(|w| w * radius).collect();
-        let file = format!("{}.svg", scenario.spec.experiment);
-        plot::time_series(
-            &out_dir.join(&file),
+        figures.push(write_figure(
+            scenario,
+            out_dir,
+            "",
             &scenario.spec.title,
-            "time (s)",
-            &[
+            FigureKind::TimeSeries(&[
                 Panel {
                     y_label: "speed (m/s)",
                     series: vec![
@@ -557,13 +551,8 @@ fn braking(
                         Series { label: "rear left", x: time, y: column(history, "rear_left_slip_ratio") },
                     ],
                 },
-            ],
-        )?;
-        figures.push(Figure {
-            label: scenario.spec.experiment.clone(),
-            title: scenario.spec.title.clone(),
-            file: file.into(),
-        });
+            ]),
+        )?);
     }
     Ok((metrics, Some(run.history), figures))
 }
@@ -641,10 +630,14 @@ fn double_lane_change(
         let mut series =
             vec![Series { label: "CG path", x: xs, y: ys }, Series { label: "reference path", x: &path_x, y: &path_y }];
         series.extend(boundaries.iter().map(|(label, x, y)| Series { label, x, y }));
-        let file = format!("{}-path.svg", scenario.spec.experiment);
         let title = format!("{}: path through the ISO 3888-1 course", scenario.spec.title);
-        plot::xy_curves(&out_dir.join(&file), &title, "x (m)", "y (m)", &series)?;
-        figures.push(Figure { label: format!("{}-path", scenario.spec.experiment), title, file: file.into() });
+        figures.push(write_figure(
+            scenario,
+            out_dir,
+            "path",
+            &title,
+            FigureKind::Curves { x_label: "x (m)", y_label: "y (m)", curves: &series },
+        )?);
         figures.push(motion_figure(scenario, out_dir, history, &scenario.spec.title)?);
     }
     Ok((metrics, Some(run.history), figures))

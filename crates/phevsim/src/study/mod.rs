@@ -18,6 +18,7 @@ pub use validation::{Tolerance, ValidationRow};
 
 use crate::config::scenario::{AnalysisSpec, Scenario};
 use crate::error::Result;
+use crate::plot::{self, Panel, Series};
 use crate::results::{write_json, History, Metrics};
 
 /// A figure a run wrote.
@@ -28,6 +29,35 @@ pub struct Figure {
     pub title: String,
     /// The file, relative to the run's output folder.
     pub file: PathBuf,
+}
+
+/// What a figure shows.
+pub(crate) enum FigureKind<'a> {
+    /// Stacked time-series panels.
+    TimeSeries(&'a [Panel<'a>]),
+    /// Curves on one set of x–y axes.
+    Curves { x_label: &'a str, y_label: &'a str, curves: &'a [Series<'a>] },
+}
+
+/// Writes one of a run's figures, named after its experiment (plus
+/// `-suffix` unless empty), into `out_dir`, and describes it.
+pub(crate) fn write_figure(
+    scenario: &Scenario,
+    out_dir: &Path,
+    suffix: &str,
+    title: &str,
+    kind: FigureKind<'_>,
+) -> Result<Figure> {
+    let experiment = &scenario.spec.experiment;
+    let label = if suffix.is_empty() { experiment.clone() } else { format!("{experiment}-{suffix}") };
+    let file = format!("{label}.svg");
+    match kind {
+        FigureKind::TimeSeries(panels) => plot::time_series(&out_dir.join(&file), title, "time (s)", panels)?,
+        FigureKind::Curves { x_label, y_label, curves } => {
+            plot::xy_curves(&out_dir.join(&file), title, x_label, y_label, curves)?
+        }
+    }
+    Ok(Figure { label, title: title.to_string(), file: file.into() })
 }
 
 /// What a run produced.
