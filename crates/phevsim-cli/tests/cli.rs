@@ -88,7 +88,7 @@ fn malformed_specs_exit_2_with_key_value_and_rule() {
         ("bom_unknown_key.toml", "unknown field `lift_coefficient`"),
         ("crlf_negative_mass.toml", "chassis.mass_kg = -5: must be > 0"),
         ("empty.toml", "missing field"),
-        ("huge_value.toml", ":31: invalid floating-point number"),
+        ("huge_value.toml", ":33: invalid floating-point number"),
         ("hybrid_without_motor.toml", "needs a [motor] section"),
         ("missing_section.toml", "missing field `aero`"),
         ("nan_value.toml", "aero.drag_coefficient = NaN: must be a finite number"),

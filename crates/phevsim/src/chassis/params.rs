@@ -56,10 +56,12 @@ impl ChassisParams {
             roll_axis_to_cg_m: chassis.roll_axis_to_cg_m,
             track_width_front_m: chassis.track_width_front_m,
             track_width_rear_m: chassis.track_width_rear_m,
-            roll_stiffness_front_nm_per_rad: chassis.roll_stiffness_front_nm_per_rad,
-            roll_stiffness_rear_nm_per_rad: chassis.roll_stiffness_rear_nm_per_rad,
-            roll_damping_front_nms_per_rad: chassis.roll_damping_front_nms_per_rad,
-            roll_damping_rear_nms_per_rad: chassis.roll_damping_rear_nms_per_rad,
+            roll_stiffness_front_nm_per_rad: chassis.roll_stiffness_front_nm_per_rad(),
+            roll_stiffness_rear_nm_per_rad: chassis.roll_stiffness_rear_nm_per_rad(),
+            roll_damping_front_nms_per_rad: chassis
+                .front_suspension
+                .roll_damping_nms_per_rad(chassis.track_width_front_m),
+            roll_damping_rear_nms_per_rad: chassis.rear_suspension.roll_damping_nms_per_rad(chassis.track_width_rear_m),
             wheel_inertia_kgm2: spec.tires.wheel_inertia_kgm2,
             rolling_radius_m: spec.tires.rolling_radius_m,
             drag_area_m2: spec.aero.drag_coefficient * spec.aero.frontal_area_m2,

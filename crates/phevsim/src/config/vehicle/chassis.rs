@@ -34,15 +34,53 @@ pub struct ChassisSpec {
     pub rear_overhang_m: f64,
     pub unsprung_mass_front_kg: f64,
     pub unsprung_mass_rear_kg: f64,
-    /// Roll stiffness of the front axle, springs plus anti-roll bar, N·m/rad.
-    pub roll_stiffness_front_nm_per_rad: f64,
-    pub roll_stiffness_rear_nm_per_rad: f64,
-    /// Equivalent linear roll damping of each axle, N·m·s/rad.
-    pub roll_damping_front_nms_per_rad: f64,
-    pub roll_damping_rear_nms_per_rad: f64,
+    pub front_suspension: AxleSuspensionSpec,
+    pub rear_suspension: AxleSuspensionSpec,
+}
+
+/// One axle's suspension, at the wheels: what the roll stiffness and roll
+/// damping of the ERS model come from (section 3.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxleSuspensionSpec {
+    /// Vertical spring rate of one wheel, measured at the wheel, N/m.
+    pub wheel_rate_n_per_m: f64,
+    /// Equivalent linear damping of one wheel, at the wheel, N·s/m.
+    pub damping_rate_ns_per_m: f64,
+    /// Anti-roll bar stiffness in roll, N·m/rad.
+    pub anti_roll_bar_nm_per_rad: f64,
+}
+
+impl AxleSuspensionSpec {
+    /// Roll stiffness of the axle: ½·k_w·t² + K_bar, N·m/rad. Each wheel
+    /// sits t/2 from the roll axis, so the springs give 2·k_w·(t/2)².
+    pub fn roll_stiffness_nm_per_rad(&self, track_width_m: f64) -> f64 {
+        0.5 * self.wheel_rate_n_per_m * track_width_m * track_width_m + self.anti_roll_bar_nm_per_rad
+    }
+
+    /// Roll damping of the axle: ½·c_w·t², N·m·s/rad.
+    pub fn roll_damping_nms_per_rad(&self, track_width_m: f64) -> f64 {
+        0.5 * self.damping_rate_ns_per_m * track_width_m * track_width_m
+    }
+
+    fn validate(&self, section: Section) -> Result<()> {
+        section.positive("wheel_rate_n_per_m", self.wheel_rate_n_per_m)?;
+        section.non_negative("damping_rate_ns_per_m", self.damping_rate_ns_per_m)?;
+        section.non_negative("anti_roll_bar_nm_per_rad", self.anti_roll_bar_nm_per_rad)
+    }
 }
 
 impl ChassisSpec {
+    /// Front-axle roll stiffness, N·m/rad.
+    pub fn roll_stiffness_front_nm_per_rad(&self) -> f64 {
+        self.front_suspension.roll_stiffness_nm_per_rad(self.track_width_front_m)
+    }
+
+    /// Rear-axle roll stiffness, N·m/rad.
+    pub fn roll_stiffness_rear_nm_per_rad(&self) -> f64 {
+        self.rear_suspension.roll_stiffness_nm_per_rad(self.track_width_rear_m)
+    }
+
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
         section.positive("mass_kg", self.mass_kg)?;
         section.within("rotating_mass_factor", self.rotating_mass_factor, 1.0, 2.0)?;
@@ -73,19 +111,17 @@ impl ChassisSpec {
             "mass_kg",
             self.mass_kg,
         )?;
-        section.positive("roll_stiffness_front_nm_per_rad", self.roll_stiffness_front_nm_per_rad)?;
-        section.positive("roll_stiffness_rear_nm_per_rad", self.roll_stiffness_rear_nm_per_rad)?;
-        section.non_negative("roll_damping_front_nms_per_rad", self.roll_damping_front_nms_per_rad)?;
-        section.non_negative("roll_damping_rear_nms_per_rad", self.roll_damping_rear_nms_per_rad)?;
+        self.front_suspension.validate(Section::new("chassis.front_suspension"))?;
+        self.rear_suspension.validate(Section::new("chassis.rear_suspension"))?;
         // The roll must be statically stable: K_total > m_s·g·h (eq. 3.13).
         let sprung_mass_kg = self.mass_kg - self.unsprung_mass_front_kg - self.unsprung_mass_rear_kg;
         let overturning_nm_per_rad = sprung_mass_kg * crate::units::GRAVITY_MPS2 * self.roll_axis_to_cg_m;
-        let stiffness = self.roll_stiffness_front_nm_per_rad + self.roll_stiffness_rear_nm_per_rad;
+        let stiffness = self.roll_stiffness_front_nm_per_rad() + self.roll_stiffness_rear_nm_per_rad();
         if stiffness <= overturning_nm_per_rad {
             return Err(section.fail(
-                "roll_stiffness_front_nm_per_rad",
-                self.roll_stiffness_front_nm_per_rad,
-                &format!("front plus rear roll stiffness must exceed m_s·g·h = {overturning_nm_per_rad:.0} N·m/rad"),
+                "front_suspension",
+                format!("{stiffness:.0} N·m/rad of roll stiffness front and rear"),
+                &format!("must exceed m_s·g·h = {overturning_nm_per_rad:.0} N·m/rad"),
             ));
         }
         Ok(())
@@ -159,5 +195,24 @@ impl TireSpec {
         section.within("lateral_relaxation_length_m", self.lateral_relaxation_length_m, 0.01, 2.0)?;
         section.within("low_speed_damping_ratio", self.low_speed_damping_ratio, 0.0, 2.0)?;
         section.positive("low_speed_damping_speed_mps", self.low_speed_damping_speed_mps)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn roll_stiffness_and_damping_from_wheel_rates_and_bar() {
+        // Two 25 kN/m wheels 1.68 m apart: 2·25000·0.84² = 35 280 N·m/rad,
+        // plus an 18 720 N·m/rad bar.
+        let axle = AxleSuspensionSpec {
+            wheel_rate_n_per_m: 25_000.0,
+            damping_rate_ns_per_m: 2126.0,
+            anti_roll_bar_nm_per_rad: 18_720.0,
+        };
+        assert_relative_eq!(axle.roll_stiffness_nm_per_rad(1.68), 54_000.0, max_relative = 1e-12);
+        assert_relative_eq!(axle.roll_damping_nms_per_rad(1.68), 2126.0 * 2.0 * 0.84 * 0.84, max_relative = 1e-12);
     }
 }

@@ -14,7 +14,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-pub use chassis::{AeroSpec, ChassisSpec, TireSpec};
+pub use chassis::{AeroSpec, AxleSuspensionSpec, ChassisSpec, TireSpec};
 pub use control::{ControlSpec, DriverSpec, HybridMode, HybridSpec, PpsSpec, PpsStrategy, RegenSpec, RegenStrategy};
 pub use electric::{
     BatterySpec, BatteryTables, DcDcSpec, MotorEfficiencyTable, MotorLossSpec, MotorSpec, UltracapacitorSpec,
