@@ -7,11 +7,10 @@
 //! 1369 s divided by the time per iteration.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use phevsim::chassis::{ChassisParams, VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION};
+use phevsim::chassis::{VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION};
 use phevsim::config::vehicle::VehicleSpec;
 use phevsim::cycle;
 use phevsim::solver::{Integrator, Method, OdeSystem};
-use phevsim::tire::TireParams;
 
 const DURATION_S: f64 = 1369.0;
 const PERIOD_S: f64 = 0.01;
@@ -19,8 +18,8 @@ const SPEED_MPS: f64 = 20.0;
 
 fn plant() -> VehiclePlant {
     let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-    let tire = TireParams::from_spec(&spec.tires).expect("valid tire");
-    VehiclePlant::new(ChassisParams::from_spec(&spec), tire, VehicleModel::Ers)
+    let tire = spec.tire_params().expect("valid tire");
+    VehiclePlant::new(spec.chassis_params(), tire, VehicleModel::Ers)
 }
 
 /// Road load at 20 m/s shared by the front wheels, with a 0.02 rad, 0.2 Hz

@@ -1,11 +1,14 @@
 //! phevsim: a simulator for plug-in hybrid electric vehicles with more than one
 //! peaking power source (a Li-ion battery and an ultracapacitor).
 //!
-//! The library follows the architecture of `GUIDE.md`: component modules
-//! (tire, chassis, powertrain, brakes, electric) depend only on [`units`] and
-//! [`error`]; `cycle` holds the drive cycles; `config` loads and validates the
-//! vehicle and scenario specs; `results` and `plot` write outputs; `study`
-//! runs scenarios and the thesis reproduction. Nothing in the library prints.
+//! The library follows the architecture of `GUIDE.md`: the component
+//! modules ([`tire`], [`chassis`]) depend only on [`units`], [`error`] and the
+//! solver's trait; [`cycle`] holds the drive cycles; [`config`] loads and
+//! validates the vehicle and scenario specs; [`control`] holds the driver
+//! inputs and controllers; [`solver`] the integrators and the sampled-data
+//! loop; [`sim`] runs the plant under a driver; [`results`] and [`plot`] write
+//! outputs; [`study`] runs scenarios and the thesis reproduction. Nothing in
+//! the library prints.
 //!
 //! Units are SI base units inside (m, s, kg, N, W, J, rad). Conversions to
 //! km/h, mph, kWh, L/100 km and mpg live in [`units`] alone.

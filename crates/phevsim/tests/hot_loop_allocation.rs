@@ -69,13 +69,12 @@ fn recording_a_whole_run_does_not_allocate() {
 
 #[test]
 fn integrating_the_ers_plant_does_not_allocate() {
-    use phevsim::chassis::{ChassisParams, VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION};
+    use phevsim::chassis::{VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION};
     use phevsim::config::vehicle::VehicleSpec;
     use phevsim::solver::{Integrator, Method};
-    use phevsim::tire::TireParams;
     let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-    let tire = TireParams::from_spec(&spec.tires).expect("valid tire");
-    let mut plant = VehiclePlant::new(ChassisParams::from_spec(&spec), tire, VehicleModel::Ers);
+    let tire = spec.tire_params().expect("valid tire");
+    let mut plant = VehiclePlant::new(spec.chassis_params(), tire, VehicleModel::Ers);
     let mut state = plant.initial_state(20.0);
     for method in [Method::default(), Method::RungeKutta4 { step_s: 0.005 }] {
         let mut integrator = Integrator::new(method, STATE_DIMENSION).expect("valid method");

@@ -7,7 +7,7 @@
 //!
 //!   m·v̇_x + m_s·h·(φ·ṙ + 2·r·p) − m·r·v_y = ΣF_x                 (eqs. 3.6, 3.10)
 //!   m·(v̇_y + r·v_x) − m_s·h·ṗ + m_s·h·φ·r² = ΣF_y                (eqs. 3.7, 3.11)
-//!   I_zz·ṙ − I_xz·ṗ + m_s·h·φ·(v̇_x − r·v_y) − m_s·h·... = ΣM_z     (eqs. 3.8, 3.12)
+//!   I_zz·ṙ − I_xz·ṗ + m_s·h·φ·(v̇_x − r·v_y) = ΣM_z                 (eqs. 3.8, 3.12)
 //!   I_xx·ṗ − I_xz·ṙ − m_s·h·(v̇_y + r·v_x) = (m_s·g·h − K)·φ − C·p    (eqs. 3.9, 3.13)
 //!
 //! solved each evaluation as a 4×4 linear system in (v̇_x, v̇_y, ṙ, ṗ); the

@@ -1,6 +1,5 @@
-//! Chassis parameters, built from a validated vehicle spec.
-
-use crate::config::vehicle::VehicleSpec;
+//! Chassis parameters (built from a vehicle spec by
+//! `config::vehicle::VehicleSpec::chassis_params`).
 
 /// Geometry and mass properties of body and wheels, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,40 +36,6 @@ pub struct ChassisParams {
 }
 
 impl ChassisParams {
-    /// From a validated spec. The load-transfer lag (0.05 s) and the
-    /// rolling-resistance fade speed (0.05 m/s) are phevsim's choices,
-    /// documented in docs/DECISIONS.md.
-    pub fn from_spec(spec: &VehicleSpec) -> Self {
-        let chassis = &spec.chassis;
-        ChassisParams {
-            mass_kg: chassis.mass_kg,
-            sprung_mass_kg: chassis.mass_kg - chassis.unsprung_mass_front_kg - chassis.unsprung_mass_rear_kg,
-            unsprung_mass_front_kg: chassis.unsprung_mass_front_kg,
-            unsprung_mass_rear_kg: chassis.unsprung_mass_rear_kg,
-            yaw_inertia_kgm2: chassis.yaw_inertia_kgm2,
-            roll_inertia_kgm2: chassis.roll_inertia_kgm2,
-            roll_yaw_product_of_inertia_kgm2: chassis.roll_yaw_product_of_inertia_kgm2,
-            cg_to_front_axle_m: chassis.cg_to_front_axle_m,
-            cg_to_rear_axle_m: chassis.cg_to_rear_axle_m,
-            cg_height_m: chassis.cg_height_m,
-            roll_axis_to_cg_m: chassis.roll_axis_to_cg_m,
-            track_width_front_m: chassis.track_width_front_m,
-            track_width_rear_m: chassis.track_width_rear_m,
-            roll_stiffness_front_nm_per_rad: chassis.roll_stiffness_front_nm_per_rad(),
-            roll_stiffness_rear_nm_per_rad: chassis.roll_stiffness_rear_nm_per_rad(),
-            roll_damping_front_nms_per_rad: chassis
-                .front_suspension
-                .roll_damping_nms_per_rad(chassis.track_width_front_m),
-            roll_damping_rear_nms_per_rad: chassis.rear_suspension.roll_damping_nms_per_rad(chassis.track_width_rear_m),
-            wheel_inertia_kgm2: spec.tires.wheel_inertia_kgm2,
-            rolling_radius_m: spec.tires.rolling_radius_m,
-            drag_area_m2: spec.aero.drag_coefficient * spec.aero.frontal_area_m2,
-            air_density_kgpm3: spec.aero.air_density_kgpm3,
-            load_transfer_time_constant_s: 0.05,
-            rolling_resistance_fade_speed_mps: 0.05,
-        }
-    }
-
     /// Wheelbase L = a + b, m.
     pub fn wheelbase_m(&self) -> f64 {
         self.cg_to_front_axle_m + self.cg_to_rear_axle_m

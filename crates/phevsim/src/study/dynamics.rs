@@ -16,14 +16,14 @@ use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
 use crate::sim::{run_dynamic, DynamicOptions, DynamicRun};
-use crate::tire::{first_peak, longitudinal_set, TireParams};
+use crate::tire::{first_peak, longitudinal_set};
 use crate::units::GRAVITY_MPS2;
 
 type Outcome = (Metrics, Option<History>, Vec<Figure>);
 
 /// The plant of a scenario's vehicle.
 fn plant(vehicle: &VehicleSpec, model: VehicleModel) -> Result<VehiclePlant> {
-    Ok(VehiclePlant::new(ChassisParams::from_spec(vehicle), TireParams::from_spec(&vehicle.tires)?, model))
+    Ok(VehiclePlant::new(vehicle.chassis_params(), vehicle.tire_params()?, model))
 }
 
 fn options(scenario: &Scenario, vehicle: &VehicleSpec, duration_s: f64) -> DynamicOptions {
@@ -218,7 +218,7 @@ fn tire_curves(
     coefficients: Option<&str>,
     out_dir: &Path,
 ) -> Result<Outcome> {
-    let mut tire = TireParams::from_spec(&vehicle.tires)?;
+    let mut tire = vehicle.tire_params()?;
     if let Some(name) = coefficients {
         tire.longitudinal = longitudinal_set(name)
             .ok_or_else(|| Error::invalid("analysis.longitudinal_coefficients", name, "unknown coefficient set"))?;

@@ -26,9 +26,6 @@ mod slip;
 pub use coefficients::{lateral_set, longitudinal_set, BAKKER_1987_LATERAL, BAKKER_1987_LONGITUDINAL, THESIS_TABLE_A2};
 pub use slip::{low_speed_damping_force_n, slip_angle_state_rate, slip_ratio_rate};
 
-use crate::config::vehicle::TireSpec;
-use crate::error::{Error, Result};
-
 /// Below this load (N) a tire carries no force: it has left the road.
 const MIN_LOAD_N: f64 = 1.0;
 
@@ -74,29 +71,6 @@ pub struct TireForces {
 }
 
 impl TireParams {
-    /// Builds validated parameters from a spec's tire section.
-    pub fn from_spec(spec: &TireSpec) -> Result<Self> {
-        let longitudinal = longitudinal_set(&spec.longitudinal_coefficients).ok_or_else(|| {
-            Error::invalid(
-                "tires.longitudinal_coefficients",
-                &spec.longitudinal_coefficients,
-                "unknown coefficient set",
-            )
-        })?;
-        let lateral = lateral_set(&spec.lateral_coefficients).ok_or_else(|| {
-            Error::invalid("tires.lateral_coefficients", &spec.lateral_coefficients, "unknown coefficient set")
-        })?;
-        Ok(TireParams {
-            longitudinal,
-            lateral,
-            longitudinal_relaxation_length_m: spec.longitudinal_relaxation_length_m,
-            lateral_relaxation_length_m: spec.lateral_relaxation_length_m,
-            low_speed_damping_ratio: spec.low_speed_damping_ratio,
-            low_speed_damping_speed_mps: spec.low_speed_damping_speed_mps,
-            rolling_resistance_coefficient: spec.rolling_resistance_coefficient,
-        })
-    }
-
     /// The longitudinal shape at load `load_n` (x in percent slip).
     pub fn longitudinal_shape(&self, load_n: f64) -> Shape {
         let b = &self.longitudinal;
