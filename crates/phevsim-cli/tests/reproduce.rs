@@ -133,3 +133,26 @@ fn bad_scenarios_exit_2_naming_the_key() {
         assert!(text(&output.stderr).contains(expected), "{file}: {}", text(&output.stderr));
     }
 }
+
+/// Regression: the table header once had one column fewer than its rows.
+#[test]
+fn validation_tables_have_as_many_cells_as_their_headers() {
+    let text = std::fs::read_to_string(workspace_root().join("docs/VALIDATION.md")).expect("VALIDATION.md");
+    let mut header_cells = None;
+    let mut tables = 0;
+    for line in text.lines() {
+        if !line.starts_with('|') {
+            header_cells = None;
+            continue;
+        }
+        let cells = line.matches('|').count();
+        match header_cells {
+            None => {
+                header_cells = Some(cells);
+                tables += 1;
+            }
+            Some(expected) => assert_eq!(cells, expected, "{line}"),
+        }
+    }
+    assert!(tables >= 30, "{tables} tables");
+}
