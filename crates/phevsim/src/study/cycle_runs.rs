@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use super::{write_figure, Figure, FigureKind};
+use super::{column, write_figure, Figure, FigureKind};
 use crate::config::scenario::{KinematicSignal, Scenario};
 use crate::config::vehicle::VehicleSpec;
 use crate::cycle::{self, CycleReport, DriveCycle, ReportConvention};
@@ -30,10 +30,6 @@ fn trace(drive_cycle: &DriveCycle, vehicle: &VehicleSpec, output_interval_s: f64
     let last = drive_cycle.len() - 1;
     history.record(drive_cycle.time_s()[last], &[drive_cycle.speed_mps()[last], distance_m, 0.0, 0.0]);
     Ok(history)
-}
-
-fn column<'a>(history: &'a History, name: &str) -> &'a [f64] {
-    history.column(name).unwrap_or(&[])
 }
 
 /// Table 4.x: the statistics, with the road-load power trace as figure.

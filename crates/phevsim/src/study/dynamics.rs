@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use super::{write_figure, Figure, FigureKind};
+use super::{column, write_figure, Figure, FigureKind};
 use crate::chassis::{ChassisParams, StateIndex as S, VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION};
 use crate::config::scenario::{load_label, AnalysisSpec, Scenario};
 use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
@@ -33,10 +33,6 @@ fn options(scenario: &Scenario, vehicle: &VehicleSpec, duration_s: f64) -> Dynam
         control_period_s: vehicle.control.control_period_s,
         output_interval_s: scenario.spec.outputs.output_interval_s,
     }
-}
-
-fn column<'a>(history: &'a History, name: &str) -> &'a [f64] {
-    history.column(name).unwrap_or(&[])
 }
 
 fn max_abs(values: &[f64]) -> f64 {
