@@ -228,7 +228,7 @@ impl VehiclePlant {
             let damping = low_speed_damping_force_n(
                 tire.low_speed_damping_ratio,
                 tire.low_speed_damping_speed_mps,
-                tire.longitudinal_stiffness_n(loads[wheel]),
+                forces.longitudinal_stiffness_n,
                 tire.longitudinal_relaxation_length_m,
                 wheel_mass_kg,
                 along,

@@ -68,6 +68,8 @@ pub struct TireParams {
 pub struct TireForces {
     pub longitudinal_n: f64,
     pub lateral_n: f64,
+    /// dF_x/dκ at zero slip for this load, N per unit slip (0 off the road).
+    pub longitudinal_stiffness_n: f64,
 }
 
 impl TireParams {
@@ -135,7 +137,7 @@ impl TireParams {
     }
 
     /// Combined-slip forces: the pure forces, scaled back onto the friction
-    /// ellipse when outside it.
+    /// ellipse when outside it, with the load's slip stiffness.
     pub fn forces(&self, load_n: f64, slip_ratio: f64, slip_angle_rad: f64) -> TireForces {
         if load_n < MIN_LOAD_N {
             return TireForces::default();
@@ -145,12 +147,11 @@ impl TireParams {
         let longitudinal_n = longitudinal_shape.evaluate(100.0 * slip_ratio);
         let lateral_n = -lateral_shape.evaluate(slip_angle_rad.to_degrees());
         let usage = (longitudinal_n / longitudinal_shape.peak).powi(2) + (lateral_n / lateral_shape.peak).powi(2);
-        if usage > 1.0 {
-            let scale = usage.sqrt().recip();
-            TireForces { longitudinal_n: longitudinal_n * scale, lateral_n: lateral_n * scale }
-        } else {
-            TireForces { longitudinal_n, lateral_n }
-        }
+        // Computed here, from the shape already built, for the low-speed damping.
+        let longitudinal_stiffness_n =
+            100.0 * longitudinal_shape.stiffness * longitudinal_shape.shape * longitudinal_shape.peak;
+        let scale = if usage > 1.0 { usage.sqrt().recip() } else { 1.0 };
+        TireForces { longitudinal_n: longitudinal_n * scale, lateral_n: lateral_n * scale, longitudinal_stiffness_n }
     }
 }
 
