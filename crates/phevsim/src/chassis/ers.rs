@@ -332,6 +332,15 @@ impl OdeSystem for VehiclePlant {
     /// A held wheel is released, in the direction of the torque on it, when
     /// that torque exceeds what its brake can hold.
     fn after_step(&self, _previous: &[f64], state: &mut [f64]) -> bool {
+        // Only a held wheel or one whose spin reached zero needs the torques:
+        // most steps need neither and skip the extra evaluation.
+        let needs_torque = (0..4).any(|wheel| {
+            let mode = state[S::BRAKE_MODE + wheel];
+            mode == 0.0 || state[S::WHEEL_SPEED + wheel] * mode <= 0.0
+        });
+        if !needs_torque {
+            return false;
+        }
         let mut rates = [0.0; STATE_DIMENSION];
         let evaluation = self.evaluate(state, &mut rates);
         let mut changed = false;

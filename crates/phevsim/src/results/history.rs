@@ -68,8 +68,7 @@ impl History {
     /// Returns whether the row was kept.
     pub fn record(&mut self, time_s: f64, values: &[f64]) -> bool {
         debug_assert_eq!(values.len() + 1, self.columns.len(), "one value per signal");
-        // A relative tolerance absorbs rounding in accumulated step times.
-        if time_s < self.next_output_time_s - 1e-9 * self.output_interval_s.max(time_s.abs()) {
+        if !self.is_due(time_s) {
             return false;
         }
         self.columns[0].push(time_s);
@@ -79,6 +78,13 @@ impl History {
         let base = if self.next_output_time_s.is_finite() { self.next_output_time_s } else { time_s };
         self.next_output_time_s = base + self.output_interval_s;
         true
+    }
+
+    /// Whether a row offered at `time_s` would be kept, so that callers can
+    /// skip computing the values of rows that would not.
+    pub fn is_due(&self, time_s: f64) -> bool {
+        // A relative tolerance absorbs rounding in accumulated step times.
+        time_s >= self.next_output_time_s - 1e-9 * self.output_interval_s.max(time_s.abs())
     }
 
     /// Signal names in column order.
@@ -148,6 +154,7 @@ mod tests {
             history.record(time, &[time * 2.0]);
         }
         assert_eq!(history.len(), 21, "0, 0.5, ..., 10 s");
+        assert!(!history.is_due(10.2) && history.is_due(10.5));
         assert_eq!(history.capacity(), capacity, "no reallocation");
         let time = history.column("time_s").unwrap();
         assert!((time[20] - 10.0).abs() < 1e-9);

@@ -69,6 +69,10 @@ pub struct DynamicRun {
 }
 
 fn record(history: &mut History, plant: &VehiclePlant, time_s: f64, state: &[f64]) {
+    // The outputs cost a full evaluation: skip it for ticks between rows.
+    if !history.is_due(time_s) {
+        return;
+    }
     let mut rates = [0.0; STATE_DIMENSION];
     let evaluation = plant.evaluate(state, &mut rates);
     let command = &plant.command;

@@ -86,9 +86,26 @@ fn tolerance_text(row: &ValidationRow) -> String {
 fn pass_text(row: &ValidationRow) -> &'static str {
     match row.pass {
         Some(true) => "pass",
-        Some(false) => "**FAIL**",
+        Some(false) => "FAIL",
         None => "—",
     }
+}
+
+/// The columns of every validation table, in order.
+const COLUMNS: [&str; 8] = ["quantity", "unit", "thesis", "empirical", "analytic", "phevsim", "tolerance", "result"];
+
+/// One row's cells, in `COLUMNS` order, unescaped.
+fn cells(row: &ValidationRow) -> [String; 8] {
+    [
+        row.quantity.clone(),
+        row.unit.to_string(),
+        optional(row.thesis),
+        optional(row.empirical),
+        optional(row.analytic),
+        number(row.phevsim),
+        tolerance_text(row),
+        pass_text(row).to_string(),
+    ]
 }
 
 fn grouped(entries: &[Entry]) -> Vec<(String, Vec<&Entry>)> {
@@ -128,22 +145,14 @@ pub(super) fn markdown(entries: &[Entry], failures: &[ScenarioFailure]) -> Strin
         let _ = writeln!(text, "## {}\n", chapter_heading(&chapter));
         for entry in members {
             let _ = writeln!(text, "### {}: {}\n", entry.scenario.experiment, entry.scenario.title);
-            let _ =
-                writeln!(text, "| quantity | unit | thesis | empirical | analytic | phevsim | tolerance | result |");
-            let _ = writeln!(text, "|---|---|---|---|---|---|---|---|");
+            let _ = writeln!(text, "| {} |", COLUMNS.join(" | "));
+            let _ = writeln!(text, "|{}", "---|".repeat(COLUMNS.len()));
             for row in &entry.outcome.rows {
-                let _ = writeln!(
-                    text,
-                    "| {} | {} | {} | {} | {} | {} | {} | {} |",
-                    row.quantity,
-                    row.unit,
-                    optional(row.thesis),
-                    optional(row.empirical),
-                    optional(row.analytic),
-                    number(row.phevsim),
-                    tolerance_text(row),
-                    pass_text(row)
-                );
+                let mut cells = cells(row);
+                if row.pass == Some(false) {
+                    cells[COLUMNS.len() - 1] = format!("**{}**", cells[COLUMNS.len() - 1]);
+                }
+                let _ = writeln!(text, "| {} |", cells.join(" | "));
             }
             let mut sources: Vec<(&str, Vec<&str>)> = Vec::new();
             for (name, reference) in entry.scenario.empirical.iter().chain(&entry.scenario.analytic) {
@@ -195,26 +204,19 @@ pub(super) fn html(entries: &[Entry], out_dir: &Path) -> String {
     for (chapter, members) in grouped(entries) {
         let _ = writeln!(page, "<h2>{}</h2>", escape(&chapter_heading(&chapter)));
         for entry in members {
+            let headings: String = COLUMNS.iter().map(|column| format!("<th>{column}</th>")).collect();
             let _ = writeln!(
                 page,
-                "<h3 id=\"{0}\">{0}: {1}</h3>\n<table><tr><th>quantity</th><th>unit</th><th>thesis</th><th>empirical</th><th>analytic</th><th>phevsim</th><th>tolerance</th><th>result</th></tr>",
+                "<h3 id=\"{0}\">{0}: {1}</h3>\n<table><tr>{headings}</tr>",
                 escape(&entry.scenario.experiment),
                 escape(&entry.scenario.title)
             );
             for row in &entry.outcome.rows {
+                let cells = cells(row);
+                let (result, values) = cells.split_last().expect("a result column");
                 let class = if row.pass == Some(false) { " class=\"fail\"" } else { "" };
-                let _ = writeln!(
-                    page,
-                    "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td{class}>{}</td></tr>",
-                    escape(&row.quantity),
-                    escape(row.unit),
-                    optional(row.thesis),
-                    optional(row.empirical),
-                    optional(row.analytic),
-                    number(row.phevsim),
-                    escape(&tolerance_text(row)),
-                    pass_text(row).trim_matches('*')
-                );
+                let values: String = values.iter().map(|cell| format!("<td>{}</td>", escape(cell))).collect();
+                let _ = writeln!(page, "<tr>{values}<td{class}>{}</td></tr>", escape(result));
             }
             page.push_str("</table>\n");
             for figure in &entry.outcome.figures {
