@@ -125,6 +125,11 @@ fn bad_scenarios_exit_2_naming_the_key() {
         // The tagged [analysis] table is read whole, so the error points at it.
         ("unknown_key.toml", "unknown_key.toml:9: analysis: unknown field `speed_limit_kmph`"),
         ("bad_value.toml", "outputs.output_interval_s = -1: must be > 0"),
+        // Lane A leaves 0.23 m a side of a 2.014 m body: no path keeps 0.3 m.
+        (
+            "infeasible_margin.toml",
+            "analysis.path_margin_m = 0.3: no path through the course keeps a body 2.014 m wide",
+        ),
     ] {
         let path = inputs.join(file);
         let output =

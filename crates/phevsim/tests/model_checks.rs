@@ -1,16 +1,10 @@
 //! Every model check of chapter 3 (scenarios/checks/ and figure-3.2) runs
-//! and passes its analytic tolerance, except the one known failure below.
+//! and passes its analytic tolerance.
 
 use std::path::Path;
 
 use phevsim::config::scenario::Scenario;
 use phevsim::study::run_scenario;
-
-/// Checks that do not meet their tolerance yet, with the reason. The ISO
-/// 3888-1 lane change at 80 km/h needs about 0.9-1 g through the 30 m and
-/// 25 m transitions, at or beyond this tire's lateral friction
-/// (docs/DECISIONS.md D15); it passes at 50 km/h.
-const KNOWN_FAILURES: &[(&str, &str)] = &[("check-double-lane-change", "cone_violation_m")];
 
 fn scenario_paths() -> Vec<std::path::PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
@@ -34,10 +28,9 @@ fn every_model_check_meets_its_tolerance() {
         let outcome = run_scenario(&scenario, &run_dir).unwrap_or_else(|error| panic!("{}: {error}", path.display()));
         for row in outcome.rows.iter().filter(|row| row.pass.is_some()) {
             checked += 1;
-            let known = KNOWN_FAILURES.contains(&(row.experiment.as_str(), row.quantity.as_str()));
             assert_eq!(
                 row.pass,
-                Some(!known),
+                Some(true),
                 "{} {}: phevsim {} against {:?} {:?} {:?}",
                 row.experiment,
                 row.quantity,
@@ -50,3 +43,28 @@ fn every_model_check_meets_its_tolerance() {
     }
     assert!(checked >= 18, "{checked} checked quantities");
 }
+
+fn metric(metrics: &[(String, f64)], name: &str) -> f64 {
+    metrics.iter().find(|(key, _)| key == name).map(|(_, value)| *value).unwrap_or_else(|| panic!("no {name}"))
+}
+
+/// The follower tracks the planned ISO 3888-1 path at 80 km/h to within a
+/// fraction of the 0.1 m margin the planner keeps, so passing the cones
+/// does not hang on a lucky tuning (docs/DECISIONS.md D15).
+#[test]
+fn the_lane_change_at_80_kmph_tracks_its_path_within_half_the_margin() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/checks");
+    let scenario = Scenario::load(&root.join("double-lane-change.toml")).expect("valid scenario");
+    let out = tempfile::tempdir().expect("temp dir");
+    let outcome = run_scenario(&scenario, out.path()).expect("runs");
+    let metrics = &outcome.metrics;
+    assert!(metric(metrics, "max_path_deviation_m") < 0.06, "{metrics:?}");
+    assert!(metric(metrics, "rms_path_deviation_m") < 0.03, "{metrics:?}");
+    assert_eq!(metric(metrics, "cone_violation_m"), 0.0);
+    // The planned path asks for well under the tire's ~0.9 g; the car's
+    // peak lateral acceleration stays near the path's.
+    let path_peak = metric(metrics, "path_peak_lateral_acceleration_mps2");
+    assert!(path_peak < 4.0, "{path_peak}");
+    assert!(metric(metrics, "max_lateral_acceleration_mps2") < 1.1 * path_peak, "{metrics:?}");
+}
+

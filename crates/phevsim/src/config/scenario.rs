@@ -122,6 +122,18 @@ impl KinematicSignal {
     }
 }
 
+/// The path the double-lane-change follower steers along.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReferencePathSpec {
+    /// Planned to keep the whole body a margin inside the cones
+    /// (control::path_planner).
+    #[default]
+    Planned,
+    /// The lane centres joined by half-cosine transitions.
+    LaneCentres,
+}
+
 /// Which body model a dynamic analysis integrates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -237,6 +249,11 @@ pub enum AnalysisSpec {
         /// Preview of the path-curvature feed-forward, s (0: pure pursuit).
         #[serde(default)]
         feed_forward_preview_s: f64,
+        #[serde(default)]
+        reference_path: ReferencePathSpec,
+        /// Clearance the planned path keeps from every cone, m.
+        #[serde(default = "default_path_margin_m")]
+        path_margin_m: f64,
     },
     /// A maneuver of prescribed wheel torques and an open-loop steer.
     VehicleDynamics {
@@ -328,7 +345,13 @@ impl AnalysisSpec {
                 vec!["stopping_time_s".into(), "max_speed_at_rest_mps".into(), "drift_at_rest_m".into()]
             }
             AnalysisSpec::DoubleLaneChange { .. } => {
-                vec!["max_path_deviation_m".into(), "rms_path_deviation_m".into(), "cone_violation_m".into()]
+                vec![
+                    "max_path_deviation_m".into(),
+                    "rms_path_deviation_m".into(),
+                    "cone_violation_m".into(),
+                    "path_peak_lateral_acceleration_mps2".into(),
+                    "course_least_peak_lateral_acceleration_mps2".into(),
+                ]
             }
             AnalysisSpec::VehicleDynamics { .. } => Vec::new(),
         };
@@ -370,6 +393,10 @@ pub struct OutputSpec {
     pub time_series: bool,
     #[serde(default = "default_true")]
     pub figures: bool,
+}
+
+fn default_path_margin_m() -> f64 {
+    0.1
 }
 
 fn default_output_interval_s() -> f64 {
@@ -570,8 +597,16 @@ impl ScenarioSpec {
                 section.within("brake_torque_nm", *brake_torque_nm, 1.0, 50_000.0)?;
                 section.within("duration_s", *duration_s, 0.1, 3600.0)?;
             }
-            AnalysisSpec::DoubleLaneChange { speed_mps, min_lookahead_m, lookahead_time_s, feed_forward_preview_s } => {
+            AnalysisSpec::DoubleLaneChange {
+                speed_mps,
+                min_lookahead_m,
+                lookahead_time_s,
+                feed_forward_preview_s,
+                path_margin_m,
+                ..
+            } => {
                 section.within("feed_forward_preview_s", *feed_forward_preview_s, 0.0, 2.0)?;
+                section.within("path_margin_m", *path_margin_m, 0.0, 1.0)?;
                 section.within("speed_mps", *speed_mps, 1.0, 60.0)?;
                 section.within("min_lookahead_m", *min_lookahead_m, 0.5, 100.0)?;
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;

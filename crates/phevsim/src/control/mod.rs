@@ -2,12 +2,18 @@
 //! and is evaluated at the control tick; between ticks its output is held.
 //!
 //! - [`steer`]: the thesis's open-loop steer functions (section 3.3.1);
-//! - [`path`]: the ISO 3888-1 double-lane-change course and a look-ahead
-//!   (pure-pursuit) path follower;
+//! - [`course`]: the ISO 3888-1 double-lane-change course and the body
+//!   outline checked against its cones;
+//! - [`reference_path`] and [`path_planner`]: the path to follow, along the
+//!   lane centres or planned to keep the whole body inside the cones;
+//! - [`path`]: a look-ahead (pure-pursuit) path follower;
 //! - [`prescribed`]: drive and brake torques at each wheel as functions of
 //!   time.
 
+pub mod course;
 pub mod path;
+pub mod path_planner;
 pub mod prescribed;
+pub mod reference_path;
 pub mod speed_hold;
 pub mod steer;

@@ -1,146 +1,70 @@
-//! The ISO 3888-1 double-lane-change course and a look-ahead path
-//! follower.
+//! A look-ahead path follower: a single-point preview driver with a
+//! curvature feed-forward (after MacAdam's preview-predictive driver).
 //!
-//! Course (W = vehicle width): lane A 15 m long, 1.1·W + 0.25 m wide; a 30 m
-//! transition; lane B 25 m long, 1.2·W + 0.25 m wide, offset 3.5 m; a 25 m
-//! transition; lane C 15 m long, 1.3·W + 0.25 m wide. phevsim reads the
-//! offset as the distance from the right boundary of lane A to the right
-//! boundary of lane B, with lanes A and C sharing their right boundary
-//! (docs/DECISIONS.md). The reference path runs along the lane centres with
-//! half-cosine transitions.
+//! The follower predicts where the CG will be a preview distance
+//! d = max(d_min, T·v) ahead if it keeps its present course angle θ and
+//! path curvature κ_v = r/v (r the yaw rate):
 //!
-//! Follower: pure pursuit plus a curvature feed-forward. From the rear
-//! axle, aim at the path point a look-ahead distance L_d = max(L_min, k·v)
-//! ahead: δ_fb = atan(2·L·sin η / L_d), with η the bearing of that point
-//! from the heading and L the wheelbase. Pure pursuit alone cuts corners by
-//! about L_d²·κ/2; the feed-forward δ_ff = (L + K_us·v²)·κ(x + v·t_ff) steers
-//! for the path's own curvature κ, previewed by t_ff, with K_us the
-//! understeer gradient. The feedback then acts on the curvature error only:
-//! δ = δ_ff + δ_fb − atan(L·κ_la) with κ_la the curvature pure pursuit
-//! would ask for on the path itself.
+//!   x_p = x + d·cos θ − ½·d²·κ_v·sin θ,   y_p = y + d·sin θ + ½·d²·κ_v·cos θ,
+//!
+//! and asks for the curvature that closes the lateral error at that point
+//! over the same distance, on top of the path's own curvature previewed
+//! t_ff ahead:
+//!
+//!   κ_cmd = κ_path(x + v·t_ff) + (y_path(x_p) − y_p) / (½·d²),
+//!   δ = (L + K_us·v²)·κ_cmd,
+//!
+//! with L the wheelbase and K_us the understeer gradient (rad per m/s²), so
+//! that δ is the steady-state steer for κ_cmd. Because the prediction uses
+//! the yaw rate, the law damps itself; pure pursuit from the rear axle,
+//! tried first, lags the ERS model by its rear slip angle and tracked the
+//! ISO 3888-1 path at 80 km/h only to 0.1–0.5 m (docs/DECISIONS.md D15).
+//!
+//! Signs: y, θ and r positive to the left; a positive steer turns left.
 
-/// One coned lane of the course.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Lane {
-    pub start_m: f64,
-    pub end_m: f64,
-    pub right_m: f64,
-    pub left_m: f64,
-}
-
-impl Lane {
-    fn centre_m(&self) -> f64 {
-        0.5 * (self.left_m + self.right_m)
-    }
-}
-
-/// The ISO 3888-1 course.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DoubleLaneChange {
-    pub lanes: [Lane; 3],
-}
-
-impl DoubleLaneChange {
-    /// The course for a vehicle `width_m` wide, starting at x = 0 and
-    /// centred on y = 0 in lane A.
-    pub fn iso_3888_1(width_m: f64) -> Self {
-        let widths = [1.1 * width_m + 0.25, 1.2 * width_m + 0.25, 1.3 * width_m + 0.25];
-        let right_a = -0.5 * widths[0];
-        let right_b = right_a + 3.5;
-        DoubleLaneChange {
-            lanes: [
-                Lane { start_m: 0.0, end_m: 15.0, right_m: right_a, left_m: right_a + widths[0] },
-                Lane { start_m: 45.0, end_m: 70.0, right_m: right_b, left_m: right_b + widths[1] },
-                Lane { start_m: 95.0, end_m: 110.0, right_m: right_a, left_m: right_a + widths[2] },
-            ],
-        }
-    }
-
-    /// Lateral position of the reference path at `x_m`.
-    pub fn path_y_m(&self, x_m: f64) -> f64 {
-        let [a, b, c] = self.lanes;
-        let blend = |from: f64, to: f64, start: f64, end: f64| {
-            let s = ((x_m - start) / (end - start)).clamp(0.0, 1.0);
-            from + (to - from) * 0.5 * (1.0 - (std::f64::consts::PI * s).cos())
-        };
-        if x_m <= a.end_m {
-            a.centre_m()
-        } else if x_m < b.start_m {
-            blend(a.centre_m(), b.centre_m(), a.end_m, b.start_m)
-        } else if x_m <= b.end_m {
-            b.centre_m()
-        } else if x_m < c.start_m {
-            blend(b.centre_m(), c.centre_m(), b.end_m, c.start_m)
-        } else {
-            c.centre_m()
-        }
-    }
-
-    /// Curvature of the reference path at `x_m` (d²y/dx² over
-    /// (1 + (dy/dx)²)^1.5), 1/m, positive turning left.
-    pub fn path_curvature_per_m(&self, x_m: f64) -> f64 {
-        const STEP_M: f64 = 0.05;
-        let (before, here, after) = (self.path_y_m(x_m - STEP_M), self.path_y_m(x_m), self.path_y_m(x_m + STEP_M));
-        let slope = (after - before) / (2.0 * STEP_M);
-        let second = (after - 2.0 * here + before) / (STEP_M * STEP_M);
-        second / (1.0 + slope * slope).powf(1.5)
-    }
-
-    /// How far a point at (x, y) lies outside the coned lane it is in, m
-    /// (0 inside a lane or between lanes).
-    pub fn cone_violation_m(&self, x_m: f64, y_m: f64) -> f64 {
-        self.lanes
-            .iter()
-            .filter(|lane| (lane.start_m..=lane.end_m).contains(&x_m))
-            .map(|lane| (lane.right_m - y_m).max(y_m - lane.left_m).max(0.0))
-            .fold(0.0, f64::max)
-    }
-}
+use super::reference_path::ReferencePath;
 
 /// The follower's gains.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathFollower {
+    /// Shortest preview distance d_min, m.
     pub min_lookahead_m: f64,
+    /// Preview time T: the preview distance is max(d_min, T·v), s.
     pub lookahead_time_s: f64,
     pub max_steer_rad: f64,
     /// Understeer gradient for the feed-forward, rad per m/s² (0: none).
     pub understeer_gradient_rad_per_mps2: f64,
-    /// Preview of the curvature feed-forward, s (0: no feed-forward).
+    /// Preview t_ff of the curvature feed-forward, s.
     pub feed_forward_preview_s: f64,
 }
 
 impl PathFollower {
-    /// Road-wheel steer angle toward the look-ahead point.
+    /// Road-wheel steer angle.
     ///
-    /// `rear_axle` is the rear-axle centre (X, Y) and `heading_rad` the
-    /// vehicle's heading in the course's axes.
+    /// `cg` is the CG position (X, Y), `course_angle_rad` the direction of
+    /// the CG's velocity and `yaw_rate_radps` the yaw rate, all in the
+    /// path's axes.
     pub fn steer_rad(
         &self,
-        course: &DoubleLaneChange,
-        rear_axle: (f64, f64),
-        heading_rad: f64,
+        path: &ReferencePath,
+        cg: (f64, f64),
+        course_angle_rad: f64,
+        yaw_rate_radps: f64,
         speed_mps: f64,
         wheelbase_m: f64,
     ) -> f64 {
-        let lookahead = self.min_lookahead_m.max(self.lookahead_time_s * speed_mps);
-        // The path is nearly straight in x: the target lies about L_d ahead.
-        let target_x = rear_axle.0 + lookahead * heading_rad.cos();
-        let target_y = course.path_y_m(target_x);
-        let bearing = (target_y - rear_axle.1).atan2(target_x - rear_axle.0) - heading_rad;
-        let distance = (target_x - rear_axle.0).hypot(target_y - rear_axle.1);
-        let feedback = (2.0 * wheelbase_m * bearing.sin() / distance).atan();
-        let steer = if self.feed_forward_preview_s > 0.0 {
-            let preview_x = rear_axle.0 + speed_mps * self.feed_forward_preview_s;
-            let curvature = course.path_curvature_per_m(preview_x);
-            let feed_forward =
-                (wheelbase_m + self.understeer_gradient_rad_per_mps2 * speed_mps * speed_mps) * curvature;
-            // What pure pursuit would already ask for on the path itself:
-            // the chord to a point L_d ahead on a curve of curvature κ.
-            let on_path = (wheelbase_m * course.path_curvature_per_m(rear_axle.0 + 0.5 * lookahead)).atan();
-            feed_forward + feedback - on_path
-        } else {
-            feedback
-        };
+        let speed = speed_mps.max(0.5);
+        let preview = self.min_lookahead_m.max(self.lookahead_time_s * speed);
+        // Where the car will be `preview` metres on, turning as it turns now.
+        let curvature_now = yaw_rate_radps / speed;
+        let (sin, cos) = course_angle_rad.sin_cos();
+        let half_square = 0.5 * preview * preview;
+        let predicted_x = cg.0 + preview * cos - half_square * curvature_now * sin;
+        let predicted_y = cg.1 + preview * sin + half_square * curvature_now * cos;
+        let error = path.y_m(predicted_x) - predicted_y;
+        let path_curvature = path.curvature_per_m(cg.0 + speed * self.feed_forward_preview_s);
+        let curvature = path_curvature + error / half_square;
+        let steer = (wheelbase_m + self.understeer_gradient_rad_per_mps2 * speed * speed) * curvature;
         steer.clamp(-self.max_steer_rad, self.max_steer_rad)
     }
 }
@@ -148,40 +72,42 @@ impl PathFollower {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::course::DoubleLaneChange;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn course_geometry_follows_iso_3888_1() {
-        let course = DoubleLaneChange::iso_3888_1(2.0);
-        let [a, b, c] = course.lanes;
-        assert_relative_eq!(a.left_m - a.right_m, 2.45);
-        assert_relative_eq!(b.left_m - b.right_m, 2.65);
-        assert_relative_eq!(c.left_m - c.right_m, 2.85);
-        assert_relative_eq!(b.right_m - a.right_m, 3.5);
-        assert_relative_eq!(course.path_y_m(5.0), 0.0);
-        assert_relative_eq!(course.path_y_m(60.0), b.centre_m());
-        assert_eq!(course.cone_violation_m(5.0, 0.0), 0.0);
-        assert_relative_eq!(course.cone_violation_m(5.0, 2.225), 1.0, max_relative = 1e-12);
-        assert_eq!(course.cone_violation_m(30.0, 10.0), 0.0, "no cones in a transition");
-    }
+    const FOLLOWER: PathFollower = PathFollower {
+        min_lookahead_m: 3.0,
+        lookahead_time_s: 0.2,
+        max_steer_rad: 0.5,
+        understeer_gradient_rad_per_mps2: 0.002,
+        feed_forward_preview_s: 0.2,
+    };
+    const WHEELBASE_M: f64 = 2.954;
 
     #[test]
     fn follower_steers_toward_the_path() {
         let course = DoubleLaneChange::iso_3888_1(2.0);
-        let follower = PathFollower {
-            min_lookahead_m: 5.0,
-            lookahead_time_s: 0.5,
-            max_steer_rad: 0.5,
-            understeer_gradient_rad_per_mps2: 0.002,
-            feed_forward_preview_s: 0.1,
-        };
-        // Right of the path: steer left (positive).
-        assert!(follower.steer_rad(&course, (0.0, -1.0), 0.0, 20.0, 2.954) > 0.0);
-        assert!(follower.steer_rad(&course, (0.0, 1.0), 0.0, 20.0, 2.954) < 0.0);
-        assert_relative_eq!(follower.steer_rad(&course, (0.0, 0.0), 0.0, 20.0, 2.954), 0.0);
-        // On the straight lanes the path has no curvature; in a transition it does.
-        assert_relative_eq!(course.path_curvature_per_m(5.0), 0.0);
-        assert!(course.path_curvature_per_m(16.0) > 0.0, "turning left into lane B");
-        assert!(course.path_curvature_per_m(44.0) < 0.0, "straightening into lane B");
+        let path = ReferencePath::lane_centres(&course, -30.0, 140.0, 0.5);
+        // Right of the path: steer left (positive), and the other way round.
+        assert!(FOLLOWER.steer_rad(&path, (-20.0, -1.0), 0.0, 0.0, 20.0, WHEELBASE_M) > 0.0);
+        assert!(FOLLOWER.steer_rad(&path, (-20.0, 1.0), 0.0, 0.0, 20.0, WHEELBASE_M) < 0.0);
+        assert_relative_eq!(FOLLOWER.steer_rad(&path, (-20.0, 0.0), 0.0, 0.0, 20.0, WHEELBASE_M), 0.0);
+        // On the path but already turning left: steer right to stop it.
+        assert!(FOLLOWER.steer_rad(&path, (-20.0, 0.0), 0.0, 0.1, 20.0, WHEELBASE_M) < 0.0);
+        // Entering the first transition, the feed-forward turns left first.
+        assert!(FOLLOWER.steer_rad(&path, (12.0, 0.0), 0.0, 0.0, 20.0, WHEELBASE_M) > 0.0);
+    }
+
+    #[test]
+    fn on_a_circle_the_follower_asks_for_the_steady_state_steer() {
+        // A circle of radius 100 m through the origin, driven exactly.
+        let radius = 100.0;
+        let step = 0.25;
+        let y = (0..161).map(|i| -20.0 + f64::from(i) * step).map(|x| radius - (radius * radius - x * x).sqrt());
+        let path = ReferencePath::from_samples(-20.0, step, y.collect());
+        let speed = 20.0;
+        let steer = FOLLOWER.steer_rad(&path, (0.0, 0.0), 0.0, speed / radius, speed, WHEELBASE_M);
+        let steady = (WHEELBASE_M + 0.002 * speed * speed) / radius;
+        assert_relative_eq!(steer, steady, max_relative = 2e-3);
     }
 }

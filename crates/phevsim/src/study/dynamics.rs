@@ -5,11 +5,12 @@
 
 use std::path::Path;
 
+use super::lane_change::{double_lane_change, PathChoice};
 use super::{column, write_figure, Figure, FigureKind};
-use crate::chassis::{ChassisParams, StateIndex as S, VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION};
-use crate::config::scenario::{load_label, AnalysisSpec, Scenario};
+use crate::chassis::{StateIndex as S, VehicleModel, VehiclePlant, WheelCommand};
+use crate::config::scenario::{load_label, AnalysisSpec, ReferencePathSpec, Scenario};
 use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
-use crate::control::path::{DoubleLaneChange, PathFollower};
+use crate::control::path::PathFollower;
 use crate::control::speed_hold::SpeedHold;
 use crate::control::steer::{SteerInput, SteerShape};
 use crate::error::{Error, Result};
@@ -19,14 +20,14 @@ use crate::sim::{run_dynamic, DynamicOptions, DynamicRun};
 use crate::tire::{first_peak, longitudinal_set};
 use crate::units::GRAVITY_MPS2;
 
-type Outcome = (Metrics, Option<History>, Vec<Figure>);
+pub(super) type Outcome = (Metrics, Option<History>, Vec<Figure>);
 
 /// The plant of a scenario's vehicle.
-fn plant(vehicle: &VehicleSpec, model: VehicleModel) -> Result<VehiclePlant> {
+pub(super) fn plant(vehicle: &VehicleSpec, model: VehicleModel) -> Result<VehiclePlant> {
     Ok(VehiclePlant::new(vehicle.chassis_params(), vehicle.tire_params()?, model))
 }
 
-fn options(scenario: &Scenario, vehicle: &VehicleSpec, duration_s: f64) -> DynamicOptions {
+pub(super) fn options(scenario: &Scenario, vehicle: &VehicleSpec, duration_s: f64) -> DynamicOptions {
     DynamicOptions {
         method: scenario.spec.solver.method(),
         duration_s,
@@ -35,12 +36,12 @@ fn options(scenario: &Scenario, vehicle: &VehicleSpec, duration_s: f64) -> Dynam
     }
 }
 
-fn max_abs(values: &[f64]) -> f64 {
+pub(super) fn max_abs(values: &[f64]) -> f64 {
     values.iter().fold(0.0, |max, value| max.max(value.abs()))
 }
 
 /// Metrics every dynamic run reports (`DYNAMIC_METRICS`).
-fn common_metrics(run: &DynamicRun) -> Metrics {
+pub(super) fn common_metrics(run: &DynamicRun) -> Metrics {
     let history = &run.history;
     let speed_x = column(history, "speed_x_mps");
     let speed_y = column(history, "speed_y_mps");
@@ -66,7 +67,7 @@ fn common_metrics(run: &DynamicRun) -> Metrics {
 }
 
 /// Speed, yaw rate and lateral acceleration against time.
-fn motion_figure(scenario: &Scenario, out_dir: &Path, history: &History, title: &str) -> Result<Figure> {
+pub(super) fn motion_figure(scenario: &Scenario, out_dir: &Path, history: &History, title: &str) -> Result<Figure> {
     let time = column(history, "time_s");
     let yaw_degps: Vec<f64> = column(history, "yaw_rate_radps").iter().map(|r| r.to_degrees()).collect();
     let steer_deg: Vec<f64> = column(history, "steer_angle_rad").iter().map(|d| d.to_degrees()).collect();
@@ -120,7 +121,7 @@ fn road_load_n(plant: &VehiclePlant, speed_mps: f64) -> f64 {
 }
 
 /// A driver that holds a speed and steers by `steer(time, state, plant)`.
-fn speed_holding_driver(
+pub(super) fn speed_holding_driver(
     vehicle: &VehicleSpec,
     target_speed_mps: f64,
     mut steer: impl FnMut(f64, &[f64], &VehiclePlant) -> f64,
@@ -176,7 +177,14 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
         AnalysisSpec::StopAndHold { initial_speed_mps, brake_torque_nm, duration_s } => {
             braking(scenario, vehicle, *initial_speed_mps, *brake_torque_nm, *duration_s, true, out_dir)
         }
-        AnalysisSpec::DoubleLaneChange { speed_mps, min_lookahead_m, lookahead_time_s, feed_forward_preview_s } => {
+        AnalysisSpec::DoubleLaneChange {
+            speed_mps,
+            min_lookahead_m,
+            lookahead_time_s,
+            feed_forward_preview_s,
+            reference_path,
+            path_margin_m,
+        } => {
             let follower = PathFollower {
                 min_lookahead_m: *min_lookahead_m,
                 lookahead_time_s: *lookahead_time_s,
@@ -184,7 +192,11 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
                 understeer_gradient_rad_per_mps2: 0.0,
                 feed_forward_preview_s: *feed_forward_preview_s,
             };
-            double_lane_change(scenario, vehicle, *speed_mps, follower, out_dir)
+            let path = match reference_path {
+                ReferencePathSpec::Planned => PathChoice::Planned { margin_m: *path_margin_m },
+                ReferencePathSpec::LaneCentres => PathChoice::LaneCentres,
+            };
+            double_lane_change(scenario, vehicle, *speed_mps, follower, path, out_dir)
         }
         AnalysisSpec::VehicleDynamics { model, initial_speed_mps, duration_s, steer, torque } => {
             let mut plant = plant(vehicle, (*model).into())?;
@@ -320,7 +332,7 @@ fn coast_down(
 /// The linear bicycle model's understeer gradient, rad per m/s²:
 /// K = m/L·(b/C_f − a/C_r), with the axle cornering stiffnesses of the tire
 /// at the static loads.
-fn bicycle_understeer_gradient(plant: &VehiclePlant) -> f64 {
+pub(super) fn bicycle_understeer_gradient(plant: &VehiclePlant) -> f64 {
     let chassis = &plant.chassis;
     let wheelbase = chassis.wheelbase_m();
     let weight = chassis.mass_kg * GRAVITY_MPS2;
@@ -549,92 +561,6 @@ fn braking(
                 },
             ]),
         )?);
-    }
-    Ok((metrics, Some(run.history), figures))
-}
-
-/// The body's four corners (X, Y) in the course's axes.
-fn body_corners(vehicle: &VehicleSpec, chassis: &ChassisParams, state: (f64, f64, f64)) -> [(f64, f64); 4] {
-    let (x, y, heading) = state;
-    let (sin, cos) = heading.sin_cos();
-    let front = chassis.cg_to_front_axle_m + vehicle.chassis.front_overhang_m;
-    let rear = -(chassis.cg_to_rear_axle_m + vehicle.chassis.rear_overhang_m);
-    let half = 0.5 * vehicle.chassis.overall_width_m;
-    [(front, half), (front, -half), (rear, half), (rear, -half)]
-        .map(|(along, across)| (x + along * cos - across * sin, y + along * sin + across * cos))
-}
-
-fn double_lane_change(
-    scenario: &Scenario,
-    vehicle: &VehicleSpec,
-    speed_mps: f64,
-    mut follower: PathFollower,
-    out_dir: &Path,
-) -> Result<Outcome> {
-    const APPROACH_M: f64 = 30.0;
-    const COURSE_END_M: f64 = 130.0;
-    let mut plant = plant(vehicle, VehicleModel::Ers)?;
-    let course = DoubleLaneChange::iso_3888_1(vehicle.chassis.overall_width_m);
-    follower.understeer_gradient_rad_per_mps2 = bicycle_understeer_gradient(&plant);
-    let mut initial: [f64; STATE_DIMENSION] = plant.initial_state(speed_mps);
-    initial[S::POSITION_X] = -APPROACH_M;
-    let duration = (APPROACH_M + COURSE_END_M) / speed_mps;
-    let rear_axle_m = plant.chassis.cg_to_rear_axle_m;
-    let wheelbase = plant.chassis.wheelbase_m();
-    let steering_course = course.clone();
-    let driver = speed_holding_driver(vehicle, speed_mps, move |_, state, _| {
-        let heading = state[S::HEADING];
-        let rear =
-            (state[S::POSITION_X] - rear_axle_m * heading.cos(), state[S::POSITION_Y] - rear_axle_m * heading.sin());
-        follower.steer_rad(&steering_course, rear, heading, state[S::SPEED_X], wheelbase)
-    });
-    let run = run_dynamic(&mut plant, initial, &options(scenario, vehicle, duration), driver)?;
-    let history = &run.history;
-    let (xs, ys, headings) =
-        (column(history, "position_x_m"), column(history, "position_y_m"), column(history, "heading_rad"));
-    let mut deviations = Vec::new();
-    let mut violation: f64 = 0.0;
-    for ((x, y), heading) in xs.iter().zip(ys).zip(headings) {
-        if (0.0..=110.0).contains(x) {
-            deviations.push(y - course.path_y_m(*x));
-        }
-        for (corner_x, corner_y) in body_corners(vehicle, &plant.chassis, (*x, *y, *heading)) {
-            violation = violation.max(course.cone_violation_m(corner_x, corner_y));
-        }
-    }
-    let rms = (deviations.iter().map(|d| d * d).sum::<f64>() / deviations.len().max(1) as f64).sqrt();
-    let mut metrics = common_metrics(&run);
-    metrics.extend([
-        ("max_path_deviation_m".into(), max_abs(&deviations)),
-        ("rms_path_deviation_m".into(), rms),
-        ("cone_violation_m".into(), violation),
-    ]);
-    let mut figures = Vec::new();
-    if scenario.spec.outputs.figures {
-        let mut boundaries: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
-        for (index, lane) in course.lanes.iter().enumerate() {
-            let name = ["A", "B", "C"][index];
-            boundaries.push((
-                format!("lane {name} right cones"),
-                vec![lane.start_m, lane.end_m],
-                vec![lane.right_m; 2],
-            ));
-            boundaries.push((format!("lane {name} left cones"), vec![lane.start_m, lane.end_m], vec![lane.left_m; 2]));
-        }
-        let path_x: Vec<f64> = (0..=220).map(|i| f64::from(i) * 0.5).collect();
-        let path_y: Vec<f64> = path_x.iter().map(|x| course.path_y_m(*x)).collect();
-        let mut series =
-            vec![Series { label: "CG path", x: xs, y: ys }, Series { label: "reference path", x: &path_x, y: &path_y }];
-        series.extend(boundaries.iter().map(|(label, x, y)| Series { label, x, y }));
-        let title = format!("{}: path through the ISO 3888-1 course", scenario.spec.title);
-        figures.push(write_figure(
-            scenario,
-            out_dir,
-            "path",
-            &title,
-            FigureKind::Curves { x_label: "x (m)", y_label: "y (m)", curves: &series },
-        )?);
-        figures.push(motion_figure(scenario, out_dir, history, &scenario.spec.title)?);
     }
     Ok((metrics, Some(run.history), figures))
 }

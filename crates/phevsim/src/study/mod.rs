@@ -5,6 +5,7 @@
 
 mod cycle_runs;
 mod dynamics;
+mod lane_change;
 mod report;
 mod reproduce;
 mod validation;

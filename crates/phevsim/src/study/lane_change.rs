@@ -1,0 +1,114 @@
+//! The ISO 3888-1 double lane change: the ERS model at a held speed,
+//! steered by the look-ahead follower along a reference path, with every
+//! part of the body checked against the cones.
+
+use std::path::Path;
+
+use super::dynamics::{
+    bicycle_understeer_gradient, common_metrics, max_abs, motion_figure, options, plant, speed_holding_driver, Outcome,
+};
+use super::{column, write_figure, FigureKind};
+use crate::chassis::{StateIndex as S, VehicleModel, STATE_DIMENSION};
+use crate::config::scenario::Scenario;
+use crate::config::vehicle::VehicleSpec;
+use crate::control::course::{BodyOutline, DoubleLaneChange};
+use crate::control::path::PathFollower;
+use crate::control::path_planner::{min_peak_curvature_per_m, plan_path, PlanGrid};
+use crate::control::reference_path::ReferencePath;
+use crate::error::Result;
+use crate::plot::Series;
+use crate::sim::run_dynamic;
+
+/// Which reference path the follower steers along.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum PathChoice {
+    Planned { margin_m: f64 },
+    LaneCentres,
+}
+
+/// Where the car starts, before lane A, m.
+const APPROACH_M: f64 = 30.0;
+/// Where the run ends, past lane C, m.
+const RUN_END_M: f64 = 130.0;
+const PATH_STEP_M: f64 = 0.5;
+
+pub(super) fn double_lane_change(
+    scenario: &Scenario,
+    vehicle: &VehicleSpec,
+    speed_mps: f64,
+    mut follower: PathFollower,
+    choice: PathChoice,
+    out_dir: &Path,
+) -> Result<Outcome> {
+    let mut plant = plant(vehicle, VehicleModel::Ers)?;
+    let course = DoubleLaneChange::iso_3888_1(vehicle.chassis.overall_width_m);
+    let outline = BodyOutline {
+        front_m: plant.chassis.cg_to_front_axle_m + vehicle.chassis.front_overhang_m,
+        rear_m: plant.chassis.cg_to_rear_axle_m + vehicle.chassis.rear_overhang_m,
+        half_width_m: 0.5 * vehicle.chassis.overall_width_m,
+    };
+    let grid = PlanGrid { start_m: -APPROACH_M, end_m: RUN_END_M + 10.0, step_m: PATH_STEP_M };
+    let (path, margin_m) = match choice {
+        PathChoice::Planned { margin_m } => (plan_path(&course, &outline, margin_m, grid)?, margin_m),
+        PathChoice::LaneCentres => (ReferencePath::lane_centres(&course, grid.start_m, grid.end_m, grid.step_m), 0.0),
+    };
+    // What the course itself asks for, whichever path is followed.
+    let least_curvature = min_peak_curvature_per_m(&course, &outline, margin_m, grid)?;
+    follower.understeer_gradient_rad_per_mps2 = bicycle_understeer_gradient(&plant);
+    let mut initial: [f64; STATE_DIMENSION] = plant.initial_state(speed_mps);
+    initial[S::POSITION_X] = -APPROACH_M;
+    let duration = (APPROACH_M + RUN_END_M) / speed_mps;
+    let wheelbase = plant.chassis.wheelbase_m();
+    let steering_path = path.clone();
+    let driver = speed_holding_driver(vehicle, speed_mps, move |_, state, _| {
+        let course_angle = state[S::HEADING] + state[S::SPEED_Y].atan2(state[S::SPEED_X].max(0.1));
+        let cg = (state[S::POSITION_X], state[S::POSITION_Y]);
+        follower.steer_rad(&steering_path, cg, course_angle, state[S::YAW_RATE], state[S::SPEED_X], wheelbase)
+    });
+    let run = run_dynamic(&mut plant, initial, &options(scenario, vehicle, duration), driver)?;
+    let history = &run.history;
+    let (xs, ys, headings) =
+        (column(history, "position_x_m"), column(history, "position_y_m"), column(history, "heading_rad"));
+    let mut deviations = Vec::new();
+    let mut violation: f64 = 0.0;
+    for ((x, y), heading) in xs.iter().zip(ys).zip(headings) {
+        if (0.0..=course.end_m()).contains(x) {
+            deviations.push(y - path.y_m(*x));
+        }
+        violation = violation.max(course.body_violation_m(&outline.corners(*x, *y, *heading)));
+    }
+    let rms = (deviations.iter().map(|d| d * d).sum::<f64>() / deviations.len().max(1) as f64).sqrt();
+    let mut metrics = common_metrics(&run);
+    metrics.extend([
+        ("max_path_deviation_m".into(), max_abs(&deviations)),
+        ("rms_path_deviation_m".into(), rms),
+        ("cone_violation_m".into(), violation),
+        ("path_peak_lateral_acceleration_mps2".into(), path.max_curvature_per_m() * speed_mps * speed_mps),
+        ("course_least_peak_lateral_acceleration_mps2".into(), least_curvature * speed_mps * speed_mps),
+    ]);
+    let mut figures = Vec::new();
+    if scenario.spec.outputs.figures {
+        let mut boundaries: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
+        for (lane, name) in course.lanes.iter().zip(["A", "B", "C"]) {
+            for (side, y) in [("right", lane.right_m), ("left", lane.left_m)] {
+                boundaries.push((format!("lane {name} {side} cones"), vec![lane.start_m, lane.end_m], vec![y; 2]));
+            }
+        }
+        let path_x: Vec<f64> = path.sample_x_m().collect();
+        let mut series = vec![
+            Series { label: "CG path", x: xs, y: ys },
+            Series { label: "reference path", x: &path_x, y: path.samples_y_m() },
+        ];
+        series.extend(boundaries.iter().map(|(label, x, y)| Series { label, x, y }));
+        let title = format!("{}: path through the ISO 3888-1 course", scenario.spec.title);
+        figures.push(write_figure(
+            scenario,
+            out_dir,
+            "path",
+            &title,
+            FigureKind::Curves { x_label: "x (m)", y_label: "y (m)", curves: &series },
+        )?);
+        figures.push(motion_figure(scenario, out_dir, history, &scenario.spec.title)?);
+    }
+    Ok((metrics, Some(run.history), figures))
+}
