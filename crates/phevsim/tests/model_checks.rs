@@ -68,3 +68,29 @@ fn the_lane_change_at_80_kmph_tracks_its_path_within_half_the_margin() {
     assert!(metric(metrics, "max_lateral_acceleration_mps2") < 1.1 * path_peak, "{metrics:?}");
 }
 
+/// Regression: a car stopped on locked wheels sprang back at 0.9 m/s and
+/// rocked for a second. The slip stored beyond the sliding slip (0.2 then)
+/// came back as tread deflection, and the low-speed damping was sized for
+/// the wheel, not for the car the held wheel carries (docs/DECISIONS.md
+/// D11). Now it rocks back by under 3 cm, once, and is still within 0.5 s.
+#[test]
+fn a_car_stopped_on_locked_wheels_does_not_spring_back() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/checks");
+    let scenario = Scenario::load(&root.join("brake-lock.toml")).expect("valid scenario");
+    let out = tempfile::tempdir().expect("temp dir");
+    let outcome = run_scenario(&scenario, out.path()).expect("runs");
+    let history = outcome.history.expect("a time series");
+    let (time, speed, position) = (
+        history.column("time_s").expect("time"),
+        history.column("speed_x_mps").expect("speed"),
+        history.column("position_x_m").expect("position"),
+    );
+    let stop = speed.iter().position(|v| *v <= 0.0).expect("the car stops");
+    let stop_position = position[stop];
+    let reverse = speed[stop..].iter().fold(0.0_f64, |worst, v| worst.min(*v));
+    let farthest_back = position[stop..].iter().fold(stop_position, |worst, x| worst.min(*x));
+    assert!(reverse > -0.25, "springs back at {reverse} m/s");
+    assert!(stop_position - farthest_back < 0.03, "rocks back {} m", stop_position - farthest_back);
+    let settled = time.iter().position(|t| *t >= time[stop] + 0.5).expect("0.5 s after the stop");
+    assert!(speed[settled..].iter().all(|v| v.abs() < 0.01), "still moving 0.5 s after the stop");
+}

@@ -208,6 +208,7 @@ impl VehiclePlant {
         let loads = self.loads(state);
         let positions = c.corner_positions_m();
         let wheel_mass_kg = c.wheel_inertia_kgm2 / (radius * radius);
+        let corner_mass_kg = 0.25 * c.mass_kg;
         let steer = if lateral { self.command.steer_angle_rad } else { 0.0 };
         let mut evaluation = Evaluation { load_n: loads, ..Evaluation::default() };
         let (mut force_x, mut force_y, mut moment_z) = (0.0, 0.0, 0.0);
@@ -225,16 +226,31 @@ impl VehiclePlant {
             let slip_angle = slip_state.atan();
             let forces = tire.forces(loads[wheel], slip_ratio, slip_angle);
             let slip_velocity = omega * radius - along;
-            let damping = low_speed_damping_force_n(
-                tire.low_speed_damping_ratio,
-                tire.low_speed_damping_speed_mps,
-                forces.longitudinal_stiffness_n,
-                tire.longitudinal_relaxation_length_m,
-                wheel_mass_kg,
-                along,
-                slip_velocity,
-            );
-            let longitudinal = forces.longitudinal_n + if loads[wheel] > 0.0 { damping } else { 0.0 };
+            let mode = state[S::BRAKE_MODE + wheel];
+            // A wheel its brake holds cannot turn: the tread's spring then
+            // carries the car's corner, not the wheel, and that mode is the
+            // one to damp.
+            let damped_mass_kg = if mode == 0.0 { corner_mass_kg } else { wheel_mass_kg };
+            // The mode exists while the tread sticks: fade the damping out
+            // between the sliding slip κ_s and 2·κ_s, so that a sliding tire
+            // gives its Magic Formula force alone.
+            let sliding = forces.sliding_slip_ratio();
+            let sticking = if sliding > 0.0 { (2.0 - slip_ratio.abs() / sliding).clamp(0.0, 1.0) } else { 0.0 };
+            let damping = sticking
+                * low_speed_damping_force_n(
+                    tire.low_speed_damping_ratio,
+                    tire.low_speed_damping_speed_mps,
+                    forces.longitudinal_stiffness_n,
+                    tire.longitudinal_relaxation_length_m,
+                    damped_mass_kg,
+                    along,
+                    slip_velocity,
+                );
+            // The damping acts through the contact patch, so friction bounds
+            // it too: a wheel spun up while the car slides sideways past
+            // v_x = 0 once drew 1 MN from it.
+            let bound = forces.longitudinal_limit_n.max(forces.longitudinal_n.abs());
+            let longitudinal = (forces.longitudinal_n + damping).clamp(-bound, bound);
             let lateral_force = if lateral { forces.lateral_n } else { 0.0 };
             let body_x = longitudinal * cos - lateral_force * sin;
             let body_y = longitudinal * sin + lateral_force * cos;
@@ -253,7 +269,6 @@ impl VehiclePlant {
             let drive = self.command.drive_torque_nm[wheel];
             let brake = self.command.brake_torque_nm[wheel];
             let other = drive - radius * longitudinal - rolling;
-            let mode = state[S::BRAKE_MODE + wheel];
             let wheel_rate = (other - brake * mode) / c.wheel_inertia_kgm2 * mode.abs();
             rates[S::BRAKE_MODE + wheel] = 0.0;
             evaluation.wheel_torque_nm[wheel] = other;
@@ -266,6 +281,7 @@ impl VehiclePlant {
                 along,
                 omega * radius,
                 slip_ratio,
+                sliding,
             );
             rates[S::SLIP_ANGLE_STATE + wheel] = if lateral {
                 slip_angle_state_rate(tire.lateral_relaxation_length_m, along, across, slip_state)
@@ -394,6 +410,29 @@ fn solve4(mut matrix: [[f64; 4]; 4], mut right: [f64; 4]) -> [f64; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Regression: in a spin the wheel's contact speed passed through zero
+    /// with the driven wheel spinning at 20 m/s, and the low-speed damping
+    /// gave 1 MN of longitudinal force on a 2.2 kN load.
+    #[test]
+    fn no_tire_force_exceeds_friction_when_a_spinning_wheel_slides_sideways() {
+        let spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        let plant = VehiclePlant::new(spec.chassis_params(), spec.tire_params().expect("tire"), VehicleModel::Ers);
+        let mut state = plant.initial_state(0.0);
+        state[S::SPEED_Y] = 20.0;
+        for wheel in 0..2 {
+            state[S::WHEEL_SPEED + wheel] = 50.0;
+        }
+        let mut rates = [0.0; STATE_DIMENSION];
+        let evaluation = plant.evaluate(&state, &mut rates);
+        for wheel in 0..4 {
+            let load = evaluation.load_n[wheel];
+            let peak = plant.tire.longitudinal_shape(load).peak;
+            let force = evaluation.longitudinal_force_n[wheel];
+            assert!(force.abs() <= peak * (1.0 + 1e-9), "wheel {wheel}: {force} N on {load} N (peak {peak} N)");
+        }
+        assert!(evaluation.longitudinal_force_n[0] > 1000.0, "the spinning wheel still pushes");
+    }
 
     #[test]
     fn solve4_solves() {

@@ -70,6 +70,22 @@ pub struct TireForces {
     pub lateral_n: f64,
     /// dF_x/dκ at zero slip for this load, N per unit slip (0 off the road).
     pub longitudinal_stiffness_n: f64,
+    /// The largest |F_x| friction allows beside this lateral force: the
+    /// friction ellipse's D_x·√(1 − (F_y/D_y)²), N (0 off the road). Bounds
+    /// what the low-speed damping may add.
+    pub longitudinal_limit_n: f64,
+}
+
+impl TireForces {
+    /// The slip at which the tread's linear spring C_κ·κ reaches the
+    /// friction limit: beyond it the tread slides (0 off the road).
+    pub fn sliding_slip_ratio(&self) -> f64 {
+        if self.longitudinal_stiffness_n > 0.0 {
+            self.longitudinal_limit_n / self.longitudinal_stiffness_n
+        } else {
+            0.0
+        }
+    }
 }
 
 impl TireParams {
@@ -151,7 +167,10 @@ impl TireParams {
         let longitudinal_stiffness_n =
             100.0 * longitudinal_shape.stiffness * longitudinal_shape.shape * longitudinal_shape.peak;
         let scale = if usage > 1.0 { usage.sqrt().recip() } else { 1.0 };
-        TireForces { longitudinal_n: longitudinal_n * scale, lateral_n: lateral_n * scale, longitudinal_stiffness_n }
+        let lateral_n = lateral_n * scale;
+        let lateral_usage = (lateral_n / lateral_shape.peak).powi(2);
+        let longitudinal_limit_n = longitudinal_shape.peak.abs() * (1.0 - lateral_usage).max(0.0).sqrt();
+        TireForces { longitudinal_n: longitudinal_n * scale, lateral_n, longitudinal_stiffness_n, longitudinal_limit_n }
     }
 }
 

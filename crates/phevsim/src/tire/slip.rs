@@ -20,20 +20,21 @@
 //!   w = 1/(1 + (v_x/v_0)²),
 //!
 //! which gives the wheel mode a damping ratio near ζ at standstill and fades
-//! out above v_0. It always dissipates energy.
-
-/// Slip beyond which the tread slides rather than deflects, for the
-/// standstill relaxation below.
-pub const SLIDING_SLIP_RATIO: f64 = 0.2;
+//! out above v_0. It always dissipates energy. The plant applies it only
+//! while the tread sticks (|κ| below twice the sliding slip), bounds the
+//! total force by friction, and, for a wheel its brake holds, uses the
+//! corner's share of the car's mass for m: the mode is then the car rocking
+//! on its treads (docs/DECISIONS.md D10, D11).
 
 /// Speed at which slip beyond sliding relaxes at standstill, m/s: with
-/// σ = 0.3 m the excess decays in about 60 ms.
-pub const SLIDING_RELAXATION_SPEED_MPS: f64 = 5.0;
+/// σ = 0.3 m the excess decays in about 10 ms.
+pub const SLIDING_RELAXATION_SPEED_MPS: f64 = 30.0;
 
 /// dκ/dt of eq. 3.4, 1/s, with a standstill correction: at rest κ·σ is
-/// the tread's deflection, and a slip beyond sliding (|κ| > 0.2) is not a
-/// deflection the tire can store. The excess relaxes at
-/// `SLIDING_RELAXATION_SPEED_MPS`/σ, weighted by w = 1/(1 + (v/v₀)²) so that
+/// the tread's deflection, and a slip beyond `sliding_slip_ratio` (where
+/// the tread's linear spring, C_κ·κ, reaches the friction limit) is sliding,
+/// not a deflection the tire can store. The excess relaxes at
+/// `SLIDING_RELAXATION_SPEED_MPS`/σ, weighted by w = 1/(1 + (v/v₀)⁴) so that
 /// it vanishes at speed; without it a wheel locked at κ = −1 would spring
 /// the stopped car back as if its tread were deflected by σ = 0.3 m.
 pub fn slip_ratio_rate(
@@ -42,11 +43,13 @@ pub fn slip_ratio_rate(
     contact_speed_mps: f64,
     circumferential_speed_mps: f64,
     slip_ratio: f64,
+    sliding_slip_ratio: f64,
 ) -> f64 {
     let relaxation = circumferential_speed_mps - contact_speed_mps - contact_speed_mps.abs() * slip_ratio;
-    let excess = (slip_ratio.abs() - SLIDING_SLIP_RATIO).max(0.0) * slip_ratio.signum();
-    let ratio = contact_speed_mps / fade_speed_mps;
-    (relaxation - excess * SLIDING_RELAXATION_SPEED_MPS / (1.0 + ratio * ratio)) / relaxation_length_m
+    let excess = (slip_ratio.abs() - sliding_slip_ratio).max(0.0) * slip_ratio.signum();
+    let ratio_squared = (contact_speed_mps / fade_speed_mps).powi(2);
+    let fade = 1.0 / (1.0 + ratio_squared * ratio_squared);
+    (relaxation - excess * SLIDING_RELAXATION_SPEED_MPS * fade) / relaxation_length_m
 }
 
 /// dβ/dt for β = tan α, 1/s.
@@ -83,18 +86,24 @@ mod tests {
 
     #[test]
     fn steady_state_is_eq_3_3_forward_and_reverse() {
-        // At κ = (ωr − v)/|v| the rate vanishes, in either direction.
+        // At κ = (ωr − v)/|v| the rate vanishes, in either direction, while
+        // |κ| is below the sliding slip...
         for (speed, circumferential) in [(20.0, 21.0), (-5.0, -4.0), (3.0, 2.8)] {
             let steady = (circumferential - speed) / f64::abs(speed);
-            assert_relative_eq!(slip_ratio_rate(0.3, 1.0, speed, circumferential, steady), 0.0, epsilon = 1e-12);
+            assert_relative_eq!(slip_ratio_rate(0.3, 1.0, speed, circumferential, steady, 0.25), 0.0, epsilon = 1e-12);
         }
+        // ...and beyond it, at speed, the standstill correction is a
+        // 1/(1 + 5⁴) trace: 0.13·30/626/0.3 = 0.021 1/s against the
+        // 16.7 1/s at which a slip error of 1 relaxes at 5 m/s.
+        let beyond = slip_ratio_rate(0.3, 1.0, -5.0, -4.0, 0.2, 0.07);
+        assert_relative_eq!(beyond, -0.13 * 30.0 / 626.0 / 0.3, max_relative = 1e-9);
         // At standstill the slip integrates the slip velocity: finite.
-        assert_relative_eq!(slip_ratio_rate(0.3, 1.0, 0.0, 0.03, 0.1), 0.1);
+        assert_relative_eq!(slip_ratio_rate(0.3, 1.0, 0.0, 0.03, 0.05, 0.07), 0.1);
         // A locked wheel at speed still tends to κ = −1 (the correction is
-        // 1/(1 + 400) of its standstill size at 20 m/s)...
-        assert!(slip_ratio_rate(0.3, 1.0, 20.0, 0.0, -0.99) < 0.0);
+        // 1/(1 + 20⁴) of its standstill size at 20 m/s)...
+        assert!(slip_ratio_rate(0.3, 1.0, 20.0, 0.0, -0.99, 0.07) < 0.0);
         // ...while at rest a slip beyond sliding relaxes back.
-        assert!(slip_ratio_rate(0.3, 1.0, 0.0, 0.0, -1.0) > 0.0);
+        assert!(slip_ratio_rate(0.3, 1.0, 0.0, 0.0, -1.0, 0.07) > 0.0);
         assert_relative_eq!(slip_angle_state_rate(0.6, 10.0, 1.0, 0.1), 0.0);
     }
 
