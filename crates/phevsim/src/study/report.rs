@@ -65,10 +65,12 @@ pub(super) fn number(value: f64) -> String {
     let magnitude = value.abs().log10().floor() as i32;
     let decimals = (4 - magnitude).clamp(0, 6) as usize;
     let text = format!("{value:.decimals$}");
-    if text.contains('.') {
-        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    let text = if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.') } else { &text };
+    // A tiny negative value rounds to "-0", which reads as a sign error.
+    if text == "-0" {
+        "0".to_string()
     } else {
-        text
+        text.to_string()
     }
 }
 
@@ -249,6 +251,8 @@ mod tests {
         assert_eq!(number(1369.0), "1369");
         assert_eq!(number(-2.5), "-2.5");
         assert_eq!(number(0.0), "0");
+        // Regression: -4e-7 printed as "-0".
+        assert_eq!(number(-4e-7), "0");
         assert_eq!(chapter_heading("B"), "Appendix B");
         assert!(chapter_key("4") < chapter_key("B"));
         assert_eq!(escape("<a&b>"), "&lt;a&amp;b&gt;");
