@@ -44,6 +44,13 @@ fn every_model_check_meets_its_tolerance() {
     assert!(checked >= 18, "{checked} checked quantities");
 }
 
+fn run_check(file: &str) -> phevsim::study::RunOutcome {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/checks");
+    let scenario = Scenario::load(&root.join(file)).expect("valid scenario");
+    let out = tempfile::tempdir().expect("temp dir");
+    run_scenario(&scenario, out.path()).expect("runs")
+}
+
 fn metric(metrics: &[(String, f64)], name: &str) -> f64 {
     metrics.iter().find(|(key, _)| key == name).map(|(_, value)| *value).unwrap_or_else(|| panic!("no {name}"))
 }
@@ -53,10 +60,7 @@ fn metric(metrics: &[(String, f64)], name: &str) -> f64 {
 /// does not hang on a lucky tuning (docs/DECISIONS.md D15).
 #[test]
 fn the_lane_change_at_80_kmph_tracks_its_path_within_half_the_margin() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/checks");
-    let scenario = Scenario::load(&root.join("double-lane-change.toml")).expect("valid scenario");
-    let out = tempfile::tempdir().expect("temp dir");
-    let outcome = run_scenario(&scenario, out.path()).expect("runs");
+    let outcome = run_check("double-lane-change.toml");
     let metrics = &outcome.metrics;
     assert!(metric(metrics, "max_path_deviation_m") < 0.06, "{metrics:?}");
     assert!(metric(metrics, "rms_path_deviation_m") < 0.03, "{metrics:?}");
@@ -75,10 +79,7 @@ fn the_lane_change_at_80_kmph_tracks_its_path_within_half_the_margin() {
 /// D11). Now it rocks back by under 3 cm, once, and is still within 0.5 s.
 #[test]
 fn a_car_stopped_on_locked_wheels_does_not_spring_back() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/checks");
-    let scenario = Scenario::load(&root.join("brake-lock.toml")).expect("valid scenario");
-    let out = tempfile::tempdir().expect("temp dir");
-    let outcome = run_scenario(&scenario, out.path()).expect("runs");
+    let outcome = run_check("brake-lock.toml");
     let history = outcome.history.expect("a time series");
     let (time, speed, position) = (
         history.column("time_s").expect("time"),

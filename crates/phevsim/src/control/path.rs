@@ -102,9 +102,7 @@ mod tests {
     fn on_a_circle_the_follower_asks_for_the_steady_state_steer() {
         // A circle of radius 100 m through the origin, driven exactly.
         let radius = 100.0;
-        let step = 0.25;
-        let y = (0..161).map(|i| -20.0 + f64::from(i) * step).map(|x| radius - (radius * radius - x * x).sqrt());
-        let path = ReferencePath::from_samples(-20.0, step, y.collect());
+        let path = crate::control::reference_path::circle(radius, 20.0, 0.25);
         let speed = 20.0;
         let steer = FOLLOWER.steer_rad(&path, (0.0, 0.0), 0.0, speed / radius, speed, WHEELBASE_M);
         let steady = (WHEELBASE_M + 0.002 * speed * speed) / radius;

@@ -81,6 +81,16 @@ impl ReferencePath {
     }
 }
 
+/// A circle of `radius_m` tangent to the x axis at the origin, turning
+/// left, sampled every `step_m` over x in [−half_span_m, half_span_m].
+#[cfg(test)]
+pub(crate) fn circle(radius_m: f64, half_span_m: f64, step_m: f64) -> ReferencePath {
+    let count = sample_count(-half_span_m, half_span_m, step_m);
+    let y =
+        (0..count).map(|i| -half_span_m + i as f64 * step_m).map(|x| radius_m - (radius_m * radius_m - x * x).sqrt());
+    ReferencePath::from_samples(-half_span_m, step_m, y.collect())
+}
+
 /// Samples from `start_m` to at least `end_m`, `step_m` apart (at least 3).
 pub(crate) fn sample_count(start_m: f64, end_m: f64, step_m: f64) -> usize {
     (((end_m - start_m) / step_m).ceil() as usize + 1).max(3)
@@ -95,9 +105,7 @@ mod tests {
     fn a_sampled_circle_has_its_curvature() {
         // y = R - sqrt(R² - x²): curvature 1/R throughout.
         let radius = 50.0;
-        let step = 0.25;
-        let y = (0..81).map(|i| -10.0 + f64::from(i) * step).map(|x| radius - (radius * radius - x * x).sqrt());
-        let path = ReferencePath::from_samples(-10.0, step, y.collect());
+        let path = circle(radius, 10.0, 0.25);
         for x in [-8.0, -1.3, 0.0, 4.1, 9.0] {
             assert_relative_eq!(path.curvature_per_m(x), 1.0 / radius, max_relative = 1e-4);
         }
