@@ -55,11 +55,11 @@ fn metric(metrics: &[(String, f64)], name: &str) -> f64 {
     metrics.iter().find(|(key, _)| key == name).map(|(_, value)| *value).unwrap_or_else(|| panic!("no {name}"))
 }
 
-/// The follower tracks the planned ISO 3888-1 path at 80 km/h to within a
-/// fraction of the 0.1 m margin the planner keeps, so passing the cones
-/// does not hang on a lucky tuning (docs/DECISIONS.md D15).
+/// The follower tracks the planned ISO 3888-1 path at 80 km/h well inside
+/// the 0.1 m margin the planner keeps, so passing the cones does not hang on
+/// a lucky tuning (docs/DECISIONS.md D15).
 #[test]
-fn the_lane_change_at_80_kmph_tracks_its_path_within_half_the_margin() {
+fn the_lane_change_at_80_kmph_tracks_its_path_to_within_6_cm() {
     let outcome = run_check("double-lane-change.toml");
     let metrics = &outcome.metrics;
     assert!(metric(metrics, "max_path_deviation_m") < 0.06, "{metrics:?}");

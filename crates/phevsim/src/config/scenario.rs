@@ -244,11 +244,15 @@ pub enum AnalysisSpec {
     /// The ISO 3888-1 course with the look-ahead path follower.
     DoubleLaneChange {
         speed_mps: f64,
+        /// The follower's preview distance is max(min_lookahead_m,
+        /// lookahead_time_s · v) (control::path).
         min_lookahead_m: f64,
         lookahead_time_s: f64,
-        /// Preview of the path-curvature feed-forward, s (0: pure pursuit).
+        /// Preview of the path-curvature feed-forward, s (0: the
+        /// curvature at the CG).
         #[serde(default)]
         feed_forward_preview_s: f64,
+        /// `planned` (default) or `lane-centres`.
         #[serde(default)]
         reference_path: ReferencePathSpec,
         /// Clearance the planned path keeps from every cone, m.
