@@ -34,7 +34,8 @@ assert len(svgs) >= 20, len(svgs)
 for svg in svgs:
     root = ET.parse(svg).getroot()
     counts = [len(p.get("points", "").split()) for p in root.iter("{http://www.w3.org/2000/svg}polyline")]
-    assert counts and max(counts) > 10, (svg, counts)
+    # A curve of more than 10 points, or a contour map's many segments.
+    assert counts and (max(counts) > 10 or len(counts) > 50), (svg, counts)
 csvs = list(out.rglob("timeseries.csv"))
 assert csvs
 for path in csvs:

@@ -98,6 +98,16 @@ pub fn fuel_kg_from_l(fuel_l: f64) -> f64 {
     fuel_l * ISOOCTANE_DENSITY_KG_PER_L
 }
 
+/// Brake-specific fuel consumption, kg/J to g/kWh.
+pub fn g_per_kwh_from_kg_per_j(bsfc_kg_per_j: f64) -> f64 {
+    bsfc_kg_per_j * 1000.0 * KWH_J
+}
+
+/// A fuel mass rate, kg/s, to a volume rate, L/h, at a density in kg/L.
+pub fn l_per_h_from_kg_per_s(rate_kg_per_s: f64, density_kg_per_l: f64) -> f64 {
+    rate_kg_per_s / density_kg_per_l * HOUR_S
+}
+
 /// Percent grade (rise over run × 100) to a fraction.
 pub fn fraction_from_percent(percent: f64) -> f64 {
     percent / 100.0
@@ -113,6 +123,8 @@ pub fn percent_from_fraction(fraction: f64) -> f64 {
 pub fn unit_of_name(name: &str) -> &'static str {
     const SUFFIXES: &[(&str, &str)] = &[
         ("_kwh_per_km", "kWh/km"),
+        ("_g_per_kwh", "g/kWh"),
+        ("_l_per_h", "L/h"),
         ("_deg_per_g", "deg/g"),
         ("_n_per_deg", "N/deg"),
         ("_degps", "deg/s"),
@@ -169,6 +181,16 @@ mod tests {
         assert!((l_per_100km_from_mpg(17.0) - 13.84).abs() < 0.01);
         assert_relative_eq!(mpg_from_l_per_100km(l_per_100km_from_mpg(20.6)), 20.6, max_relative = 1e-12);
         assert_relative_eq!(l_per_100km_from_volume(5.0, 50_000.0), 10.0, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn specific_fuel_and_fuel_rate_conversions() {
+        // 250 g/kWh = 0.25 kg / 3.6e6 J.
+        assert_relative_eq!(g_per_kwh_from_kg_per_j(0.25 / 3.6e6), 250.0, max_relative = 1e-12);
+        // 0.688 kg/h of isooctane is 1 L/h.
+        assert_relative_eq!(l_per_h_from_kg_per_s(0.688 / 3600.0, 0.688), 1.0, max_relative = 1e-12);
+        assert_eq!(unit_of_name("best_bsfc_g_per_kwh"), "g/kWh");
+        assert_eq!(unit_of_name("idle_fuel_rate_l_per_h"), "L/h");
     }
 
     #[test]

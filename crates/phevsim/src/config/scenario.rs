@@ -259,6 +259,9 @@ pub enum AnalysisSpec {
         #[serde(default = "default_path_margin_m")]
         path_margin_m: f64,
     },
+    /// The engine's full-load curve and fuel map: best BSFC, peak torque
+    /// and power, idle fuel.
+    EngineMap {},
     /// A maneuver of prescribed wheel torques and an open-loop steer.
     VehicleDynamics {
         model: ModelSpec,
@@ -270,6 +273,17 @@ pub enum AnalysisSpec {
         torque: Option<Box<TorqueSchedule>>,
     },
 }
+
+/// The metrics of the engine-map analysis.
+pub const ENGINE_MAP_METRICS: [&str; 7] = [
+    "best_bsfc_g_per_kwh",
+    "best_bsfc_speed_rpm",
+    "best_bsfc_torque_nm",
+    "peak_torque_nm",
+    "peak_power_w",
+    "peak_power_speed_rpm",
+    "idle_fuel_rate_l_per_h",
+];
 
 /// Metrics every dynamic run reports.
 pub const DYNAMIC_METRICS: [&str; 7] = [
@@ -295,6 +309,7 @@ impl AnalysisSpec {
             AnalysisSpec::BrakeLock { .. } => "brake-lock",
             AnalysisSpec::StopAndHold { .. } => "stop-and-hold",
             AnalysisSpec::DoubleLaneChange { .. } => "double-lane-change",
+            AnalysisSpec::EngineMap {} => "engine-map",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -356,6 +371,9 @@ impl AnalysisSpec {
                     "path_peak_lateral_acceleration_mps2".into(),
                     "course_least_peak_lateral_acceleration_mps2".into(),
                 ]
+            }
+            AnalysisSpec::EngineMap {} => {
+                return ENGINE_MAP_METRICS.iter().map(|key| key.to_string()).collect();
             }
             AnalysisSpec::VehicleDynamics { .. } => Vec::new(),
         };
@@ -615,6 +633,7 @@ impl ScenarioSpec {
                 section.within("min_lookahead_m", *min_lookahead_m, 0.5, 100.0)?;
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;
             }
+            AnalysisSpec::EngineMap {} => {}
             AnalysisSpec::VehicleDynamics { initial_speed_mps, duration_s, steer, torque, .. } => {
                 section.within("initial_speed_mps", *initial_speed_mps, 0.0, 80.0)?;
                 section.within("duration_s", *duration_s, 0.01, 36_000.0)?;

@@ -212,10 +212,12 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
             }
             Ok((common_metrics(&run), Some(run.history), figures))
         }
-        AnalysisSpec::CycleStatistics { .. } | AnalysisSpec::CycleKinematics { .. } => Err(Error::Scenario {
-            scenario: scenario.spec.experiment.clone(),
-            message: "a cycle analysis is not a dynamic analysis".into(),
-        }),
+        AnalysisSpec::CycleStatistics { .. } | AnalysisSpec::CycleKinematics { .. } | AnalysisSpec::EngineMap {} => {
+            Err(Error::Scenario {
+                scenario: scenario.spec.experiment.clone(),
+                message: format!("a {} analysis is not a dynamic analysis", scenario.spec.analysis.kind()),
+            })
+        }
     }
 }
 

@@ -5,6 +5,7 @@
 
 mod cycle_runs;
 mod dynamics;
+mod engine_map;
 mod lane_change;
 mod report;
 mod reproduce;
@@ -38,6 +39,8 @@ pub(crate) enum FigureKind<'a> {
     TimeSeries(&'a [Panel<'a>]),
     /// Curves on one set of x–y axes.
     Curves { x_label: &'a str, y_label: &'a str, curves: &'a [Series<'a>] },
+    /// Contours of z over an x–y grid, with points marked on it.
+    Map { labels: plot::MapLabels<'a>, grid: plot::Grid<'a>, levels: &'a [f64], points: &'a [(f64, f64)] },
 }
 
 /// Writes one of a run's figures, named after its experiment (plus
@@ -56,6 +59,9 @@ pub(crate) fn write_figure(
         FigureKind::TimeSeries(panels) => plot::time_series(&out_dir.join(&file), title, "time (s)", panels)?,
         FigureKind::Curves { x_label, y_label, curves } => {
             plot::xy_curves(&out_dir.join(&file), title, x_label, y_label, curves)?
+        }
+        FigureKind::Map { labels, grid, levels, points } => {
+            plot::contour_map(&out_dir.join(&file), &plot::MapLabels { title, ..labels }, &grid, levels, points)?
         }
     }
     Ok(Figure { label, title: title.to_string(), file: file.into() })
@@ -91,6 +97,7 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
             cycle_runs::statistics(scenario, &vehicle, (*convention).into(), out_dir)?
         }
         AnalysisSpec::CycleKinematics { signal } => cycle_runs::kinematics(scenario, &vehicle, *signal, out_dir)?,
+        AnalysisSpec::EngineMap {} => engine_map::run(scenario, &vehicle, out_dir)?,
         _ => dynamics::run(scenario, &vehicle, out_dir)?,
     };
     if let (Some(history), true) = (&history, scenario.spec.outputs.time_series) {

@@ -59,12 +59,20 @@ pub struct EngineSpec {
     pub peak_torque_speed_rpm: f64,
     pub idle_speed_rpm: f64,
     pub redline_rpm: f64,
+    /// Full-load torque at idle as a fraction of peak torque (the WOT
+    /// curve's low end; default 0.7, assumed).
+    #[serde(default = "default_idle_full_load_torque_fraction")]
+    pub idle_full_load_torque_fraction: f64,
     pub inertia_kgm2: f64,
     /// Indicated (gross) thermal efficiency of the Willans line.
     pub indicated_efficiency: f64,
     /// Friction mean effective pressure polynomial in engine speed:
     /// fmep = c0 + c1·(n/1000 rpm) + c2·(n/1000 rpm)², Pa.
     pub friction_mep_pa: Vec<f64>,
+    /// Heat lost to the walls, as a mean effective pressure at 1000 rpm,
+    /// Pa; it scales as 1/n (a cycle's heat loss grows with its duration).
+    #[serde(default)]
+    pub heat_loss_mep_at_1000_rpm_pa: f64,
     /// Lower heating value of the fuel, J/kg (isooctane: 44.3 MJ/kg).
     pub fuel_lower_heating_value_j_per_kg: f64,
     /// Fuel density, kg/L (Table A.1: isooctane, 0.688).
@@ -72,6 +80,10 @@ pub struct EngineSpec {
     /// Measured fuel map, replacing the generated one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fuel_map: Option<FuelMapTable>,
+}
+
+fn default_idle_full_load_torque_fraction() -> f64 {
+    0.7
 }
 
 /// A fuel-rate table over engine speed and brake torque.
@@ -102,9 +114,11 @@ impl EngineSpec {
                 &format!("implies {rated_torque_nm:.0} N·m at rated speed, above peak_torque_nm"),
             ));
         }
+        section.within("idle_full_load_torque_fraction", self.idle_full_load_torque_fraction, 0.1, 1.0)?;
         section.positive("inertia_kgm2", self.inertia_kgm2)?;
         section.within("indicated_efficiency", self.indicated_efficiency, 0.1, 0.6)?;
         section.finite_list("friction_mep_pa", &self.friction_mep_pa, 1)?;
+        section.within("heat_loss_mep_at_1000_rpm_pa", self.heat_loss_mep_at_1000_rpm_pa, 0.0, 1.0e6)?;
         section.positive("fuel_lower_heating_value_j_per_kg", self.fuel_lower_heating_value_j_per_kg)?;
         section.positive("fuel_density_kg_per_l", self.fuel_density_kg_per_l)?;
         if let Some(map) = &self.fuel_map {

@@ -1,0 +1,55 @@
+//! Lookup tables on strictly increasing axes, interpolated linearly and
+//! clamped at the ends. The axes are validated where a table is loaded
+//! (config), so lookups trust them.
+
+/// z(x, y) on a grid, bilinear between nodes; `z[i][j]` is at (x_i, y_j).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table2 {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<Vec<f64>>,
+}
+
+/// The cell index i with axis[i] ≤ value ≤ axis[i+1] (clamped) and the
+/// fraction of the way across it.
+fn locate(axis: &[f64], value: f64) -> (usize, f64) {
+    let last = axis.len() - 1;
+    if value <= axis[0] {
+        return (0, 0.0);
+    }
+    if value >= axis[last] {
+        return (last - 1, 1.0);
+    }
+    let upper = axis.partition_point(|node| *node <= value).min(last);
+    let lower = upper - 1;
+    (lower, (value - axis[lower]) / (axis[upper] - axis[lower]))
+}
+
+impl Table2 {
+    pub fn lookup(&self, x: f64, y: f64) -> f64 {
+        let (i, s) = locate(&self.x, x);
+        let (j, t) = locate(&self.y, y);
+        let (z00, z01, z10, z11) = (self.z[i][j], self.z[i][j + 1], self.z[i + 1][j], self.z[i + 1][j + 1]);
+        (1.0 - s) * ((1.0 - t) * z00 + t * z01) + s * ((1.0 - t) * z10 + t * z11)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn a_bilinear_function_is_reproduced_and_the_ends_are_clamped() {
+        // z = 1 + 2x + 3y + 4xy is bilinear, so exact inside every cell.
+        let x = vec![0.0, 1.0, 3.0];
+        let y = vec![-1.0, 2.0];
+        let z = x.iter().map(|xi| y.iter().map(|yj| 1.0 + 2.0 * xi + 3.0 * yj + 4.0 * xi * yj).collect()).collect();
+        let table = Table2 { x, y, z };
+        for (xi, yj) in [(0.5, 0.0), (2.2, 1.5), (3.0, 2.0), (0.0, -1.0)] {
+            assert_relative_eq!(table.lookup(xi, yj), 1.0 + 2.0 * xi + 3.0 * yj + 4.0 * xi * yj, max_relative = 1e-12);
+        }
+        assert_relative_eq!(table.lookup(10.0, 5.0), table.lookup(3.0, 2.0));
+        assert_relative_eq!(table.lookup(-10.0, -5.0), table.lookup(0.0, -1.0));
+    }
+}
