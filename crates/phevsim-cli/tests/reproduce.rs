@@ -71,7 +71,7 @@ fn reproduce_writes_readable_outputs_and_the_committed_validation_is_current() {
 fn reproduce_only_runs_a_subset_and_refuses_check() {
     let out = tempfile::tempdir().expect("temp dir");
     let out_arg = out.path().to_str().expect("utf-8 path");
-    let output = phevsim(&["reproduce", "--out", out_arg, "--force", "--only", "table-4.1"]);
+    let output = phevsim(&["reproduce", "--out", out_arg, "--force", "--only", "table-4.3"]);
     assert_eq!(output.status.code(), Some(0), "{}", text(&output.stderr));
     assert!(text(&output.stdout).starts_with("1 scenarios"), "{}", text(&output.stdout));
     assert!(!text(&output.stdout).contains("VALIDATION.md"), "a subset never writes the document");

@@ -262,6 +262,9 @@ pub enum AnalysisSpec {
     /// The engine's full-load curve and fuel map: best BSFC, peak torque
     /// and power, idle fuel.
     EngineMap {},
+    /// Fuel over the input cycle by the backward quasi-static run of the
+    /// conventional powertrain (sim::run_quasi_static).
+    CycleFuel {},
     /// A maneuver of prescribed wheel torques and an open-loop steer.
     VehicleDynamics {
         model: ModelSpec,
@@ -283,6 +286,18 @@ pub const ENGINE_MAP_METRICS: [&str; 7] = [
     "peak_power_w",
     "peak_power_speed_rpm",
     "idle_fuel_rate_l_per_h",
+];
+
+/// The metrics of the cycle-fuel analysis.
+pub const CYCLE_FUEL_METRICS: [&str; 8] = [
+    "fuel_used_kg",
+    "fuel_l_per_100km",
+    "fuel_mpg",
+    "distance_km",
+    "engine_efficiency_fraction",
+    "idle_fuel_fraction",
+    "unmet_demand_time_s",
+    "mean_engine_speed_rpm",
 ];
 
 /// Metrics every dynamic run reports.
@@ -310,13 +325,17 @@ impl AnalysisSpec {
             AnalysisSpec::StopAndHold { .. } => "stop-and-hold",
             AnalysisSpec::DoubleLaneChange { .. } => "double-lane-change",
             AnalysisSpec::EngineMap {} => "engine-map",
+            AnalysisSpec::CycleFuel {} => "cycle-fuel",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
 
     /// Whether the analysis reads a drive cycle from `[input]`.
     pub fn needs_cycle(&self) -> bool {
-        matches!(self, AnalysisSpec::CycleStatistics { .. } | AnalysisSpec::CycleKinematics { .. })
+        matches!(
+            self,
+            AnalysisSpec::CycleStatistics { .. } | AnalysisSpec::CycleKinematics { .. } | AnalysisSpec::CycleFuel {}
+        )
     }
 
     /// Every metric the analysis reports.
@@ -374,6 +393,9 @@ impl AnalysisSpec {
             }
             AnalysisSpec::EngineMap {} => {
                 return ENGINE_MAP_METRICS.iter().map(|key| key.to_string()).collect();
+            }
+            AnalysisSpec::CycleFuel {} => {
+                return CYCLE_FUEL_METRICS.iter().map(|key| key.to_string()).collect();
             }
             AnalysisSpec::VehicleDynamics { .. } => Vec::new(),
         };
@@ -633,7 +655,7 @@ impl ScenarioSpec {
                 section.within("min_lookahead_m", *min_lookahead_m, 0.5, 100.0)?;
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;
             }
-            AnalysisSpec::EngineMap {} => {}
+            AnalysisSpec::EngineMap {} | AnalysisSpec::CycleFuel {} => {}
             AnalysisSpec::VehicleDynamics { initial_speed_mps, duration_s, steer, torque, .. } => {
                 section.within("initial_speed_mps", *initial_speed_mps, 0.0, 80.0)?;
                 section.within("duration_s", *duration_s, 0.01, 36_000.0)?;

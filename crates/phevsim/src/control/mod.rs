@@ -7,6 +7,8 @@
 //! - [`reference_path`] and [`path_planner`]: the path to follow, along the
 //!   lane centres or planned to keep the whole body inside the cones;
 //! - [`path`]: a look-ahead (pure-pursuit) path follower;
+//! - [`shift_logic`]: the automatic transmission's shift schedule with
+//!   hysteresis and a hold time;
 //! - [`prescribed`]: drive and brake torques at each wheel as functions of
 //!   time.
 
@@ -15,5 +17,6 @@ pub mod path;
 pub mod path_planner;
 pub mod prescribed;
 pub mod reference_path;
+pub mod shift_logic;
 pub mod speed_hold;
 pub mod steer;

@@ -1,6 +1,9 @@
 //! Assembling and running simulations: the forward dynamic run of the
-//! vehicle plant under a driver that sets the held commands each tick.
+//! vehicle plant under a driver that sets the held commands each tick, and
+//! the backward quasi-static run of a conventional vehicle over a cycle.
 
 mod dynamic;
+mod quasi_static;
 
 pub use dynamic::{run_dynamic, DynamicOptions, DynamicRun, SIGNALS};
+pub use quasi_static::{run_quasi_static, QuasiStaticRun, FUEL_CUT_OFF_SPEED_RPM, QUASI_STATIC_SIGNALS};

@@ -1,5 +1,6 @@
-//! The drive-cycle analyses: statistics (Tables 4.1–4.9) and kinematic
-//! traces (Appendix B, Figs. B.2–B.16).
+//! The drive-cycle analyses: statistics (Tables 4.1–4.9), kinematic
+//! traces (Appendix B, Figs. B.2–B.16) and the conventional vehicle's fuel
+//! over a cycle by the backward quasi-static run (Tables 4.2–4.10, fuel).
 
 use std::path::Path;
 
@@ -105,4 +106,71 @@ pub(super) fn kinematics(
         figures.push(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
     }
     Ok((metrics, Some(history), figures))
+}
+
+/// Fuel over the cycle, backward quasi-static: fuel and economy, the
+/// engine's efficiency and its operating points on the BSFC map.
+pub(super) fn fuel(
+    scenario: &Scenario,
+    vehicle: &VehicleSpec,
+    out_dir: &Path,
+) -> Result<(Metrics, Option<History>, Vec<Figure>)> {
+    let drive_cycle = scenario.cycle()?;
+    let run = crate::sim::run_quasi_static(vehicle, &drive_cycle)?;
+    let history = &run.history;
+    let fuel_l = run.fuel_kg / vehicle.engine.fuel_density_kg_per_l;
+    let per_100km = units::l_per_100km_from_volume(fuel_l, run.distance_m);
+    let (speed, rate, time) =
+        (column(history, "speed_mps"), column(history, "fuel_rate_kg_per_s"), column(history, "time_s"));
+    let steps: Vec<f64> = time.windows(2).map(|pair| pair[1] - pair[0]).chain([1.0]).collect();
+    let idle_fuel: f64 =
+        speed.iter().zip(rate).zip(&steps).filter(|((v, _), _)| **v == 0.0).map(|((_, r), dt)| r * dt).sum();
+    let engine_speed = column(history, "engine_speed_radps");
+    let mean_rpm = units::rpm_from_radps(engine_speed.iter().sum::<f64>() / engine_speed.len().max(1) as f64);
+    let metrics: Metrics = vec![
+        ("fuel_used_kg".into(), run.fuel_kg),
+        ("fuel_l_per_100km".into(), per_100km),
+        ("fuel_mpg".into(), units::mpg_from_l_per_100km(per_100km)),
+        ("distance_km".into(), units::km_from_m(run.distance_m)),
+        ("engine_efficiency_fraction".into(), run.engine_work_j / run.fuel_energy_j),
+        ("idle_fuel_fraction".into(), idle_fuel / run.fuel_kg),
+        ("unmet_demand_time_s".into(), run.unmet_time_s),
+        ("mean_engine_speed_rpm".into(), mean_rpm),
+    ];
+    let mut figures = Vec::new();
+    if scenario.spec.outputs.figures {
+        let speed_kmph: Vec<f64> = speed.iter().map(|v| units::kmph_from_mps(*v)).collect();
+        let engine_rpm: Vec<f64> = engine_speed.iter().map(|w| units::rpm_from_radps(*w)).collect();
+        let fuel_g: Vec<f64> = column(history, "fuel_used_kg").iter().map(|kg| kg * 1000.0).collect();
+        let title = format!("{}: {} fuel, backward quasi-static", drive_cycle.name().to_uppercase(), vehicle.name);
+        let panels = [
+            Panel { y_label: "speed (km/h)", series: vec![Series { label: "cycle speed", x: time, y: &speed_kmph }] },
+            Panel {
+                y_label: "gear (-)",
+                series: vec![Series { label: "gear", x: time, y: column(history, "gear_index") }],
+            },
+            Panel {
+                y_label: "engine speed (rpm)",
+                series: vec![Series { label: "engine speed", x: time, y: &engine_rpm }],
+            },
+            Panel { y_label: "fuel used (g)", series: vec![Series { label: "fuel used", x: time, y: &fuel_g }] },
+        ];
+        figures.push(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
+        let points: Vec<(f64, f64)> = engine_rpm
+            .iter()
+            .zip(column(history, "engine_torque_nm"))
+            .filter(|(_, torque)| **torque > 0.0)
+            .map(|(rpm, torque)| (*rpm, *torque))
+            .collect();
+        let map_title = format!("{}: engine operating points on the BSFC map", drive_cycle.name().to_uppercase());
+        figures.push(super::engine_map::bsfc_map_figure(
+            scenario,
+            out_dir,
+            "engine",
+            &map_title,
+            vehicle,
+            (&points, "operating points, one a second"),
+        )?);
+    }
+    Ok((metrics, Some(run.history), figures))
 }

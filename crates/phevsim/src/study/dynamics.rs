@@ -212,12 +212,13 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
             }
             Ok((common_metrics(&run), Some(run.history), figures))
         }
-        AnalysisSpec::CycleStatistics { .. } | AnalysisSpec::CycleKinematics { .. } | AnalysisSpec::EngineMap {} => {
-            Err(Error::Scenario {
-                scenario: scenario.spec.experiment.clone(),
-                message: format!("a {} analysis is not a dynamic analysis", scenario.spec.analysis.kind()),
-            })
-        }
+        AnalysisSpec::CycleStatistics { .. }
+        | AnalysisSpec::CycleKinematics { .. }
+        | AnalysisSpec::EngineMap {}
+        | AnalysisSpec::CycleFuel {} => Err(Error::Scenario {
+            scenario: scenario.spec.experiment.clone(),
+            message: format!("a {} analysis is not a dynamic analysis", scenario.spec.analysis.kind()),
+        }),
     }
 }
 

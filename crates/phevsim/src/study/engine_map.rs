@@ -63,47 +63,63 @@ pub(super) fn run(
     ];
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        let map_speeds: Vec<f64> = speeds_rpm.iter().step_by(4).copied().collect();
-        let top = (peak_torque / 10.0).ceil() * 10.0;
-        let torques: Vec<f64> = (0..=100).map(|i| top * f64::from(i) / 100.0).collect();
-        // Above the full-load curve the map is undefined: no contour there.
-        let bsfc: Vec<Vec<f64>> = map_speeds
-            .iter()
-            .map(|n| {
-                let speed = radps_from_rpm(*n);
-                let limit = engine.full_load_torque_nm(speed);
-                torques
-                    .iter()
-                    .map(|t| {
-                        if *t > limit + 1e-9 {
-                            f64::NAN
-                        } else {
-                            g_per_kwh_from_kg_per_j(engine.brake_specific_fuel_kg_per_j(speed, *t)).min(1.0e4)
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
         let curve: Vec<(f64, f64)> = speeds_rpm.iter().copied().zip(full_load.iter().copied()).step_by(4).collect();
         let title = format!("{}: brake-specific fuel consumption", scenario.spec.title);
-        figures.push(write_figure(
-            scenario,
-            out_dir,
-            "",
-            &title,
-            FigureKind::Map {
-                labels: MapLabels {
-                    title: "",
-                    x_label: "engine speed (rpm)",
-                    y_label: "brake torque (N·m)",
-                    z_label: "BSFC (g/kWh)",
-                    points_label: "full-load torque",
-                },
-                grid: Grid { x: &map_speeds, y: &torques, z: &bsfc },
-                levels: &LEVELS_G_PER_KWH,
-                points: &curve,
-            },
-        )?);
+        figures.push(bsfc_map_figure(scenario, out_dir, "", &title, vehicle, (&curve, "full-load torque"))?);
     }
     Ok((metrics, None, figures))
+}
+
+/// The engine's BSFC contours over speed and torque, up to its full-load
+/// curve, with `points` (rpm, N·m) marked and labelled.
+pub(super) fn bsfc_map_figure(
+    scenario: &Scenario,
+    out_dir: &Path,
+    suffix: &str,
+    title: &str,
+    vehicle: &VehicleSpec,
+    points: (&[(f64, f64)], &str),
+) -> crate::error::Result<Figure> {
+    let engine = EngineParams::from_spec(&vehicle.engine);
+    let spec = &vehicle.engine;
+    let map_speeds: Vec<f64> =
+        (0..).map(|i| spec.idle_speed_rpm + 100.0 * f64::from(i)).take_while(|n| *n <= spec.redline_rpm).collect();
+    let top = (spec.peak_torque_nm / 10.0).ceil() * 10.0;
+    let torques: Vec<f64> = (0..=100).map(|i| top * f64::from(i) / 100.0).collect();
+    // Above the full-load curve the map is undefined: no contour there.
+    let bsfc: Vec<Vec<f64>> = map_speeds
+        .iter()
+        .map(|n| {
+            let speed = radps_from_rpm(*n);
+            let limit = engine.full_load_torque_nm(speed);
+            torques
+                .iter()
+                .map(|t| {
+                    if *t > limit + 1e-9 {
+                        f64::NAN
+                    } else {
+                        g_per_kwh_from_kg_per_j(engine.brake_specific_fuel_kg_per_j(speed, *t)).min(1.0e4)
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    write_figure(
+        scenario,
+        out_dir,
+        suffix,
+        title,
+        FigureKind::Map {
+            labels: MapLabels {
+                title: "",
+                x_label: "engine speed (rpm)",
+                y_label: "brake torque (N·m)",
+                z_label: "BSFC (g/kWh)",
+                points_label: points.1,
+            },
+            grid: Grid { x: &map_speeds, y: &torques, z: &bsfc },
+            levels: &LEVELS_G_PER_KWH,
+            points: points.0,
+        },
+    )
 }

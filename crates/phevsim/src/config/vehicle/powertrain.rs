@@ -202,6 +202,14 @@ pub struct ShiftScheduleSpec {
     pub upshift_full_throttle_mps: Vec<f64>,
     /// Down-shift happens this far below the up-shift speed, m/s.
     pub downshift_hysteresis_mps: f64,
+    /// Up to this throttle the light-throttle speeds hold; from it to full
+    /// throttle the shift speeds rise linearly to the full-throttle ones.
+    #[serde(default = "default_light_throttle_limit_fraction")]
+    pub light_throttle_limit_fraction: f64,
+}
+
+fn default_light_throttle_limit_fraction() -> f64 {
+    0.5
 }
 
 impl TransmissionSpec {
@@ -262,6 +270,12 @@ impl TransmissionSpec {
                 *first,
             )?;
         }
+        schedule.within(
+            "light_throttle_limit_fraction",
+            self.shift_schedule.light_throttle_limit_fraction,
+            0.0,
+            0.99,
+        )?;
         Ok(())
     }
 }

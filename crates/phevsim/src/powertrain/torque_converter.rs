@@ -1,0 +1,186 @@
+//! The torque converter (thesis section 3.3.2: "a non-linear torque
+//! converter, modeled by a fourth order polynomial").
+//!
+//! With the speed ratio SR = ω_t/ω_p (turbine over pump), the capacity
+//! factor K(SR) = Σ k_i·SR^i in (rad/s)/√(N·m) and the torque ratio
+//! TR(SR) = Σ r_i·SR^i (held at 1 from the coupling point SR_c up):
+//!
+//!   T_p = (ω_p / K(SR))²,   T_t = TR(SR)·T_p            for 0 ≤ SR ≤ 1;
+//!   T_p = T_t = −(ω_t / K(1/SR))²                         for SR > 1,
+//!
+//! the second line being the converter run backwards (the wheels driving
+//! the engine), with pump and turbine swapping roles. A lock-up clutch
+//! joins pump and turbine in the gears from `lockup_min_gear` up.
+//!
+//! Signs: T_p is the torque the pump absorbs from the engine and T_t the
+//! torque the turbine delivers to the gearbox, both positive driving.
+
+use crate::config::vehicle::TorqueConverterSpec;
+
+/// Validated torque-converter parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorqueConverterParams {
+    pub capacity_factor_coefficients: [f64; 5],
+    pub torque_ratio_coefficients: [f64; 5],
+    pub coupling_speed_ratio: f64,
+    pub impeller_inertia_kgm2: f64,
+    pub turbine_inertia_kgm2: f64,
+    /// Lowest gear (1-based) in which the lock-up clutch engages; 0 never.
+    pub lockup_min_gear: usize,
+}
+
+/// Pump and turbine torques at one operating point, N·m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConverterTorques {
+    pub pump_nm: f64,
+    pub turbine_nm: f64,
+}
+
+fn polynomial(coefficients: &[f64; 5], x: f64) -> f64 {
+    coefficients.iter().rev().fold(0.0, |sum, c| sum * x + c)
+}
+
+fn five(values: &[f64]) -> [f64; 5] {
+    let mut out = [0.0; 5];
+    for (slot, value) in out.iter_mut().zip(values) {
+        *slot = *value;
+    }
+    out
+}
+
+impl TorqueConverterParams {
+    /// From a spec that `VehicleSpec` validation has accepted (five
+    /// coefficients each).
+    pub fn from_spec(spec: &TorqueConverterSpec) -> Self {
+        TorqueConverterParams {
+            capacity_factor_coefficients: five(&spec.capacity_factor_coefficients),
+            torque_ratio_coefficients: five(&spec.torque_ratio_coefficients),
+            coupling_speed_ratio: spec.coupling_speed_ratio,
+            impeller_inertia_kgm2: spec.impeller_inertia_kgm2,
+            turbine_inertia_kgm2: spec.turbine_inertia_kgm2,
+            lockup_min_gear: spec.lockup_min_gear,
+        }
+    }
+
+    /// K(SR), (rad/s)/√(N·m), SR clamped to [0, 1].
+    pub fn capacity_factor(&self, speed_ratio: f64) -> f64 {
+        polynomial(&self.capacity_factor_coefficients, speed_ratio.clamp(0.0, 1.0))
+    }
+
+    /// TR(SR): the polynomial below the coupling point, 1 from it up.
+    pub fn torque_ratio(&self, speed_ratio: f64) -> f64 {
+        if speed_ratio >= self.coupling_speed_ratio {
+            1.0
+        } else {
+            polynomial(&self.torque_ratio_coefficients, speed_ratio.max(0.0)).max(1.0)
+        }
+    }
+
+    /// Whether the lock-up clutch is engaged in `gear` (1-based).
+    pub fn locked_in(&self, gear: usize) -> bool {
+        self.lockup_min_gear > 0 && gear >= self.lockup_min_gear
+    }
+
+    /// Torques at pump speed `pump_radps` and turbine speed `turbine_radps`
+    /// (both ≥ 0).
+    pub fn torques(&self, pump_radps: f64, turbine_radps: f64) -> ConverterTorques {
+        if pump_radps <= 0.0 && turbine_radps <= 0.0 {
+            return ConverterTorques { pump_nm: 0.0, turbine_nm: 0.0 };
+        }
+        if turbine_radps <= pump_radps {
+            let speed_ratio = turbine_radps / pump_radps;
+            let pump = (pump_radps / self.capacity_factor(speed_ratio)).powi(2);
+            ConverterTorques { pump_nm: pump, turbine_nm: self.torque_ratio(speed_ratio) * pump }
+        } else {
+            let reverse_ratio = pump_radps / turbine_radps;
+            let torque = -(turbine_radps / self.capacity_factor(reverse_ratio)).powi(2);
+            ConverterTorques { pump_nm: torque, turbine_nm: torque }
+        }
+    }
+
+    /// The pump speed at which the turbine, turning at `turbine_radps`,
+    /// delivers `turbine_nm` > 0, with the pump torque it then absorbs; by
+    /// bisection on the pump speed, along which T_t rises monotonically.
+    /// `None` if that needs a pump speed above `max_pump_radps`.
+    pub fn pump_for_turbine_torque(
+        &self,
+        turbine_radps: f64,
+        turbine_nm: f64,
+        max_pump_radps: f64,
+    ) -> Option<(f64, ConverterTorques)> {
+        let turbine = turbine_radps.max(0.0);
+        let at = |pump: f64| self.torques(pump, turbine);
+        if turbine_nm <= at(turbine).turbine_nm {
+            return Some((turbine, at(turbine)));
+        }
+        if at(max_pump_radps).turbine_nm < turbine_nm {
+            return None;
+        }
+        let (mut low, mut high) = (turbine, max_pump_radps);
+        for _ in 0..60 {
+            let middle = 0.5 * (low + high);
+            if at(middle).turbine_nm < turbine_nm {
+                low = middle;
+            } else {
+                high = middle;
+            }
+        }
+        Some((high, at(high)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::vehicle::VehicleSpec;
+    use crate::units::radps_from_rpm;
+    use approx::assert_relative_eq;
+
+    fn converter() -> TorqueConverterParams {
+        let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        TorqueConverterParams::from_spec(&spec.torque_converter)
+    }
+
+    #[test]
+    fn at_stall_the_pump_absorbs_peak_engine_torque_near_2200_rpm_and_the_turbine_doubles_it() {
+        // K(0) = 12.5 (rad/s)/√(N·m): T_p = (ω/12.5)², 339 N·m at 230 rad/s.
+        let converter = converter();
+        let stall = radps_from_rpm(2200.0);
+        let torques = converter.torques(stall, 0.0);
+        assert_relative_eq!(torques.pump_nm, (stall / 12.5).powi(2), max_relative = 1e-12);
+        assert!((torques.pump_nm - 339.0).abs() < 15.0, "{}", torques.pump_nm);
+        assert_relative_eq!(torques.turbine_nm, 2.0 * torques.pump_nm, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn torque_ratio_falls_to_one_at_the_coupling_point_and_stays_there() {
+        let converter = converter();
+        assert_relative_eq!(converter.torque_ratio(0.0), 2.0);
+        assert_relative_eq!(converter.torque_ratio(0.85), 1.0);
+        assert_relative_eq!(converter.torque_ratio(0.95), 1.0);
+        assert!(converter.torque_ratio(0.5) > 1.0 && converter.torque_ratio(0.5) < 2.0);
+        // The converter never makes power: T_t·ω_t ≤ T_p·ω_p.
+        for speed_ratio in [0.0, 0.2, 0.5, 0.8, 0.9, 1.0] {
+            let torques = converter.torques(200.0, 200.0 * speed_ratio);
+            assert!(torques.turbine_nm * 200.0 * speed_ratio <= torques.pump_nm * 200.0 + 1e-9);
+        }
+    }
+
+    #[test]
+    fn driven_backwards_it_brakes_the_wheels_and_drives_the_engine() {
+        let torques = converter().torques(80.0, 120.0);
+        assert!(torques.pump_nm < 0.0);
+        assert_eq!(torques.pump_nm, torques.turbine_nm);
+    }
+
+    #[test]
+    fn the_pump_speed_for_a_turbine_torque_is_found_and_reproduces_it() {
+        let converter = converter();
+        let (pump, torques) = converter.pump_for_turbine_torque(100.0, 300.0, 700.0).expect("reachable");
+        assert!(pump > 100.0);
+        assert_relative_eq!(torques.turbine_nm, 300.0, max_relative = 1e-9);
+        assert_relative_eq!(converter.torques(pump, 100.0).turbine_nm, 300.0, max_relative = 1e-9);
+        assert!(converter.pump_for_turbine_torque(100.0, 1.0e5, 700.0).is_none());
+        assert!(converter.locked_in(3) && converter.locked_in(4) && !converter.locked_in(2));
+    }
+}
