@@ -30,6 +30,7 @@ fn command(time_s: f64) -> WheelCommand {
         steer_angle_rad: 0.02 * (2.0 * std::f64::consts::PI * 0.2 * time_s).sin(),
         drive_torque_nm: [front_nm, front_nm, 0.0, 0.0],
         brake_torque_nm: [0.0; 4],
+        driveline_inertia_kgm2: [0.0; 4],
     }
 }
 

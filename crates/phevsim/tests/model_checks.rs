@@ -95,3 +95,23 @@ fn a_car_stopped_on_locked_wheels_does_not_spring_back() {
     let settled = time.iter().position(|t| *t >= time[stop] + 0.5).expect("0.5 s after the stop");
     assert!(speed[settled..].iter().all(|v| v.abs() < 0.01), "still moving 0.5 s after the stop");
 }
+
+/// Regression: with the engine's inertia torque taken from the last tick's
+/// wheel acceleration, the locked converter's coupling diverged 7 s into a
+/// full-throttle run (docs/DECISIONS.md D21). The run must reach 100 mph
+/// through its up-shifts, its times ordered, and 0–60 mph within 15 % of the
+/// thesis's empirical 9.3 s.
+#[test]
+fn full_throttle_acceleration_runs_through_the_gears_without_diverging() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis");
+    let scenario = Scenario::load(&root.join("table-3.3.toml")).expect("valid scenario");
+    let out = tempfile::tempdir().expect("temp dir");
+    let outcome = run_scenario(&scenario, out.path()).expect("runs without a solver failure");
+    let metrics = &outcome.metrics;
+    let times: Vec<f64> =
+        [30, 40, 50, 60, 70, 80, 90, 100].iter().map(|mph| metric(metrics, &format!("time_to_{mph}_mph_s"))).collect();
+    assert!(times.iter().all(|t| t.is_finite()), "{times:?}");
+    assert!(times.windows(2).all(|pair| pair[1] > pair[0]), "{times:?}");
+    assert!((metric(metrics, "time_to_60_mph_s") - 9.3).abs() < 0.15 * 9.3, "{metrics:?}");
+    assert!(metric(metrics, "first_upshift_time_s") < metric(metrics, "second_upshift_time_s"));
+}

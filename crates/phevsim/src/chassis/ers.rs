@@ -49,6 +49,10 @@ pub struct WheelCommand {
     pub drive_torque_nm: [f64; 4],
     /// Brake torque capacity at each wheel, N·m, ≥ 0.
     pub brake_torque_nm: [f64; 4],
+    /// Inertia of the driveline that turns with each wheel, reflected to
+    /// it (J·i² of engine, converter and gears), kg·m², ≥ 0. It adds to the
+    /// wheel's own, so the coupling is exact rather than lagged a tick.
+    pub driveline_inertia_kgm2: [f64; 4],
 }
 
 /// Everything one evaluation computes, for the rates and for recording.
@@ -106,7 +110,12 @@ impl VehiclePlant {
         let (vx, vy, r, roll, p) =
             (state[S::SPEED_X], state[S::SPEED_Y], state[S::YAW_RATE], state[S::ROLL], state[S::ROLL_RATE]);
         let coupling = c.sprung_mass_kg * c.roll_axis_to_cg_m;
-        let wheels: f64 = (0..4).map(|wheel| 0.5 * c.wheel_inertia_kgm2 * state[S::WHEEL_SPEED + wheel].powi(2)).sum();
+        let wheels: f64 = (0..4)
+            .map(|wheel| {
+                let inertia = c.wheel_inertia_kgm2 + self.command.driveline_inertia_kgm2[wheel];
+                0.5 * inertia * state[S::WHEEL_SPEED + wheel].powi(2)
+            })
+            .sum();
         let kinetic = 0.5 * c.mass_kg * (vx * vx + vy * vy) + coupling * roll * r * vx - coupling * vy * p
             + 0.5 * c.yaw_inertia_kgm2 * r * r
             + 0.5 * c.roll_inertia_kgm2 * p * p
@@ -269,7 +278,8 @@ impl VehiclePlant {
             let drive = self.command.drive_torque_nm[wheel];
             let brake = self.command.brake_torque_nm[wheel];
             let other = drive - radius * longitudinal - rolling;
-            let wheel_rate = (other - brake * mode) / c.wheel_inertia_kgm2 * mode.abs();
+            let inertia = c.wheel_inertia_kgm2 + self.command.driveline_inertia_kgm2[wheel];
+            let wheel_rate = (other - brake * mode) / inertia * mode.abs();
             rates[S::BRAKE_MODE + wheel] = 0.0;
             evaluation.wheel_torque_nm[wheel] = other;
             rates[S::WHEEL_SPEED + wheel] = wheel_rate;

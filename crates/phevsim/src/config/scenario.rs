@@ -265,6 +265,15 @@ pub enum AnalysisSpec {
     /// Fuel over the input cycle by the backward quasi-static run of the
     /// conventional powertrain (sim::run_quasi_static).
     CycleFuel {},
+    /// Full-throttle acceleration from rest through the conventional
+    /// driveline (Table 3.3): the time to reach each speed.
+    Acceleration {
+        #[serde(default = "default_acceleration_model")]
+        model: ModelSpec,
+        duration_s: f64,
+        /// Speeds whose times are reported, mph (the thesis's unit).
+        speeds_mph: Vec<f64>,
+    },
     /// A maneuver of prescribed wheel torques and an open-loop steer.
     VehicleDynamics {
         model: ModelSpec,
@@ -326,6 +335,7 @@ impl AnalysisSpec {
             AnalysisSpec::DoubleLaneChange { .. } => "double-lane-change",
             AnalysisSpec::EngineMap {} => "engine-map",
             AnalysisSpec::CycleFuel {} => "cycle-fuel",
+            AnalysisSpec::Acceleration { .. } => "acceleration",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -397,6 +407,15 @@ impl AnalysisSpec {
             AnalysisSpec::CycleFuel {} => {
                 return CYCLE_FUEL_METRICS.iter().map(|key| key.to_string()).collect();
             }
+            AnalysisSpec::Acceleration { speeds_mph, .. } => speeds_mph
+                .iter()
+                .map(|mph| acceleration_metric(*mph))
+                .chain([
+                    "first_upshift_time_s".to_string(),
+                    "second_upshift_time_s".to_string(),
+                    "fuel_used_kg".to_string(),
+                ])
+                .collect(),
             AnalysisSpec::VehicleDynamics { .. } => Vec::new(),
         };
         DYNAMIC_METRICS.iter().map(|key| key.to_string()).chain(own).collect()
@@ -437,6 +456,15 @@ pub struct OutputSpec {
     pub time_series: bool,
     #[serde(default = "default_true")]
     pub figures: bool,
+}
+
+fn default_acceleration_model() -> ModelSpec {
+    ModelSpec::Longitudinal
+}
+
+/// The metric for the time to reach `speed_mph`.
+pub fn acceleration_metric(speed_mph: f64) -> String {
+    format!("time_to_{speed_mph}_mph_s")
 }
 
 fn default_path_margin_m() -> f64 {
@@ -656,6 +684,13 @@ impl ScenarioSpec {
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;
             }
             AnalysisSpec::EngineMap {} | AnalysisSpec::CycleFuel {} => {}
+            AnalysisSpec::Acceleration { duration_s, speeds_mph, .. } => {
+                section.within("duration_s", *duration_s, 1.0, 600.0)?;
+                section.finite_list("speeds_mph", speeds_mph, 1)?;
+                for (index, speed) in speeds_mph.iter().enumerate() {
+                    section.within(&format!("speeds_mph[{index}]"), *speed, 1.0, 200.0)?;
+                }
+            }
             AnalysisSpec::VehicleDynamics { initial_speed_mps, duration_s, steer, torque, .. } => {
                 section.within("initial_speed_mps", *initial_speed_mps, 0.0, 80.0)?;
                 section.within("duration_s", *duration_s, 0.01, 36_000.0)?;

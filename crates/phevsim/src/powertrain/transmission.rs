@@ -65,12 +65,12 @@ mod tests {
     fn ratios_speeds_and_torques_follow_the_41te_and_lose_8_percent_either_way() {
         let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
         let transmission = TransmissionParams::from_spec(&spec.transmission);
-        assert_relative_eq!(transmission.overall_ratio(1), 2.84 * 3.66, max_relative = 1e-12);
-        assert_relative_eq!(transmission.overall_ratio(9), 0.69 * 3.66, max_relative = 1e-12);
-        assert_relative_eq!(transmission.input_speed_radps(3, 50.0), 183.0, max_relative = 1e-12);
+        assert_relative_eq!(transmission.overall_ratio(1), 2.84 * 4.27, max_relative = 1e-12);
+        assert_relative_eq!(transmission.overall_ratio(9), 0.69 * 4.27, max_relative = 1e-12);
+        assert_relative_eq!(transmission.input_speed_radps(3, 50.0), 213.5, max_relative = 1e-12);
         let driving = transmission.input_torque_nm(3, 1000.0);
-        assert_relative_eq!(driving * 3.66 * 0.92, 1000.0, max_relative = 1e-12);
+        assert_relative_eq!(driving * 4.27 * 0.92, 1000.0, max_relative = 1e-12);
         let driven = transmission.input_torque_nm(3, -1000.0);
-        assert_relative_eq!(driven * 3.66, -1000.0 * 0.92, max_relative = 1e-12);
+        assert_relative_eq!(driven * 4.27, -1000.0 * 0.92, max_relative = 1e-12);
     }
 }

@@ -26,6 +26,7 @@
 //! Demand beyond the full-load torque in every gear is capped and counted
 //! as unmet time. Nothing here allocates after the history is made.
 
+use super::conventional::FUEL_CUT_OFF_SPEED_RPM;
 use crate::config::vehicle::VehicleSpec;
 use crate::control::shift_logic::{ShiftSchedule, ShiftState};
 use crate::cycle::{self, DriveCycle};
@@ -48,9 +49,6 @@ pub const QUASI_STATIC_SIGNALS: [&str; 11] = [
     "fuel_rate_kg_per_s",
     "fuel_used_kg",
 ];
-
-/// Engine speed above which a coasting engine's fuel is cut, rpm.
-pub const FUEL_CUT_OFF_SPEED_RPM: f64 = 1100.0;
 
 /// What a quasi-static run found.
 #[derive(Debug, Clone)]

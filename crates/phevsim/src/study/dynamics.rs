@@ -102,7 +102,7 @@ pub(super) fn motion_figure(scenario: &Scenario, out_dir: &Path, history: &Histo
 }
 
 /// Wheels driven by the engine, for the speed-holding controller.
-fn driven_share(vehicle: &VehicleSpec) -> [f64; 4] {
+pub(super) fn driven_share(vehicle: &VehicleSpec) -> [f64; 4] {
     match vehicle.driveline.layout {
         DrivelineLayout::Fwd | DrivelineLayout::ThroughTheRoad => [0.5, 0.5, 0.0, 0.0],
         DrivelineLayout::Rwd => [0.0, 0.0, 0.5, 0.5],
@@ -142,6 +142,7 @@ pub(super) fn speed_holding_driver(
             steer_angle_rad: steer(time, state, plant),
             drive_torque_nm: share.map(|fraction| fraction * torque),
             brake_torque_nm: [0.0; 4],
+            driveline_inertia_kgm2: [0.0; 4],
         }
     }
 }
@@ -198,13 +199,21 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
             };
             double_lane_change(scenario, vehicle, *speed_mps, follower, path, out_dir)
         }
+        AnalysisSpec::Acceleration { model, duration_s, speeds_mph } => {
+            super::acceleration::run(scenario, vehicle, (*model).into(), *duration_s, speeds_mph, out_dir)
+        }
         AnalysisSpec::VehicleDynamics { model, initial_speed_mps, duration_s, steer, torque } => {
             let mut plant = plant(vehicle, (*model).into())?;
             let initial = plant.initial_state(*initial_speed_mps);
             let run = run_dynamic(&mut plant, initial, &options(scenario, vehicle, *duration_s), |time, _, _| {
                 let (drive_torque_nm, brake_torque_nm) =
                     torque.as_ref().map_or(([0.0; 4], [0.0; 4]), |schedule| schedule.at(time));
-                WheelCommand { steer_angle_rad: steer.angle_rad(time), drive_torque_nm, brake_torque_nm }
+                WheelCommand {
+                    steer_angle_rad: steer.angle_rad(time),
+                    drive_torque_nm,
+                    brake_torque_nm,
+                    driveline_inertia_kgm2: [0.0; 4],
+                }
             })?;
             let mut figures = Vec::new();
             if scenario.spec.outputs.figures {

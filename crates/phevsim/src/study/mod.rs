@@ -3,6 +3,7 @@
 //! (the metrics), `timeseries.csv` (the history) and its figures, each file
 //! whole.
 
+mod acceleration;
 mod cycle_runs;
 mod dynamics;
 mod engine_map;
