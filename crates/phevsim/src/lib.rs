@@ -17,6 +17,7 @@
 //! torque positive when driving; battery and ultracapacitor current positive
 //! when discharging; slip ratio positive under traction.
 
+pub mod brakes;
 pub mod chassis;
 pub mod config;
 pub mod control;

@@ -115,3 +115,28 @@ fn full_throttle_acceleration_runs_through_the_gears_without_diverging() {
     assert!((metric(metrics, "time_to_60_mph_s") - 9.3).abs() < 0.15 * 9.3, "{metrics:?}");
     assert!(metric(metrics, "first_upshift_time_s") < metric(metrics, "second_upshift_time_s"));
 }
+
+/// ABS against locked wheels from 70 mph (Table 3.4): modulating the
+/// pressure around the tire's peak must stop the car shorter than sliding
+/// on locked wheels, and keep the slip off −1.
+#[test]
+fn abs_stops_shorter_than_locked_wheels() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis");
+    let with_abs = Scenario::load(&root.join("table-3.4.toml")).expect("valid scenario");
+    let mut locked = with_abs.clone();
+    if let phevsim::config::scenario::AnalysisSpec::StoppingDistance { abs, .. } = &mut locked.spec.analysis {
+        *abs = Some(false);
+    }
+    let out = tempfile::tempdir().expect("temp dir");
+    let (abs_dir, locked_dir) = (out.path().join("abs"), out.path().join("locked"));
+    std::fs::create_dir_all(&abs_dir).expect("dir");
+    std::fs::create_dir_all(&locked_dir).expect("dir");
+    let abs = run_scenario(&with_abs, &abs_dir).expect("runs");
+    let sliding = run_scenario(&locked, &locked_dir).expect("runs");
+    let (abs_m, sliding_m) =
+        (metric(&abs.metrics, "stopping_distance_m"), metric(&sliding.metrics, "stopping_distance_m"));
+    assert!(abs_m < 0.95 * sliding_m, "ABS {abs_m} m, locked {sliding_m} m");
+    assert!(metric(&abs.metrics, "min_slip_ratio") > -0.6);
+    assert!(metric(&sliding.metrics, "min_slip_ratio") < -0.99);
+    assert!(metric(&abs.metrics, "abs_releases_count") >= 8.0);
+}

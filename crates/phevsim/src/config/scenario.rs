@@ -265,6 +265,16 @@ pub enum AnalysisSpec {
     /// Fuel over the input cycle by the backward quasi-static run of the
     /// conventional powertrain (sim::run_quasi_static).
     CycleFuel {},
+    /// A full-pedal stop through the hydraulic brakes and ABS (Table 3.4).
+    StoppingDistance {
+        #[serde(default = "default_stopping_model")]
+        model: ModelSpec,
+        initial_speed_mps: f64,
+        duration_s: f64,
+        /// Overrides the vehicle's `brakes.abs.enabled`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        abs: Option<bool>,
+    },
     /// Full-throttle acceleration from rest through the conventional
     /// driveline (Table 3.3): the time to reach each speed.
     Acceleration {
@@ -336,6 +346,7 @@ impl AnalysisSpec {
             AnalysisSpec::EngineMap {} => "engine-map",
             AnalysisSpec::CycleFuel {} => "cycle-fuel",
             AnalysisSpec::Acceleration { .. } => "acceleration",
+            AnalysisSpec::StoppingDistance { .. } => "stopping-distance",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -407,6 +418,12 @@ impl AnalysisSpec {
             AnalysisSpec::CycleFuel {} => {
                 return CYCLE_FUEL_METRICS.iter().map(|key| key.to_string()).collect();
             }
+            AnalysisSpec::StoppingDistance { .. } => vec![
+                "stopping_distance_m".into(),
+                "stopping_time_s".into(),
+                "mean_deceleration_mps2".into(),
+                "abs_releases_count".into(),
+            ],
             AnalysisSpec::Acceleration { speeds_mph, .. } => speeds_mph
                 .iter()
                 .map(|mph| acceleration_metric(*mph))
@@ -456,6 +473,10 @@ pub struct OutputSpec {
     pub time_series: bool,
     #[serde(default = "default_true")]
     pub figures: bool,
+}
+
+fn default_stopping_model() -> ModelSpec {
+    ModelSpec::Ers
 }
 
 fn default_acceleration_model() -> ModelSpec {
@@ -684,6 +705,10 @@ impl ScenarioSpec {
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;
             }
             AnalysisSpec::EngineMap {} | AnalysisSpec::CycleFuel {} => {}
+            AnalysisSpec::StoppingDistance { initial_speed_mps, duration_s, .. } => {
+                section.within("initial_speed_mps", *initial_speed_mps, 1.0, 80.0)?;
+                section.within("duration_s", *duration_s, 0.5, 600.0)?;
+            }
             AnalysisSpec::Acceleration { duration_s, speeds_mph, .. } => {
                 section.within("duration_s", *duration_s, 1.0, 600.0)?;
                 section.finite_list("speeds_mph", speeds_mph, 1)?;

@@ -7,11 +7,13 @@
 //! - [`reference_path`] and [`path_planner`]: the path to follow, along the
 //!   lane centres or planned to keep the whole body inside the cones;
 //! - [`path`]: a look-ahead (pure-pursuit) path follower;
+//! - [`abs`]: the anti-lock braking controller, per wheel;
 //! - [`shift_logic`]: the automatic transmission's shift schedule with
 //!   hysteresis and a hold time;
 //! - [`prescribed`]: drive and brake torques at each wheel as functions of
 //!   time.
 
+pub mod abs;
 pub mod course;
 pub mod path;
 pub mod path_planner;

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use super::dynamics::{driven_share, options, plant, Outcome};
+use super::dynamics::{common_metrics, driven_share, options, plant, Outcome};
 use super::{column, write_figure, FigureKind};
 use crate::chassis::{StateIndex as S, VehicleModel, WheelCommand};
 use crate::config::scenario::{acceleration_metric, Scenario};
@@ -48,22 +48,20 @@ pub(super) fn run(
     })?;
     let time = column(&run.history, "time_s");
     let speed = column(&run.history, "speed_x_mps");
-    let mut metrics: crate::results::Metrics = speeds_mph
-        .iter()
-        .map(|mph| {
-            let target = mps_from_mph(*mph);
-            let reached = speed.iter().position(|v| *v >= target).map_or(f64::NAN, |index| {
-                // Between output rows, linearly.
-                if index == 0 {
-                    time[0]
-                } else {
-                    let (v0, v1) = (speed[index - 1], speed[index]);
-                    time[index - 1] + (time[index] - time[index - 1]) * (target - v0) / (v1 - v0)
-                }
-            });
-            (acceleration_metric(*mph), reached)
-        })
-        .collect();
+    let mut metrics = common_metrics(&run);
+    metrics.extend(speeds_mph.iter().map(|mph| {
+        let target = mps_from_mph(*mph);
+        let reached = speed.iter().position(|v| *v >= target).map_or(f64::NAN, |index| {
+            // Between output rows, linearly.
+            if index == 0 {
+                time[0]
+            } else {
+                let (v0, v1) = (speed[index - 1], speed[index]);
+                time[index - 1] + (time[index] - time[index - 1]) * (target - v0) / (v1 - v0)
+            }
+        });
+        (acceleration_metric(*mph), reached)
+    }));
     metrics.push(("first_upshift_time_s".into(), upshifts.first().copied().unwrap_or(f64::NAN)));
     metrics.push(("second_upshift_time_s".into(), upshifts.get(1).copied().unwrap_or(f64::NAN)));
     metrics.push(("fuel_used_kg".into(), driveline.state.fuel_kg));

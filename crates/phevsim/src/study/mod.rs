@@ -10,6 +10,7 @@ mod engine_map;
 mod lane_change;
 mod report;
 mod reproduce;
+mod stopping;
 mod validation;
 
 use std::path::{Path, PathBuf};

@@ -1,0 +1,87 @@
+//! A full-pedal stop (thesis section 3.5.2, Table 3.4, Fig. 3.5): the
+//! driver asks for the brakes' full line pressure at t = 0; the pressure
+//! follows through its lag (brakes), the ABS modulates it per wheel
+//! (control::abs), and the plant brakes to rest. The driveline is declutched.
+
+use std::path::Path;
+
+use super::dynamics::{common_metrics, options, plant, Outcome};
+use super::{column, write_figure, FigureKind};
+use crate::brakes::{BrakeParams, BrakeState};
+use crate::chassis::{StateIndex as S, VehicleModel, WheelCommand};
+use crate::config::scenario::Scenario;
+use crate::config::vehicle::VehicleSpec;
+use crate::control::abs::{Abs, AbsPhase, AbsWheel};
+use crate::plot::{Panel, Series};
+use crate::sim::run_dynamic;
+
+/// Speed below which the car counts as stopped, m/s.
+const AT_REST_MPS: f64 = 0.05;
+
+pub(super) fn run(
+    scenario: &Scenario,
+    vehicle: &VehicleSpec,
+    model: VehicleModel,
+    initial_speed_mps: f64,
+    duration_s: f64,
+    abs_override: Option<bool>,
+    out_dir: &Path,
+) -> crate::error::Result<Outcome> {
+    let mut plant = plant(vehicle, model)?;
+    let initial = plant.initial_state(initial_speed_mps);
+    let brakes = BrakeParams::from_spec(&vehicle.brakes);
+    let mut abs = Abs::from_spec(&vehicle.brakes.abs);
+    if let Some(enabled) = abs_override {
+        abs.enabled = enabled;
+    }
+    let period = vehicle.control.control_period_s;
+    let (mut pressure, mut wheels) = (BrakeState::default(), [AbsWheel::default(); 4]);
+    let mut releases = 0_u32;
+    let run = run_dynamic(&mut plant, initial, &options(scenario, vehicle, duration_s), |_, state, _| {
+        let slip = [0, 1, 2, 3].map(|wheel| state[S::SLIP_RATIO + wheel]);
+        let next = abs.tick(wheels, period, brakes.max_pressure_pa, &slip, &pressure.pressure_pa, state[S::SPEED_X]);
+        releases += next
+            .iter()
+            .zip(&wheels)
+            .filter(|(now, before)| now.phase == AbsPhase::Release && before.phase == AbsPhase::Apply)
+            .count() as u32;
+        wheels = next;
+        let command = wheels.map(|wheel| wheel.command_pa);
+        // The torque over the tick is that of the pressure reached by its
+        // end: the lag is 5 ticks long, so the difference is small.
+        pressure = brakes.advance(&pressure, &command, period);
+        WheelCommand { brake_torque_nm: brakes.torque_nm(&pressure), ..WheelCommand::default() }
+    })?;
+    let history = &run.history;
+    let (time, speed, position) =
+        (column(history, "time_s"), column(history, "speed_x_mps"), column(history, "position_x_m"));
+    let stop = speed.iter().position(|v| *v < AT_REST_MPS);
+    let (stopping_time, stopping_distance) =
+        stop.map_or((f64::NAN, f64::NAN), |index| (time[index] - time[0], position[index] - position[0]));
+    let mut metrics = common_metrics(&run);
+    metrics.extend([
+        ("stopping_distance_m".into(), stopping_distance),
+        ("stopping_time_s".into(), stopping_time),
+        ("mean_deceleration_mps2".into(), initial_speed_mps * initial_speed_mps / (2.0 * stopping_distance)),
+        ("abs_releases_count".into(), f64::from(releases)),
+    ]);
+    let mut figures = Vec::new();
+    if scenario.spec.outputs.figures {
+        let panels = [
+            Panel { y_label: "distance (m)", series: vec![Series { label: "position", x: time, y: position }] },
+            Panel {
+                y_label: "acceleration (m/s²)",
+                series: vec![Series { label: "longitudinal", x: time, y: column(history, "acceleration_x_mps2") }],
+            },
+            Panel {
+                y_label: "slip ratio (-)",
+                series: vec![
+                    Series { label: "front left", x: time, y: column(history, "front_left_slip_ratio") },
+                    Series { label: "rear left", x: time, y: column(history, "rear_left_slip_ratio") },
+                ],
+            },
+        ];
+        figures.push(write_figure(scenario, out_dir, "", &scenario.spec.title, FigureKind::TimeSeries(&panels))?);
+    }
+    Ok((metrics, Some(run.history), figures))
+}
