@@ -140,3 +140,25 @@ fn abs_stops_shorter_than_locked_wheels() {
     assert!(metric(&sliding.metrics, "min_slip_ratio") < -0.99);
     assert!(metric(&abs.metrics, "abs_releases_count") >= 8.0);
 }
+
+/// The forward and backward runs share their components, so over UDDS and
+/// HWFET the PID driver's fuel must land within 10 % of the backward run's,
+/// with the trace followed to a mean error under 0.5 m/s
+/// (docs/DECISIONS.md D23).
+#[test]
+fn forward_and_backward_runs_agree_on_fuel() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis");
+    let out = tempfile::tempdir().expect("temp dir");
+    for (forward, backward) in [("table-4.2-forward", "table-4.2"), ("table-4.4-forward", "table-4.4")] {
+        let fuel = |name: &str| {
+            let scenario = Scenario::load(&root.join(format!("{name}.toml"))).expect("valid scenario");
+            let dir = out.path().join(name);
+            std::fs::create_dir_all(&dir).expect("dir");
+            run_scenario(&scenario, &dir).expect("runs").metrics
+        };
+        let (ahead, behind) = (fuel(forward), fuel(backward));
+        let (ahead_fuel, behind_fuel) = (metric(&ahead, "fuel_l_per_100km"), metric(&behind, "fuel_l_per_100km"));
+        assert!((ahead_fuel / behind_fuel - 1.0).abs() < 0.10, "{forward}: {ahead_fuel} vs {behind_fuel}");
+        assert!(metric(&ahead, "mean_speed_error_mps") < 0.5, "{forward}: {ahead:?}");
+    }
+}

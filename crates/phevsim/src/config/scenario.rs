@@ -265,6 +265,12 @@ pub enum AnalysisSpec {
     /// Fuel over the input cycle by the backward quasi-static run of the
     /// conventional powertrain (sim::run_quasi_static).
     CycleFuel {},
+    /// The input cycle driven forward by the PID driver through the
+    /// conventional driveline, brakes and ABS (Tables 4.2–4.10).
+    CycleForward {
+        #[serde(default = "default_acceleration_model")]
+        model: ModelSpec,
+    },
     /// A full-pedal stop through the hydraulic brakes and ABS (Table 3.4).
     StoppingDistance {
         #[serde(default = "default_stopping_model")]
@@ -347,6 +353,7 @@ impl AnalysisSpec {
             AnalysisSpec::CycleFuel {} => "cycle-fuel",
             AnalysisSpec::Acceleration { .. } => "acceleration",
             AnalysisSpec::StoppingDistance { .. } => "stopping-distance",
+            AnalysisSpec::CycleForward { .. } => "cycle-forward",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -355,7 +362,10 @@ impl AnalysisSpec {
     pub fn needs_cycle(&self) -> bool {
         matches!(
             self,
-            AnalysisSpec::CycleStatistics { .. } | AnalysisSpec::CycleKinematics { .. } | AnalysisSpec::CycleFuel {}
+            AnalysisSpec::CycleStatistics { .. }
+                | AnalysisSpec::CycleKinematics { .. }
+                | AnalysisSpec::CycleFuel {}
+                | AnalysisSpec::CycleForward { .. }
         )
     }
 
@@ -418,6 +428,14 @@ impl AnalysisSpec {
             AnalysisSpec::CycleFuel {} => {
                 return CYCLE_FUEL_METRICS.iter().map(|key| key.to_string()).collect();
             }
+            AnalysisSpec::CycleForward { .. } => vec![
+                "max_speed_error_mps".into(),
+                "mean_speed_error_mps".into(),
+                "fuel_used_kg".into(),
+                "fuel_l_per_100km".into(),
+                "distance_km".into(),
+                "abs_releases_count".into(),
+            ],
             AnalysisSpec::StoppingDistance { .. } => vec![
                 "stopping_distance_m".into(),
                 "stopping_time_s".into(),
@@ -704,7 +722,7 @@ impl ScenarioSpec {
                 section.within("min_lookahead_m", *min_lookahead_m, 0.5, 100.0)?;
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;
             }
-            AnalysisSpec::EngineMap {} | AnalysisSpec::CycleFuel {} => {}
+            AnalysisSpec::EngineMap {} | AnalysisSpec::CycleFuel {} | AnalysisSpec::CycleForward { .. } => {}
             AnalysisSpec::StoppingDistance { initial_speed_mps, duration_s, .. } => {
                 section.within("initial_speed_mps", *initial_speed_mps, 1.0, 80.0)?;
                 section.within("duration_s", *duration_s, 0.5, 600.0)?;

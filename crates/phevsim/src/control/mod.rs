@@ -7,6 +7,7 @@
 //! - [`reference_path`] and [`path_planner`]: the path to follow, along the
 //!   lane centres or planned to keep the whole body inside the cones;
 //! - [`path`]: a look-ahead (pure-pursuit) path follower;
+//! - [`driver`]: the reactive PID speed tracker with its aggressiveness gain;
 //! - [`abs`]: the anti-lock braking controller, per wheel;
 //! - [`shift_logic`]: the automatic transmission's shift schedule with
 //!   hysteresis and a hold time;
@@ -15,6 +16,7 @@
 
 pub mod abs;
 pub mod course;
+pub mod driver;
 pub mod path;
 pub mod path_planner;
 pub mod prescribed;

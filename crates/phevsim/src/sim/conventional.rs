@@ -4,8 +4,11 @@
 //!
 //! Each tick reads the throttle and the driven wheels' mean speed ω_w,
 //! and returns the wheel torque held over the tick:
-//! 1. the shift logic ticks on the throttle and the vehicle speed; a shift
-//!    opens the torque path for the shift time;
+//! 1. the shift logic ticks on the vehicle speed and the driver's demand,
+//!    the power the throttle asks of the engine over the most wheel power any
+//!    gear could give at this speed, as in the backward run (D20: a demand
+//!    that depends on the gear engaged makes the box hunt); a shift opens the
+//!    torque path for the shift time;
 //! 2. the engine makes T_e(θ, ω_e) (powertrain::engine), with an idle
 //!    governor below idle speed, fuel cut-off above it at closed throttle
 //!    and a rev limiter at the redline;
@@ -38,6 +41,26 @@ const IDLE_GOVERNOR_PER_RADPS: f64 = 0.2;
 /// Engine speed above which a closed throttle cuts the fuel, rpm.
 pub const FUEL_CUT_OFF_SPEED_RPM: f64 = 1100.0;
 
+/// The most wheel power any gear could give at `speed_mps`, W: the
+/// full-load power at the engine speed each gear gives (within idle and
+/// redline), the best of them, through the gearbox's efficiency.
+pub(crate) fn available_wheel_power_w(
+    engine: &EngineParams,
+    transmission: &TransmissionParams,
+    radius_m: f64,
+    speed_mps: f64,
+) -> f64 {
+    let wheel_radps = speed_mps / radius_m;
+    (1..=transmission.gear_count())
+        .map(|gear| {
+            let engine_radps =
+                (wheel_radps * transmission.overall_ratio(gear)).clamp(engine.idle_speed_radps, engine.redline_radps);
+            engine.full_load_torque_nm(engine_radps) * engine_radps
+        })
+        .fold(0.0, f64::max)
+        * transmission.efficiency
+}
+
 /// The driveline's discrete and continuous state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConventionalState {
@@ -69,6 +92,7 @@ pub struct ConventionalDriveline {
     pub transmission: TransmissionParams,
     pub schedule: ShiftSchedule,
     pub state: ConventionalState,
+    pub rolling_radius_m: f64,
 }
 
 impl ConventionalDriveline {
@@ -88,6 +112,7 @@ impl ConventionalDriveline {
             transmission: TransmissionParams::from_spec(&vehicle.transmission),
             schedule: ShiftSchedule::from_spec(&vehicle.transmission.shift_schedule, vehicle.transmission.shift_time_s),
             state,
+            rolling_radius_m: vehicle.tires.rolling_radius_m,
         }
     }
 
@@ -110,7 +135,12 @@ impl ConventionalDriveline {
     /// Advances one control tick of `period_s`.
     pub fn tick(&mut self, period_s: f64, throttle: f64, wheel_radps: f64, vehicle_speed_mps: f64) -> DriveOutput {
         let previous_gear = self.state.shift.gear;
-        self.state.shift = self.schedule.tick(self.state.shift, period_s, vehicle_speed_mps, throttle);
+        let asked_w = self.engine.torque_at_throttle_nm(throttle, self.state.engine.speed_radps).max(0.0)
+            * self.state.engine.speed_radps;
+        let available_w =
+            available_wheel_power_w(&self.engine, &self.transmission, self.rolling_radius_m, vehicle_speed_mps);
+        let demand = (asked_w * self.transmission.efficiency / available_w).clamp(0.0, 1.0);
+        self.state.shift = self.schedule.tick(self.state.shift, period_s, vehicle_speed_mps, demand);
         if self.state.shift.gear != previous_gear {
             self.state.shift_remaining_s = self.transmission.shift_time_s;
         }

@@ -2,10 +2,12 @@
 //! vehicle plant under a driver that sets the held commands each tick, and
 //! the backward quasi-static run of a conventional vehicle over a cycle.
 
+mod braking;
 mod conventional;
 mod dynamic;
 mod quasi_static;
 
+pub use braking::BrakeSystem;
 pub use conventional::{ConventionalDriveline, ConventionalState, DriveOutput, FUEL_CUT_OFF_SPEED_RPM};
 pub use dynamic::{run_dynamic, DynamicOptions, DynamicRun, SIGNALS};
 pub use quasi_static::{run_quasi_static, QuasiStaticRun, QUASI_STATIC_SIGNALS};

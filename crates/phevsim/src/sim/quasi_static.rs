@@ -26,7 +26,7 @@
 //! Demand beyond the full-load torque in every gear is capped and counted
 //! as unmet time. Nothing here allocates after the history is made.
 
-use super::conventional::FUEL_CUT_OFF_SPEED_RPM;
+use super::conventional::{available_wheel_power_w, FUEL_CUT_OFF_SPEED_RPM};
 use crate::config::vehicle::VehicleSpec;
 use crate::control::shift_logic::{ShiftSchedule, ShiftState};
 use crate::cycle::{self, DriveCycle};
@@ -84,19 +84,6 @@ struct Powertrain {
 }
 
 impl Powertrain {
-    /// The most wheel power any gear could give at `speed_mps`, W.
-    fn available_wheel_power_w(&self, speed_mps: f64) -> f64 {
-        let wheel_radps = speed_mps / self.radius_m;
-        (1..=self.transmission.gear_count())
-            .map(|gear| {
-                let engine_radps = (wheel_radps * self.transmission.overall_ratio(gear))
-                    .clamp(self.engine.idle_speed_radps, self.engine.redline_radps);
-                self.engine.full_load_torque_nm(engine_radps) * engine_radps
-            })
-            .fold(0.0, f64::max)
-            * self.transmission.efficiency
-    }
-
     /// The engine's point in `gear` for a wheel torque and speed, driving.
     fn driving(&self, gear: usize, wheel_nm: f64, speed_mps: f64, acceleration_mps2: f64) -> OperatingPoint {
         let ratio = self.transmission.overall_ratio(gear);
@@ -178,7 +165,9 @@ pub fn run_quasi_static(vehicle: &VehicleSpec, drive_cycle: &DriveCycle) -> Resu
     for interval in cycle::intervals(drive_cycle, &road_load) {
         let speed = interval.mean_speed_mps;
         let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * powertrain.radius_m } else { 0.0 };
-        let pedal = (interval.wheel_power_w / powertrain.available_wheel_power_w(speed)).clamp(0.0, 1.0);
+        let available =
+            available_wheel_power_w(&powertrain.engine, &powertrain.transmission, powertrain.radius_m, speed);
+        let pedal = (interval.wheel_power_w / available).clamp(0.0, 1.0);
         shift = schedule.tick(shift, interval.step_s, speed, pedal);
         let point = if wheel_nm > 0.0 {
             let scheduled = powertrain.driving(shift.gear, wheel_nm, speed, interval.acceleration_mps2);

@@ -199,6 +199,7 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
             };
             double_lane_change(scenario, vehicle, *speed_mps, follower, path, out_dir)
         }
+        AnalysisSpec::CycleForward { model } => super::forward_cycle::run(scenario, vehicle, (*model).into(), out_dir),
         AnalysisSpec::StoppingDistance { model, initial_speed_mps, duration_s, abs } => {
             super::stopping::run(scenario, vehicle, (*model).into(), *initial_speed_mps, *duration_s, *abs, out_dir)
         }

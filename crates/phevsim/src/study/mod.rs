@@ -7,6 +7,7 @@ mod acceleration;
 mod cycle_runs;
 mod dynamics;
 mod engine_map;
+mod forward_cycle;
 mod lane_change;
 mod report;
 mod reproduce;

@@ -7,13 +7,11 @@ use std::path::Path;
 
 use super::dynamics::{common_metrics, options, plant, Outcome};
 use super::{column, write_figure, FigureKind};
-use crate::brakes::{BrakeParams, BrakeState};
 use crate::chassis::{StateIndex as S, VehicleModel, WheelCommand};
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
-use crate::control::abs::{Abs, AbsPhase, AbsWheel};
 use crate::plot::{Panel, Series};
-use crate::sim::run_dynamic;
+use crate::sim::{run_dynamic, BrakeSystem};
 
 /// Speed below which the car counts as stopped, m/s.
 const AT_REST_MPS: f64 = 0.05;
@@ -29,28 +27,14 @@ pub(super) fn run(
 ) -> crate::error::Result<Outcome> {
     let mut plant = plant(vehicle, model)?;
     let initial = plant.initial_state(initial_speed_mps);
-    let brakes = BrakeParams::from_spec(&vehicle.brakes);
-    let mut abs = Abs::from_spec(&vehicle.brakes.abs);
+    let mut brakes = BrakeSystem::new(vehicle);
     if let Some(enabled) = abs_override {
-        abs.enabled = enabled;
+        brakes.abs.enabled = enabled;
     }
     let period = vehicle.control.control_period_s;
-    let (mut pressure, mut wheels) = (BrakeState::default(), [AbsWheel::default(); 4]);
-    let mut releases = 0_u32;
     let run = run_dynamic(&mut plant, initial, &options(scenario, vehicle, duration_s), |_, state, _| {
         let slip = [0, 1, 2, 3].map(|wheel| state[S::SLIP_RATIO + wheel]);
-        let next = abs.tick(wheels, period, brakes.max_pressure_pa, &slip, &pressure.pressure_pa, state[S::SPEED_X]);
-        releases += next
-            .iter()
-            .zip(&wheels)
-            .filter(|(now, before)| now.phase == AbsPhase::Release && before.phase == AbsPhase::Apply)
-            .count() as u32;
-        wheels = next;
-        let command = wheels.map(|wheel| wheel.command_pa);
-        // The torque over the tick is that of the pressure reached by its
-        // end: the lag is 5 ticks long, so the difference is small.
-        pressure = brakes.advance(&pressure, &command, period);
-        WheelCommand { brake_torque_nm: brakes.torque_nm(&pressure), ..WheelCommand::default() }
+        WheelCommand { brake_torque_nm: brakes.tick(period, 1.0, &slip, state[S::SPEED_X]), ..WheelCommand::default() }
     })?;
     let history = &run.history;
     let (time, speed, position) =
@@ -63,7 +47,7 @@ pub(super) fn run(
         ("stopping_distance_m".into(), stopping_distance),
         ("stopping_time_s".into(), stopping_time),
         ("mean_deceleration_mps2".into(), initial_speed_mps * initial_speed_mps / (2.0 * stopping_distance)),
-        ("abs_releases_count".into(), f64::from(releases)),
+        ("abs_releases_count".into(), f64::from(brakes.releases_count)),
     ]);
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
