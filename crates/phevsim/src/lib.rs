@@ -22,6 +22,7 @@ pub mod chassis;
 pub mod config;
 pub mod control;
 pub mod cycle;
+pub mod electric;
 pub mod error;
 pub mod plot;
 pub mod powertrain;

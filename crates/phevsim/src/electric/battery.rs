@@ -1,0 +1,149 @@
+//! The Li-ion battery pack (thesis sections 2.2.1 and 5.2.2): an
+//! open-circuit voltage behind an internal resistance (eq. 2.4,
+//! U = U_oc − R·I), both functions of SOC and temperature from per-cell
+//! tables, with separate charge and discharge resistances; the pack is
+//! `cells_in_series` cells. SOC by current integration (eq. 2.3, with the
+//! coulombic efficiency on charge):
+//!
+//!   dSOC/dt = −I/Q₀ discharging,  −η_c·I/Q₀ charging (I < 0).
+//!
+//! The thesis neglects thermal effects (section 5.2.2): the temperature is a
+//! parameter. Signs: current and power positive discharging.
+
+use super::current_for_power_a;
+use crate::config::vehicle::BatterySpec;
+use crate::table::Table2;
+
+/// Validated battery parameters, SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BatteryParams {
+    /// Q₀, C.
+    pub capacity_c: f64,
+    pub cells_in_series: f64,
+    pub max_power_w: f64,
+    pub max_discharge_current_a: f64,
+    pub max_charge_current_a: f64,
+    pub coulombic_efficiency: f64,
+    pub soc_min: f64,
+    pub soc_max: f64,
+    pub temperature_k: f64,
+    /// Per cell over (temperature K, SOC).
+    open_circuit_voltage_v: Table2,
+    discharge_resistance_ohm: Table2,
+    charge_resistance_ohm: Table2,
+}
+
+/// The battery's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BatteryState {
+    pub soc: f64,
+}
+
+impl BatteryParams {
+    pub fn from_spec(spec: &BatterySpec) -> Self {
+        let table = |values: &Vec<Vec<f64>>| Table2 {
+            x: spec.tables.temperature_k.clone(),
+            y: spec.tables.soc.clone(),
+            z: values.clone(),
+        };
+        BatteryParams {
+            capacity_c: spec.capacity_ah * 3600.0,
+            cells_in_series: f64::from(spec.cells_in_series),
+            max_power_w: spec.max_power_w,
+            max_discharge_current_a: spec.max_discharge_current_a,
+            max_charge_current_a: spec.max_charge_current_a,
+            coulombic_efficiency: spec.coulombic_efficiency,
+            soc_min: spec.soc_min,
+            soc_max: spec.soc_max,
+            temperature_k: spec.temperature_k,
+            open_circuit_voltage_v: table(&spec.tables.open_circuit_voltage_v),
+            discharge_resistance_ohm: table(&spec.tables.discharge_resistance_ohm),
+            charge_resistance_ohm: table(&spec.tables.charge_resistance_ohm),
+        }
+    }
+
+    /// Pack open-circuit voltage U_oc(SOC), V.
+    pub fn open_circuit_voltage_v(&self, soc: f64) -> f64 {
+        self.cells_in_series * self.open_circuit_voltage_v.lookup(self.temperature_k, soc)
+    }
+
+    /// Pack resistance for a current of this sign, Ω.
+    pub fn resistance_ohm(&self, soc: f64, current_a: f64) -> f64 {
+        let table = if current_a >= 0.0 { &self.discharge_resistance_ohm } else { &self.charge_resistance_ohm };
+        self.cells_in_series * table.lookup(self.temperature_k, soc)
+    }
+
+    /// Terminal voltage at a current (eq. 2.4), V.
+    pub fn terminal_voltage_v(&self, soc: f64, current_a: f64) -> f64 {
+        self.open_circuit_voltage_v(soc) - self.resistance_ohm(soc, current_a) * current_a
+    }
+
+    /// The current that delivers `power_w` at the terminals (negative
+    /// charging), A; `None` beyond what the pack can deliver.
+    pub fn current_for_power_a(&self, soc: f64, power_w: f64) -> Option<f64> {
+        let voltage = self.open_circuit_voltage_v(soc);
+        current_for_power_a(voltage, self.resistance_ohm(soc, power_w), power_w)
+    }
+
+    /// dSOC/dt at a current (eq. 2.3), 1/s.
+    pub fn soc_rate_per_s(&self, current_a: f64) -> f64 {
+        let efficiency = if current_a < 0.0 { self.coulombic_efficiency } else { 1.0 };
+        -efficiency * current_a / self.capacity_c
+    }
+
+    /// The pack's energy between two SOCs at open circuit, J: ∫U_oc dQ.
+    pub fn energy_j(&self, soc_from: f64, soc_to: f64) -> f64 {
+        const STEPS: u32 = 1000;
+        let step = (soc_to - soc_from) / f64::from(STEPS);
+        (0..STEPS)
+            .map(|i| self.open_circuit_voltage_v(soc_from + (f64::from(i) + 0.5) * step) * step * self.capacity_c)
+            .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::vehicle::VehicleSpec;
+    use approx::assert_relative_eq;
+
+    fn battery() -> BatteryParams {
+        let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        BatteryParams::from_spec(spec.battery.as_ref().expect("a battery"))
+    }
+
+    #[test]
+    fn the_pack_holds_the_thesis_s_9_5_kwh_at_about_271_v() {
+        // Table A.1: 35 Ah, 9.5 kWh; GUIDE: about 271 V nominal.
+        let battery = battery();
+        let kwh = battery.energy_j(0.0, 1.0) / 3.6e6;
+        assert!((kwh - 9.5).abs() < 0.2, "{kwh} kWh");
+        let nominal = battery.energy_j(0.0, 1.0) / battery.capacity_c;
+        assert!((nominal - 271.0).abs() < 5.0, "{nominal} V");
+    }
+
+    #[test]
+    fn constant_current_discharge_lowers_soc_linearly() {
+        // 1C (35 A) for 30 min from full: SOC 0.5 exactly; the terminal
+        // voltage sags by I·R below the open-circuit value.
+        let battery = battery();
+        let mut state = BatteryState { soc: 1.0 };
+        for _ in 0..1800 {
+            state.soc += battery.soc_rate_per_s(35.0);
+        }
+        assert_relative_eq!(state.soc, 0.5, max_relative = 1e-9);
+        let sag = battery.open_circuit_voltage_v(0.5) - battery.terminal_voltage_v(0.5, 35.0);
+        assert_relative_eq!(sag, 35.0 * 75.0 * 0.0020, max_relative = 1e-9);
+        // Charging stores η_c of the charge.
+        assert_relative_eq!(battery.soc_rate_per_s(-35.0), 0.99 * 35.0 / (35.0 * 3600.0), max_relative = 1e-12);
+    }
+
+    #[test]
+    fn the_current_for_a_power_closes_the_circuit_both_ways() {
+        let battery = battery();
+        for power in [20_000.0, -15_000.0] {
+            let current = battery.current_for_power_a(0.6, power).expect("deliverable");
+            assert_relative_eq!(battery.terminal_voltage_v(0.6, current) * current, power, max_relative = 1e-9);
+        }
+    }
+}

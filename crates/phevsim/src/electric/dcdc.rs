@@ -1,0 +1,42 @@
+//! The DC/DC converter between the ultracapacitor and the bus (thesis
+//! section 6.3): a constant efficiency η and a power limit, either way.
+//! Power flowing through loses (1 − η) of itself:
+//!
+//!   P_out = η·P_in,  |P_in| ≤ P_max.
+//!
+//! Signs: positive power flows from the ultracapacitor to the bus.
+
+use crate::config::vehicle::DcDcSpec;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DcDcParams {
+    pub efficiency: f64,
+    pub max_power_w: f64,
+}
+
+impl DcDcParams {
+    pub fn from_spec(spec: &DcDcSpec) -> Self {
+        DcDcParams { efficiency: spec.efficiency, max_power_w: spec.max_power_w }
+    }
+
+    /// The power the storage side must give (positive) or take (negative)
+    /// for `bus_power_w` on the bus side, W, within the converter's limit.
+    pub fn storage_power_w(&self, bus_power_w: f64) -> f64 {
+        let storage = if bus_power_w >= 0.0 { bus_power_w / self.efficiency } else { bus_power_w * self.efficiency };
+        storage.clamp(-self.max_power_w, self.max_power_w)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn two_percent_is_lost_either_way_and_the_limit_holds() {
+        let dcdc = DcDcParams { efficiency: 0.98, max_power_w: 65_700.0 };
+        assert_relative_eq!(dcdc.storage_power_w(9800.0), 10_000.0, max_relative = 1e-12);
+        assert_relative_eq!(dcdc.storage_power_w(-10_000.0), -9800.0, max_relative = 1e-12);
+        assert_eq!(dcdc.storage_power_w(1.0e6), 65_700.0);
+    }
+}

@@ -1,0 +1,181 @@
+//! The rear traction motor and its inverter (thesis section 5.4, Table
+//! A.1): 190 N·m up to the base speed ω_b = P_peak/T_peak, constant peak
+//! power above it, nothing beyond the maximum speed.
+//!
+//! Losses, generated unless a measured efficiency map is given, with
+//! s = ω/ω_max:
+//!
+//!   P_cu = P_cu,peak·(T/T_peak)²            copper, ∝ current²
+//!   P_fe = P_fe,max·s^1.5                    iron (hysteresis and eddy)
+//!   P_fw = P_fw,max·(s + s³)/2               friction (∝ ω) and windage (∝ ω³)
+//!   P_ac = T·ω + P_cu + P_fe + P_fw
+//!   P_dc = P_ac + P_inv,0 + k_inv·|P_ac|     inverter
+//!
+//! With a map η(ω, |T|) instead: P_dc = T·ω/η motoring, T·ω·η generating.
+//!
+//! Signs: torque and mechanical power positive motoring; electrical power
+//! P_dc positive drawn from the bus.
+
+use crate::config::vehicle::MotorSpec;
+use crate::table::Table2;
+use crate::units::radps_from_rpm;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorParams {
+    pub peak_torque_nm: f64,
+    pub peak_power_w: f64,
+    pub continuous_power_w: f64,
+    pub max_speed_radps: f64,
+    pub gear_ratio: f64,
+    pub gear_efficiency: f64,
+    pub rotor_inertia_kgm2: f64,
+    pub torque_time_constant_s: f64,
+    pub copper_loss_at_peak_torque_w: f64,
+    pub iron_loss_at_max_speed_w: f64,
+    pub friction_loss_at_max_speed_w: f64,
+    pub inverter_constant_loss_w: f64,
+    pub inverter_loss_fraction: f64,
+    /// Measured efficiency over (speed rad/s, |torque| N·m).
+    efficiency_map: Option<Table2>,
+}
+
+impl MotorParams {
+    pub fn from_spec(spec: &MotorSpec) -> Self {
+        let losses = &spec.losses;
+        MotorParams {
+            peak_torque_nm: spec.peak_torque_nm,
+            peak_power_w: spec.peak_power_w,
+            continuous_power_w: spec.continuous_power_w,
+            max_speed_radps: radps_from_rpm(spec.max_speed_rpm),
+            gear_ratio: spec.gear_ratio,
+            gear_efficiency: spec.gear_efficiency,
+            rotor_inertia_kgm2: spec.rotor_inertia_kgm2,
+            torque_time_constant_s: spec.torque_time_constant_s,
+            copper_loss_at_peak_torque_w: losses.copper_loss_at_peak_torque_w,
+            iron_loss_at_max_speed_w: losses.iron_loss_at_max_speed_w,
+            friction_loss_at_max_speed_w: losses.friction_loss_at_max_speed_w,
+            inverter_constant_loss_w: losses.inverter_constant_loss_w,
+            inverter_loss_fraction: losses.inverter_loss_fraction,
+            efficiency_map: spec.efficiency_map.as_ref().map(|map| Table2 {
+                x: map.speed_rpm.iter().map(|n| radps_from_rpm(*n)).collect(),
+                y: map.torque_nm.clone(),
+                z: map.efficiency.clone(),
+            }),
+        }
+    }
+
+    /// ω_b = P_peak/T_peak, rad/s.
+    pub fn base_speed_radps(&self) -> f64 {
+        self.peak_power_w / self.peak_torque_nm
+    }
+
+    /// The torque limit at this speed (either sign), N·m.
+    pub fn max_torque_nm(&self, speed_radps: f64) -> f64 {
+        let speed = speed_radps.abs();
+        if speed > self.max_speed_radps {
+            0.0
+        } else if speed <= self.base_speed_radps() {
+            self.peak_torque_nm
+        } else {
+            self.peak_power_w / speed
+        }
+    }
+
+    /// Motor losses before the inverter, W, ≥ 0.
+    pub fn motor_loss_w(&self, torque_nm: f64, speed_radps: f64) -> f64 {
+        let share = speed_radps.abs() / self.max_speed_radps;
+        self.copper_loss_at_peak_torque_w * (torque_nm / self.peak_torque_nm).powi(2)
+            + self.iron_loss_at_max_speed_w * share.powf(1.5)
+            + self.friction_loss_at_max_speed_w * 0.5 * (share + share.powi(3))
+    }
+
+    /// Electrical power drawn from the bus (negative: fed back), W.
+    pub fn electrical_power_w(&self, torque_nm: f64, speed_radps: f64) -> f64 {
+        let mechanical = torque_nm * speed_radps;
+        if let Some(map) = &self.efficiency_map {
+            let efficiency = map.lookup(speed_radps.abs(), torque_nm.abs()).clamp(1e-3, 1.0);
+            return if mechanical >= 0.0 { mechanical / efficiency } else { mechanical * efficiency };
+        }
+        let terminal = mechanical + self.motor_loss_w(torque_nm, speed_radps);
+        terminal + self.inverter_constant_loss_w + self.inverter_loss_fraction * terminal.abs()
+    }
+
+    /// Efficiency of motor and inverter together: mechanical over electrical
+    /// motoring, electrical over mechanical generating (0 where no power
+    /// passes or losses exceed what generating gives).
+    pub fn efficiency(&self, torque_nm: f64, speed_radps: f64) -> f64 {
+        let (mechanical, electrical) = (torque_nm * speed_radps, self.electrical_power_w(torque_nm, speed_radps));
+        if mechanical > 0.0 {
+            mechanical / electrical
+        } else if mechanical < 0.0 {
+            (electrical / mechanical).max(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// The best efficiency over the envelope, motoring, with its speed and
+    /// torque: a scan every 1 % of the speed range and torque limit.
+    pub fn peak_efficiency(&self) -> (f64, f64, f64) {
+        let mut best = (0.0, 0.0, 0.0);
+        for i in 1..=100 {
+            let speed = self.max_speed_radps * f64::from(i) / 100.0;
+            for j in 1..=100 {
+                let torque = self.max_torque_nm(speed) * f64::from(j) / 100.0;
+                let efficiency = self.efficiency(torque, speed);
+                if efficiency > best.0 {
+                    best = (efficiency, speed, torque);
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Motor speed for a wheel speed through the reduction, rad/s.
+pub fn motor_speed_radps(motor: &MotorParams, wheel_radps: f64) -> f64 {
+    wheel_radps * motor.gear_ratio
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::vehicle::VehicleSpec;
+    use crate::units::rpm_from_radps;
+    use approx::assert_relative_eq;
+
+    fn motor() -> MotorParams {
+        let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        MotorParams::from_spec(spec.motor.as_ref().expect("a motor"))
+    }
+
+    #[test]
+    fn the_envelope_is_190_nm_to_about_3370_rpm_then_67_kw() {
+        // GUIDE section 3: base speed about 3370 rpm.
+        let motor = motor();
+        assert!((rpm_from_radps(motor.base_speed_radps()) - 3367.0).abs() < 5.0);
+        assert_eq!(motor.max_torque_nm(100.0), 190.0);
+        assert_relative_eq!(motor.max_torque_nm(1000.0) * 1000.0, 67_000.0, max_relative = 1e-12);
+        assert_eq!(motor.max_torque_nm(motor.max_speed_radps + 1.0), 0.0);
+        // 100 km/h on 0.432 m through 17.5:1 turns about 10,700 rpm.
+        let wheel = 100.0 / 3.6 / 0.432;
+        assert!((rpm_from_radps(motor_speed_radps(&motor, wheel)) - 10_746.0).abs() < 5.0);
+    }
+
+    #[test]
+    fn peak_efficiency_is_that_of_an_induction_motor_and_inverter() {
+        // GUIDE section 3: about 0.91–0.92 for motor and inverter together.
+        let (efficiency, speed, torque) = motor().peak_efficiency();
+        assert!((0.90..=0.93).contains(&efficiency), "{efficiency} at {} rpm, {torque} N·m", rpm_from_radps(speed));
+    }
+
+    #[test]
+    fn generating_returns_less_than_the_shaft_gives_and_motoring_draws_more() {
+        let motor = motor();
+        let (torque, speed) = (100.0, 500.0);
+        assert!(motor.electrical_power_w(torque, speed) > torque * speed);
+        let fed_back = motor.electrical_power_w(-torque, speed);
+        assert!(fed_back < 0.0 && fed_back > -torque * speed);
+        assert_relative_eq!(motor.efficiency(-torque, speed), fed_back / (-torque * speed), max_relative = 1e-12);
+    }
+}
