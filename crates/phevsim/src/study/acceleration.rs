@@ -5,13 +5,13 @@
 
 use std::path::Path;
 
-use super::dynamics::{common_metrics, driven_share, options, plant, Outcome};
+use super::dynamics::{common_metrics, options, plant, Outcome};
 use super::{column, write_figure, FigureKind};
 use crate::chassis::{StateIndex as S, VehicleModel, WheelCommand};
 use crate::config::scenario::{acceleration_metric, Scenario};
 use crate::config::vehicle::VehicleSpec;
 use crate::plot::{Panel, Series};
-use crate::sim::{run_dynamic, ConventionalDriveline};
+use crate::sim::{driven_share, run_dynamic, ConventionalDriveline};
 use crate::units::{mph_from_mps, mps_from_mph};
 
 pub(super) fn run(

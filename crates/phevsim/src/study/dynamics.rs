@@ -9,14 +9,14 @@ use super::lane_change::{double_lane_change, PathChoice};
 use super::{column, write_figure, Figure, FigureKind};
 use crate::chassis::{StateIndex as S, VehicleModel, VehiclePlant, WheelCommand};
 use crate::config::scenario::{load_label, AnalysisSpec, ReferencePathSpec, Scenario};
-use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
+use crate::config::vehicle::VehicleSpec;
 use crate::control::path::PathFollower;
 use crate::control::speed_hold::SpeedHold;
 use crate::control::steer::{SteerInput, SteerShape};
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
-use crate::sim::{run_dynamic, DynamicOptions, DynamicRun};
+use crate::sim::{driven_share, run_dynamic, DynamicOptions, DynamicRun};
 use crate::tire::{first_peak, longitudinal_set};
 use crate::units::GRAVITY_MPS2;
 
@@ -102,17 +102,6 @@ pub(super) fn motion_figure(scenario: &Scenario, out_dir: &Path, history: &Histo
 }
 
 /// Wheels driven by the engine, for the speed-holding controller.
-pub(super) fn driven_share(vehicle: &VehicleSpec) -> [f64; 4] {
-    match vehicle.driveline.layout {
-        DrivelineLayout::Fwd | DrivelineLayout::ThroughTheRoad => [0.5, 0.5, 0.0, 0.0],
-        DrivelineLayout::Rwd => [0.0, 0.0, 0.5, 0.5],
-        DrivelineLayout::Awd => {
-            let front = vehicle.driveline.awd_front_torque_fraction;
-            [0.5 * front, 0.5 * front, 0.5 * (1.0 - front), 0.5 * (1.0 - front)]
-        }
-    }
-}
-
 /// Road load to feed forward at `speed_mps`, N.
 fn road_load_n(plant: &VehiclePlant, speed_mps: f64) -> f64 {
     let chassis = &plant.chassis;

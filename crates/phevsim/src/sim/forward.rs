@@ -1,0 +1,66 @@
+//! The forward run of a conventional vehicle over a drive cycle: the
+//! reactive PID driver (control::driver) chases the cycle's speed through
+//! the conventional driveline and the brakes with ABS, on the vehicle
+//! plant, all ticking at the control period.
+
+use super::{run_dynamic, BrakeSystem, ConventionalDriveline, DynamicOptions, DynamicRun};
+use crate::chassis::{StateIndex as S, VehicleModel, VehiclePlant, WheelCommand};
+use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
+use crate::control::driver::{SpeedTracker, TrackerState};
+use crate::cycle::DriveCycle;
+use crate::error::Result;
+
+/// Each wheel's share of the engine's wheel torque.
+pub fn driven_share(vehicle: &VehicleSpec) -> [f64; 4] {
+    match vehicle.driveline.layout {
+        DrivelineLayout::Fwd | DrivelineLayout::ThroughTheRoad => [0.5, 0.5, 0.0, 0.0],
+        DrivelineLayout::Rwd => [0.0, 0.0, 0.5, 0.5],
+        DrivelineLayout::Awd => {
+            let front = vehicle.driveline.awd_front_torque_fraction;
+            [0.5 * front, 0.5 * front, 0.5 * (1.0 - front), 0.5 * (1.0 - front)]
+        }
+    }
+}
+
+/// What a forward cycle run leaves.
+#[derive(Debug, Clone)]
+pub struct ForwardRun {
+    pub run: DynamicRun,
+    pub fuel_kg: f64,
+    pub abs_releases_count: u32,
+}
+
+/// Drives `drive_cycle` forward with `vehicle` on `model`.
+pub fn run_forward_cycle(
+    vehicle: &VehicleSpec,
+    drive_cycle: &DriveCycle,
+    model: VehicleModel,
+    options: &DynamicOptions,
+) -> Result<ForwardRun> {
+    let mut plant = VehiclePlant::new(vehicle.chassis_params(), vehicle.tire_params()?, model);
+    let initial = plant.initial_state(drive_cycle.speed_mps()[0]);
+    let share = driven_share(vehicle);
+    let total_share: f64 = share.iter().sum();
+    let period = options.control_period_s;
+    let driver = SpeedTracker::from_spec(&vehicle.control.driver);
+    let mut tracker = TrackerState::default();
+    let mut driveline = ConventionalDriveline::new(vehicle);
+    let mut brakes = BrakeSystem::new(vehicle);
+    let run = run_dynamic(&mut plant, initial, options, |time, state, _| {
+        let speed = state[S::SPEED_X];
+        let (target, _) = drive_cycle.sample_at(time + driver.preview_time_s);
+        let (pedal, next) = driver.tick(tracker, period, target, speed);
+        tracker = next;
+        let wheel_radps: f64 =
+            (0..4).map(|wheel| share[wheel] * state[S::WHEEL_SPEED + wheel]).sum::<f64>() / total_share;
+        let drive = driveline.tick(period, pedal.max(0.0), wheel_radps, speed);
+        let slip = [0, 1, 2, 3].map(|wheel| state[S::SLIP_RATIO + wheel]);
+        WheelCommand {
+            steer_angle_rad: 0.0,
+            drive_torque_nm: share.map(|fraction| fraction / total_share * drive.wheel_torque_nm),
+            brake_torque_nm: brakes.tick(period, (-pedal).max(0.0), &slip, speed),
+            driveline_inertia_kgm2: share.map(|fraction| fraction / total_share * drive.reflected_inertia_kgm2),
+        }
+    })?;
+    Ok(ForwardRun { run, fuel_kg: driveline.state.fuel_kg, abs_releases_count: brakes.releases_count })
+}
