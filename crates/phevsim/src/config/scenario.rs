@@ -265,6 +265,9 @@ pub enum AnalysisSpec {
     /// Fuel over the input cycle by the backward quasi-static run of the
     /// conventional powertrain (sim::run_quasi_static).
     CycleFuel {},
+    /// The all-electric range over the input cycle, repeated until the
+    /// battery's minimum SOC (section 5.2.1, Fig. 5.3).
+    ElectricRange { max_repeats: u32 },
     /// The input cycle driven forward by the PID driver through the
     /// conventional driveline, brakes and ABS (Tables 4.2–4.10).
     CycleForward {
@@ -354,6 +357,7 @@ impl AnalysisSpec {
             AnalysisSpec::Acceleration { .. } => "acceleration",
             AnalysisSpec::StoppingDistance { .. } => "stopping-distance",
             AnalysisSpec::CycleForward { .. } => "cycle-forward",
+            AnalysisSpec::ElectricRange { .. } => "electric-range",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -366,6 +370,7 @@ impl AnalysisSpec {
                 | AnalysisSpec::CycleKinematics { .. }
                 | AnalysisSpec::CycleFuel {}
                 | AnalysisSpec::CycleForward { .. }
+                | AnalysisSpec::ElectricRange { .. }
         )
     }
 
@@ -427,6 +432,18 @@ impl AnalysisSpec {
             }
             AnalysisSpec::CycleFuel {} => {
                 return CYCLE_FUEL_METRICS.iter().map(|key| key.to_string()).collect();
+            }
+            AnalysisSpec::ElectricRange { .. } => {
+                return [
+                    "electric_range_km",
+                    "battery_energy_kwh",
+                    "battery_energy_kwh_per_km",
+                    "regenerated_energy_kwh",
+                    "unmet_demand_time_s",
+                ]
+                .iter()
+                .map(|key| key.to_string())
+                .collect();
             }
             AnalysisSpec::CycleForward { .. } => vec![
                 "max_speed_error_mps".into(),
@@ -723,6 +740,11 @@ impl ScenarioSpec {
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;
             }
             AnalysisSpec::EngineMap {} | AnalysisSpec::CycleFuel {} | AnalysisSpec::CycleForward { .. } => {}
+            AnalysisSpec::ElectricRange { max_repeats } => {
+                if !(1..=1000).contains(max_repeats) {
+                    return Err(section.fail("max_repeats", max_repeats, "must be in [1, 1000]"));
+                }
+            }
             AnalysisSpec::StoppingDistance { initial_speed_mps, duration_s, .. } => {
                 section.within("initial_speed_mps", *initial_speed_mps, 1.0, 80.0)?;
                 section.within("duration_s", *duration_s, 0.5, 600.0)?;

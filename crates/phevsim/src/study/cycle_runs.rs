@@ -174,3 +174,43 @@ pub(super) fn fuel(
     }
     Ok((metrics, Some(run.history), figures))
 }
+
+/// The all-electric range (section 5.2.1, Fig. 5.3): SOC against distance
+/// over the repeated cycle.
+pub(super) fn electric_range(
+    scenario: &Scenario,
+    vehicle: &VehicleSpec,
+    max_repeats: u32,
+    out_dir: &Path,
+) -> Result<(Metrics, Option<History>, Vec<Figure>)> {
+    let drive_cycle = scenario.cycle()?;
+    let run = crate::sim::run_electric_range(vehicle, &drive_cycle, max_repeats)?;
+    let range_km = units::km_from_m(run.range_m);
+    let energy_kwh = units::kwh_from_j(run.battery_energy_j);
+    let metrics: Metrics = vec![
+        ("electric_range_km".into(), if run.reached_min_soc { range_km } else { f64::NAN }),
+        ("battery_energy_kwh".into(), energy_kwh),
+        ("battery_energy_kwh_per_km".into(), energy_kwh / range_km),
+        ("regenerated_energy_kwh".into(), units::kwh_from_j(run.regenerated_energy_j)),
+        ("unmet_demand_time_s".into(), run.unmet_time_s),
+    ];
+    let mut figures = Vec::new();
+    if scenario.spec.outputs.figures {
+        let history = &run.history;
+        let distance_km: Vec<f64> = column(history, "distance_m").iter().map(|d| units::km_from_m(*d)).collect();
+        let title = format!(
+            "{}: state of charge against distance, {} repeated",
+            vehicle.name,
+            drive_cycle.name().to_uppercase()
+        );
+        let curves = [Series { label: "battery SOC", x: &distance_km, y: column(history, "battery_soc") }];
+        figures.push(write_figure(
+            scenario,
+            out_dir,
+            "",
+            &title,
+            FigureKind::Curves { x_label: "distance (km)", y_label: "state of charge (-)", curves: &curves },
+        )?);
+    }
+    Ok((metrics, Some(run.history), figures))
+}

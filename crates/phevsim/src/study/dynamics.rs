@@ -217,7 +217,8 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
         AnalysisSpec::CycleStatistics { .. }
         | AnalysisSpec::CycleKinematics { .. }
         | AnalysisSpec::EngineMap {}
-        | AnalysisSpec::CycleFuel {} => Err(Error::Scenario {
+        | AnalysisSpec::CycleFuel {}
+        | AnalysisSpec::ElectricRange { .. } => Err(Error::Scenario {
             scenario: scenario.spec.experiment.clone(),
             message: format!("a {} analysis is not a dynamic analysis", scenario.spec.analysis.kind()),
         }),

@@ -102,6 +102,9 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
         AnalysisSpec::CycleKinematics { signal } => cycle_runs::kinematics(scenario, &vehicle, *signal, out_dir)?,
         AnalysisSpec::EngineMap {} => engine_map::run(scenario, &vehicle, out_dir)?,
         AnalysisSpec::CycleFuel {} => cycle_runs::fuel(scenario, &vehicle, out_dir)?,
+        AnalysisSpec::ElectricRange { max_repeats } => {
+            cycle_runs::electric_range(scenario, &vehicle, *max_repeats, out_dir)?
+        }
         _ => dynamics::run(scenario, &vehicle, out_dir)?,
     };
     if let (Some(history), true) = (&history, scenario.spec.outputs.time_series) {
