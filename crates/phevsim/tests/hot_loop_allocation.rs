@@ -8,22 +8,26 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use phevsim::results::History;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
 thread_local! {
     static COUNTING: Cell<bool> = const { Cell::new(false) };
+    // Per thread, so that tests running side by side cannot see each
+    // other's allocations.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
 }
 
 fn count() {
     if COUNTING.with(Cell::get) {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        ALLOCATIONS.with(|count| count.set(count.get() + 1));
     }
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
 }
 
 unsafe impl GlobalAlloc for Counting {
@@ -53,7 +57,7 @@ fn recording_a_whole_run_does_not_allocate() {
     let names = ["time_s", "speed_mps", "engine_speed_radps", "battery_soc", "fuel_kg"];
     let mut history = History::new(&names, 1369.0, 0.1).expect("valid names");
     let values = [0.0; 4];
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     COUNTING.with(|counting| counting.set(true));
     let mut kept = 0;
     for tick in 0..=136_900u32 {
@@ -62,7 +66,7 @@ fn recording_a_whole_run_does_not_allocate() {
         }
     }
     COUNTING.with(|counting| counting.set(false));
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(after - before, 0, "allocations while recording");
     assert_eq!(kept, 13_691, "one row per 0.1 s over 1369 s");
 }
@@ -78,7 +82,7 @@ fn integrating_the_ers_plant_does_not_allocate() {
     let mut state = plant.initial_state(20.0);
     for method in [Method::default(), Method::RungeKutta4 { step_s: 0.005 }] {
         let mut integrator = Integrator::new(method, STATE_DIMENSION).expect("valid method");
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         COUNTING.with(|counting| counting.set(true));
         for tick in 0..1000u32 {
             let time = f64::from(tick) * 0.01;
@@ -86,6 +90,52 @@ fn integrating_the_ers_plant_does_not_allocate() {
             integrator.advance(&plant, time, time + 0.01, &mut state).expect("integrates");
         }
         COUNTING.with(|counting| counting.set(false));
-        assert_eq!(ALLOCATIONS.load(Ordering::SeqCst) - before, 0, "allocations while integrating");
+        assert_eq!(allocations() - before, 0, "allocations while integrating");
     }
+}
+
+/// Allocations counted over `run` on this thread.
+fn allocations_in(run: impl FnOnce()) -> usize {
+    let before = allocations();
+    COUNTING.with(|counting| counting.set(true));
+    run();
+    COUNTING.with(|counting| counting.set(false));
+    allocations() - before
+}
+
+/// The cycle runs allocate their history and solver once: what they
+/// allocate does not grow with the cycle's length (300 s against 1369 s of
+/// UDDS), so their loops allocate nothing.
+#[test]
+fn cycle_runs_allocate_the_same_for_a_short_and_a_long_cycle() {
+    use phevsim::chassis::VehicleModel;
+    use phevsim::config::scenario::SolverSpec;
+    use phevsim::config::vehicle::VehicleSpec;
+    use phevsim::cycle::{self, DriveCycle};
+    use phevsim::sim::{run_electric_range, run_forward_cycle, run_quasi_static, DynamicOptions};
+
+    let stock = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+    let phev = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    let udds = cycle::builtin("udds").expect("built-in").expect("valid");
+    let short = DriveCycle::new("udds-300", udds.time_s()[..=300].to_vec(), udds.speed_mps()[..=300].to_vec(), None)
+        .expect("valid");
+    let options = |cycle: &DriveCycle| DynamicOptions {
+        method: SolverSpec::default().method(),
+        duration_s: cycle.duration_s(),
+        control_period_s: 0.01,
+        output_interval_s: 1.0,
+    };
+    for cycle in [&short, &udds] {
+        // Warm up whatever a first call sets up lazily.
+        run_quasi_static(&stock, cycle).expect("runs");
+    }
+    let backward = [&short, &udds].map(|cycle| allocations_in(|| drop(run_quasi_static(&stock, cycle))));
+    assert_eq!(backward[0], backward[1], "backward: {backward:?}");
+    let forward = [&short, &udds].map(|cycle| {
+        let options = options(cycle);
+        allocations_in(|| drop(run_forward_cycle(&stock, cycle, VehicleModel::Longitudinal, &options)))
+    });
+    assert_eq!(forward[0], forward[1], "forward: {forward:?}");
+    let range = [&short, &udds].map(|cycle| allocations_in(|| drop(run_electric_range(&phev, cycle, 1))));
+    assert_eq!(range[0], range[1], "electric range: {range:?}");
 }
