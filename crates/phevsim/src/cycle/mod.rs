@@ -134,6 +134,11 @@ impl DriveCycle {
         self.time_s[self.len() - 1] - self.time_s[0]
     }
 
+    /// The shortest interval between samples, s.
+    pub fn shortest_step_s(&self) -> f64 {
+        self.time_s.windows(2).map(|pair| pair[1] - pair[0]).fold(f64::INFINITY, f64::min)
+    }
+
     /// Target speed and grade at time `t_s`, linearly interpolated and held
     /// constant outside the cycle.
     pub fn sample_at(&self, t_s: f64) -> (f64, f64) {

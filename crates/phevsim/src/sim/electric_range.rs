@@ -57,7 +57,7 @@ pub fn run_electric_range(
     let road_load = vehicle.road_load();
     let radius = vehicle.tires.rolling_radius_m;
     let duration = drive_cycle.duration_s() * f64::from(max_repeats);
-    let shortest_step = drive_cycle.time_s().windows(2).map(|pair| pair[1] - pair[0]).fold(f64::INFINITY, f64::min);
+    let shortest_step = drive_cycle.shortest_step_s();
     let mut run = ElectricRangeRun {
         history: History::new(&ELECTRIC_RANGE_SIGNALS, duration, shortest_step)?,
         range_m: 0.0,

@@ -150,7 +150,7 @@ pub fn run_quasi_static(vehicle: &VehicleSpec, drive_cycle: &DriveCycle) -> Resu
     };
     let schedule = ShiftSchedule::from_spec(&vehicle.transmission.shift_schedule, vehicle.transmission.shift_time_s);
     // One row per interval: record every one.
-    let shortest_step = drive_cycle.time_s().windows(2).map(|pair| pair[1] - pair[0]).fold(f64::INFINITY, f64::min);
+    let shortest_step = drive_cycle.shortest_step_s();
     let history = History::new(&QUASI_STATIC_SIGNALS, drive_cycle.duration_s(), shortest_step)?;
     let mut shift = ShiftState::default();
     let mut run = QuasiStaticRun {
