@@ -8,7 +8,7 @@ use crate::chassis::{StateIndex as S, VehicleModel, VehiclePlant, WheelCommand};
 use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
 use crate::control::driver::{SpeedTracker, TrackerState};
 use crate::cycle::DriveCycle;
-use crate::error::Result;
+use crate::error::{Error, Result};
 
 /// Each wheel's share of the engine's wheel torque.
 pub fn driven_share(vehicle: &VehicleSpec) -> [f64; 4] {
@@ -30,13 +30,22 @@ pub struct ForwardRun {
     pub abs_releases_count: u32,
 }
 
-/// Drives `drive_cycle` forward with `vehicle` on `model`.
+/// Drives `drive_cycle` forward with `vehicle` on `model`. A cycle with a
+/// grade is refused: the forward run does not apply grade yet, and a
+/// silently level road would give wrong fuel.
 pub fn run_forward_cycle(
     vehicle: &VehicleSpec,
     drive_cycle: &DriveCycle,
     model: VehicleModel,
     options: &DynamicOptions,
 ) -> Result<ForwardRun> {
+    if drive_cycle.grade_fraction().iter().any(|grade| *grade != 0.0) {
+        return Err(Error::invalid(
+            "input.cycle",
+            drive_cycle.name(),
+            "has a grade, which the forward run does not apply yet; use kind = \"cycle-fuel\" (backward), which does",
+        ));
+    }
     let mut plant = VehiclePlant::new(vehicle.chassis_params(), vehicle.tire_params()?, model);
     let initial = plant.initial_state(drive_cycle.speed_mps()[0]);
     let share = driven_share(vehicle);
@@ -63,4 +72,25 @@ pub fn run_forward_cycle(
         }
     })?;
     Ok(ForwardRun { run, fuel_kg: driveline.state.fuel_kg, abs_releases_count: brakes.releases_count })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::scenario::SolverSpec;
+
+    #[test]
+    fn a_cycle_with_grade_is_refused_rather_than_driven_level() {
+        let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        let hill = DriveCycle::new("hill", vec![0.0, 10.0], vec![10.0, 10.0], Some(vec![0.05, 0.05])).expect("valid");
+        let options = DynamicOptions {
+            method: SolverSpec::default().method(),
+            duration_s: 10.0,
+            control_period_s: 0.01,
+            output_interval_s: 1.0,
+        };
+        let error = run_forward_cycle(&vehicle, &hill, VehicleModel::Longitudinal, &options).expect_err("refused");
+        assert!(error.to_string().contains("grade"), "{error}");
+        assert!(error.is_input_error());
+    }
 }
