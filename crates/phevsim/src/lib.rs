@@ -2,8 +2,9 @@
 //! peaking power source (a Li-ion battery and an ultracapacitor).
 //!
 //! The library follows the architecture of `GUIDE.md`: the component
-//! modules ([`tire`], [`chassis`]) depend only on [`units`], [`error`] and the
-//! solver's trait; [`cycle`] holds the drive cycles; [`config`] loads and
+//! modules ([`tire`], [`chassis`], [`powertrain`], [`brakes`], [`electric`])
+//! depend only on [`units`], [`error`], [`table`], their specs in [`config`]
+//! and the solver's trait; [`cycle`] holds the drive cycles; [`config`] loads and
 //! validates the vehicle and scenario specs; [`control`] holds the driver
 //! inputs and controllers; [`solver`] the integrators and the sampled-data
 //! loop; [`sim`] runs the plant under a driver; [`results`] and [`plot`] write

@@ -6,7 +6,8 @@
 //!   outline checked against its cones;
 //! - [`reference_path`] and [`path_planner`]: the path to follow, along the
 //!   lane centres or planned to keep the whole body inside the cones;
-//! - [`path`]: a look-ahead (pure-pursuit) path follower;
+//! - [`path`]: a look-ahead (single-point preview) path follower;
+//! - [`speed_hold`]: a PI speed hold for the constant-speed maneuvers;
 //! - [`driver`]: the reactive PID speed tracker with its aggressiveness gain;
 //! - [`abs`]: the anti-lock braking controller, per wheel;
 //! - [`shift_logic`]: the automatic transmission's shift schedule with

@@ -1,6 +1,9 @@
 //! Assembling and running simulations: the forward dynamic run of the
-//! vehicle plant under a driver that sets the held commands each tick, and
-//! the backward quasi-static run of a conventional vehicle over a cycle.
+//! vehicle plant under a driver that sets the held commands each tick (with
+//! the conventional driveline and the brakes and ABS as the driver's
+//! actuators, and the forward cycle run built on them), the backward
+//! quasi-static run of a conventional vehicle over a cycle, and the
+//! all-electric range.
 
 mod braking;
 mod conventional;
