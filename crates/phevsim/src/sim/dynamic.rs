@@ -106,12 +106,13 @@ fn record(history: &mut History, plant: &VehiclePlant, time_s: f64, state: &[f64
 }
 
 /// Runs `plant` from `initial_state` for the options' duration. At each
-/// tick `driver(time, state, plant)` returns the commands to hold.
+/// tick `driver(time, state, plant)` returns the commands to hold; it may
+/// also set the plant's road inputs for the tick (its grade).
 pub fn run_dynamic(
     plant: &mut VehiclePlant,
     initial_state: [f64; STATE_DIMENSION],
     options: &DynamicOptions,
-    mut driver: impl FnMut(f64, &[f64], &VehiclePlant) -> WheelCommand,
+    mut driver: impl FnMut(f64, &[f64], &mut VehiclePlant) -> WheelCommand,
 ) -> Result<DynamicRun> {
     let mut integrator = Integrator::new(options.method, STATE_DIMENSION)?;
     let mut history = History::new(&SIGNALS, options.duration_s, options.output_interval_s)?;

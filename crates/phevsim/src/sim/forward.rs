@@ -8,7 +8,7 @@ use crate::chassis::{StateIndex as S, VehicleModel, VehiclePlant, WheelCommand};
 use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
 use crate::control::driver::{SpeedTracker, TrackerState};
 use crate::cycle::DriveCycle;
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 /// Each wheel's share of the engine's wheel torque.
 pub fn driven_share(vehicle: &VehicleSpec) -> [f64; 4] {
@@ -30,22 +30,14 @@ pub struct ForwardRun {
     pub abs_releases_count: u32,
 }
 
-/// Drives `drive_cycle` forward with `vehicle` on `model`. A cycle with a
-/// grade is refused: the forward run does not apply grade yet, and a
-/// silently level road would give wrong fuel.
+/// Drives `drive_cycle` forward with `vehicle` on `model`, on the cycle's
+/// grade at the vehicle's position in time (held over each tick).
 pub fn run_forward_cycle(
     vehicle: &VehicleSpec,
     drive_cycle: &DriveCycle,
     model: VehicleModel,
     options: &DynamicOptions,
 ) -> Result<ForwardRun> {
-    if drive_cycle.grade_fraction().iter().any(|grade| *grade != 0.0) {
-        return Err(Error::invalid(
-            "input.cycle",
-            drive_cycle.name(),
-            "has a grade, which the forward run does not apply yet; use kind = \"cycle-fuel\" (backward), which does",
-        ));
-    }
     let mut plant = VehiclePlant::new(vehicle.chassis_params(), vehicle.tire_params()?, model);
     let initial = plant.initial_state(drive_cycle.speed_mps()[0]);
     let share = driven_share(vehicle);
@@ -55,9 +47,10 @@ pub fn run_forward_cycle(
     let mut tracker = TrackerState::default();
     let mut driveline = ConventionalDriveline::new(vehicle);
     let mut brakes = BrakeSystem::new(vehicle);
-    let run = run_dynamic(&mut plant, initial, options, |time, state, _| {
+    let run = run_dynamic(&mut plant, initial, options, |time, state, plant| {
         let speed = state[S::SPEED_X];
         let (target, _) = drive_cycle.sample_at(time + driver.preview_time_s);
+        plant.grade_fraction = drive_cycle.sample_at(time).1;
         let (pedal, next) = driver.tick(tracker, period, target, speed);
         tracker = next;
         let wheel_radps: f64 =
@@ -79,18 +72,29 @@ mod tests {
     use super::*;
     use crate::config::scenario::SolverSpec;
 
+    /// Holding 15 m/s up a 5 % grade burns more fuel than on the level, by
+    /// about the climb's work over the engine and driveline's efficiency.
     #[test]
-    fn a_cycle_with_grade_is_refused_rather_than_driven_level() {
+    fn a_graded_cycle_is_driven_uphill() {
         let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        let hill = DriveCycle::new("hill", vec![0.0, 10.0], vec![10.0, 10.0], Some(vec![0.05, 0.05])).expect("valid");
+        let time: Vec<f64> = (0..=60).map(f64::from).collect();
         let options = DynamicOptions {
             method: SolverSpec::default().method(),
-            duration_s: 10.0,
+            duration_s: 60.0,
             control_period_s: 0.01,
             output_interval_s: 1.0,
         };
-        let error = run_forward_cycle(&vehicle, &hill, VehicleModel::Longitudinal, &options).expect_err("refused");
-        assert!(error.to_string().contains("grade"), "{error}");
-        assert!(error.is_input_error());
+        let run = |grade: f64| {
+            let cycle = DriveCycle::new("hill", time.clone(), vec![15.0; 61], Some(vec![grade; 61])).expect("valid");
+            run_forward_cycle(&vehicle, &cycle, VehicleModel::Longitudinal, &options).expect("runs")
+        };
+        let (level, hill) = (run(0.0), run(0.05));
+        let extra_kg = hill.fuel_kg - level.fuel_kg;
+        // m·g·sin(atan 0.05)·v·t = 2299·9.81·0.04994·15·60 J of climbing.
+        let climb_j = 2299.0 * 9.81 * 0.05_f64.atan().sin() * 15.0 * 60.0;
+        let efficiency = climb_j / (extra_kg * 44.3e6);
+        assert!((0.15..=0.40).contains(&efficiency), "marginal efficiency {efficiency}");
+        let speed = hill.run.history.column("speed_x_mps").expect("speed");
+        assert!((speed[speed.len() - 1] - 15.0).abs() < 0.5, "holds the speed uphill");
     }
 }

@@ -114,7 +114,7 @@ pub(super) fn speed_holding_driver(
     vehicle: &VehicleSpec,
     target_speed_mps: f64,
     mut steer: impl FnMut(f64, &[f64], &VehiclePlant) -> f64,
-) -> impl FnMut(f64, &[f64], &VehiclePlant) -> WheelCommand {
+) -> impl FnMut(f64, &[f64], &mut VehiclePlant) -> WheelCommand {
     let mut hold = SpeedHold::new(target_speed_mps);
     let share = driven_share(vehicle);
     let period = vehicle.control.control_period_s;
