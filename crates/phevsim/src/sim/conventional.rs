@@ -158,16 +158,18 @@ impl ConventionalDriveline {
             let step = period_s / SUBSTEPS as f64;
             let (mut turbine_sum, mut engine_sum) = (0.0, 0.0);
             let mut speed = self.state.engine.speed_radps;
+            // The engine and converter torques at ω_e, one evaluation each.
+            let torques_at =
+                |omega: f64| (self.engine_torque_nm(throttle, omega), self.converter.torques(omega, turbine));
             for _ in 0..SUBSTEPS {
-                // Explicit midpoint on the engine's spin.
-                let rate = |omega: f64| {
-                    let torques = self.converter.torques(omega, turbine);
-                    (self.engine_torque_nm(throttle, omega) - torques.pump_nm) / inertia
-                };
-                let middle = (speed + 0.5 * step * rate(speed)).max(0.0);
-                speed = (speed + step * rate(middle)).max(0.0);
-                turbine_sum += self.converter.torques(middle, turbine).turbine_nm;
-                engine_sum += self.engine_torque_nm(throttle, middle);
+                // Explicit midpoint on the engine's spin; the midpoint's
+                // torques also give the tick's mean turbine torque.
+                let (engine_start, converter_start) = torques_at(speed);
+                let middle = (speed + 0.5 * step * (engine_start - converter_start.pump_nm) / inertia).max(0.0);
+                let (engine_middle, converter_middle) = torques_at(middle);
+                speed = (speed + step * (engine_middle - converter_middle.pump_nm) / inertia).max(0.0);
+                turbine_sum += converter_middle.turbine_nm;
+                engine_sum += engine_middle;
             }
             self.state.engine.speed_radps = speed;
             (turbine_sum / SUBSTEPS as f64, engine_sum / SUBSTEPS as f64)
