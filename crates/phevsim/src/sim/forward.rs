@@ -10,15 +10,34 @@ use crate::control::driver::{SpeedTracker, TrackerState};
 use crate::cycle::DriveCycle;
 use crate::error::Result;
 
-/// Each wheel's share of the engine's wheel torque.
-pub fn driven_share(vehicle: &VehicleSpec) -> [f64; 4] {
-    match vehicle.driveline.layout {
-        DrivelineLayout::Fwd | DrivelineLayout::ThroughTheRoad => [0.5, 0.5, 0.0, 0.0],
-        DrivelineLayout::Rwd => [0.0, 0.0, 0.5, 0.5],
-        DrivelineLayout::Awd => {
-            let front = vehicle.driveline.awd_front_torque_fraction;
-            [0.5 * front, 0.5 * front, 0.5 * (1.0 - front), 0.5 * (1.0 - front)]
-        }
+/// The wheels the engine drives, each with its share of the engine's
+/// wheel torque (the shares sum to 1), corners FL, FR, RL, RR.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrivenWheels {
+    pub share: [f64; 4],
+}
+
+impl DrivenWheels {
+    pub fn of(vehicle: &VehicleSpec) -> Self {
+        let share = match vehicle.driveline.layout {
+            DrivelineLayout::Fwd | DrivelineLayout::ThroughTheRoad => [0.5, 0.5, 0.0, 0.0],
+            DrivelineLayout::Rwd => [0.0, 0.0, 0.5, 0.5],
+            DrivelineLayout::Awd => {
+                let front = vehicle.driveline.awd_front_torque_fraction;
+                [0.5 * front, 0.5 * front, 0.5 * (1.0 - front), 0.5 * (1.0 - front)]
+            }
+        };
+        DrivenWheels { share }
+    }
+
+    /// The share-weighted mean spin of the driven wheels, rad/s.
+    pub fn speed_radps(&self, state: &[f64]) -> f64 {
+        (0..4).map(|wheel| self.share[wheel] * state[S::WHEEL_SPEED + wheel]).sum()
+    }
+
+    /// A total over the driven wheels (a torque, an inertia), split by share.
+    pub fn split(&self, total: f64) -> [f64; 4] {
+        self.share.map(|fraction| fraction * total)
     }
 }
 
@@ -40,8 +59,7 @@ pub fn run_forward_cycle(
 ) -> Result<ForwardRun> {
     let mut plant = VehiclePlant::new(vehicle.chassis_params(), vehicle.tire_params()?, model);
     let initial = plant.initial_state(drive_cycle.speed_mps()[0]);
-    let share = driven_share(vehicle);
-    let total_share: f64 = share.iter().sum();
+    let driven = DrivenWheels::of(vehicle);
     let period = options.control_period_s;
     let driver = SpeedTracker::from_spec(&vehicle.control.driver);
     let mut tracker = TrackerState::default();
@@ -53,15 +71,13 @@ pub fn run_forward_cycle(
         plant.grade_fraction = drive_cycle.sample_at(time).1;
         let (pedal, next) = driver.tick(tracker, period, target, speed);
         tracker = next;
-        let wheel_radps: f64 =
-            (0..4).map(|wheel| share[wheel] * state[S::WHEEL_SPEED + wheel]).sum::<f64>() / total_share;
-        let drive = driveline.tick(period, pedal.max(0.0), wheel_radps, speed);
+        let drive = driveline.tick(period, pedal.max(0.0), driven.speed_radps(state), speed);
         let slip = [0, 1, 2, 3].map(|wheel| state[S::SLIP_RATIO + wheel]);
         WheelCommand {
             steer_angle_rad: 0.0,
-            drive_torque_nm: share.map(|fraction| fraction / total_share * drive.wheel_torque_nm),
+            drive_torque_nm: driven.split(drive.wheel_torque_nm),
             brake_torque_nm: brakes.tick(period, (-pedal).max(0.0), &slip, speed),
-            driveline_inertia_kgm2: share.map(|fraction| fraction / total_share * drive.reflected_inertia_kgm2),
+            driveline_inertia_kgm2: driven.split(drive.reflected_inertia_kgm2),
         }
     })?;
     Ok(ForwardRun { run, fuel_kg: driveline.state.fuel_kg, abs_releases_count: brakes.releases_count })

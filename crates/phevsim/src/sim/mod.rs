@@ -16,5 +16,5 @@ pub use braking::BrakeSystem;
 pub use conventional::{ConventionalDriveline, ConventionalState, DriveOutput, FUEL_CUT_OFF_SPEED_RPM};
 pub use dynamic::{run_dynamic, DynamicOptions, DynamicRun, SIGNALS};
 pub use electric_range::{run_electric_range, ElectricRangeRun, ELECTRIC_RANGE_SIGNALS};
-pub use forward::{driven_share, run_forward_cycle, ForwardRun};
+pub use forward::{run_forward_cycle, DrivenWheels, ForwardRun};
 pub use quasi_static::{run_quasi_static, QuasiStaticRun, QUASI_STATIC_SIGNALS};

@@ -11,7 +11,7 @@ use crate::chassis::{StateIndex as S, VehicleModel, WheelCommand};
 use crate::config::scenario::{acceleration_metric, Scenario};
 use crate::config::vehicle::VehicleSpec;
 use crate::plot::{Panel, Series};
-use crate::sim::{driven_share, run_dynamic, ConventionalDriveline};
+use crate::sim::{run_dynamic, ConventionalDriveline, DrivenWheels};
 use crate::units::{mph_from_mps, mps_from_mph};
 
 pub(super) fn run(
@@ -24,26 +24,23 @@ pub(super) fn run(
 ) -> crate::error::Result<Outcome> {
     let mut plant = plant(vehicle, model)?;
     let initial = plant.initial_state(0.0);
-    let share = driven_share(vehicle);
+    let driven = DrivenWheels::of(vehicle);
     let period = vehicle.control.control_period_s;
     let mut driveline = ConventionalDriveline::new(vehicle);
     // Up-shift times, kept apart from the plant's history.
     let mut upshifts: Vec<f64> = Vec::with_capacity(driveline.transmission.gear_count());
     let mut gear = driveline.state.shift.gear;
     let run = run_dynamic(&mut plant, initial, &options(scenario, vehicle, duration_s), |time, state, _| {
-        let total_share: f64 = share.iter().sum();
-        let wheel_radps: f64 =
-            (0..4).map(|wheel| share[wheel] * state[S::WHEEL_SPEED + wheel]).sum::<f64>() / total_share;
-        let output = driveline.tick(period, 1.0, wheel_radps, state[S::SPEED_X]);
+        let output = driveline.tick(period, 1.0, driven.speed_radps(state), state[S::SPEED_X]);
         if driveline.state.shift.gear > gear && upshifts.len() < upshifts.capacity() {
             upshifts.push(time);
         }
         gear = driveline.state.shift.gear;
         WheelCommand {
             steer_angle_rad: 0.0,
-            drive_torque_nm: share.map(|fraction| fraction * output.wheel_torque_nm),
+            drive_torque_nm: driven.split(output.wheel_torque_nm),
             brake_torque_nm: [0.0; 4],
-            driveline_inertia_kgm2: share.map(|fraction| fraction / total_share * output.reflected_inertia_kgm2),
+            driveline_inertia_kgm2: driven.split(output.reflected_inertia_kgm2),
         }
     })?;
     let time = column(&run.history, "time_s");

@@ -16,7 +16,7 @@ use crate::control::steer::{SteerInput, SteerShape};
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
-use crate::sim::{driven_share, run_dynamic, DynamicOptions, DynamicRun};
+use crate::sim::{run_dynamic, DrivenWheels, DynamicOptions, DynamicRun};
 use crate::tire::{first_peak, longitudinal_set};
 use crate::units::GRAVITY_MPS2;
 
@@ -116,7 +116,7 @@ pub(super) fn speed_holding_driver(
     mut steer: impl FnMut(f64, &[f64], &VehiclePlant) -> f64,
 ) -> impl FnMut(f64, &[f64], &mut VehiclePlant) -> WheelCommand {
     let mut hold = SpeedHold::new(target_speed_mps);
-    let share = driven_share(vehicle);
+    let driven = DrivenWheels::of(vehicle);
     let period = vehicle.control.control_period_s;
     move |time, state, plant| {
         let speed = state[S::SPEED_X];
@@ -129,7 +129,7 @@ pub(super) fn speed_holding_driver(
         );
         WheelCommand {
             steer_angle_rad: steer(time, state, plant),
-            drive_torque_nm: share.map(|fraction| fraction * torque),
+            drive_torque_nm: driven.split(torque),
             brake_torque_nm: [0.0; 4],
             driveline_inertia_kgm2: [0.0; 4],
         }
