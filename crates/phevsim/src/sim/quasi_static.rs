@@ -56,7 +56,6 @@ pub struct QuasiStaticRun {
     pub history: History,
     pub fuel_kg: f64,
     pub distance_m: f64,
-    pub duration_s: f64,
     /// Time in which the engine could not make the torque asked of it, s.
     pub unmet_time_s: f64,
     /// Engine work out over the fuel's heat in, over the positive-work
@@ -157,7 +156,6 @@ pub fn run_quasi_static(vehicle: &VehicleSpec, drive_cycle: &DriveCycle) -> Resu
         history,
         fuel_kg: 0.0,
         distance_m: 0.0,
-        duration_s: drive_cycle.duration_s(),
         unmet_time_s: 0.0,
         engine_work_j: 0.0,
         fuel_energy_j: 0.0,

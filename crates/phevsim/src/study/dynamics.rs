@@ -67,6 +67,19 @@ pub(super) fn common_metrics(run: &DynamicRun) -> Metrics {
 }
 
 /// Speed, yaw rate and lateral acceleration against time.
+/// The front-left and rear-left slip ratios against time, for braking
+/// figures.
+pub(super) fn slip_panel(history: &History) -> Panel<'_> {
+    let time = column(history, "time_s");
+    Panel {
+        y_label: "slip ratio (-)",
+        series: vec![
+            Series { label: "front left", x: time, y: column(history, "front_left_slip_ratio") },
+            Series { label: "rear left", x: time, y: column(history, "rear_left_slip_ratio") },
+        ],
+    }
+}
+
 pub(super) fn motion_figure(scenario: &Scenario, out_dir: &Path, history: &History, title: &str) -> Result<Figure> {
     let time = column(history, "time_s");
     let yaw_degps: Vec<f64> = column(history, "yaw_rate_radps").iter().map(|r| r.to_degrees()).collect();
@@ -558,13 +571,7 @@ fn braking(
                         Series { label: "rear-left wheel ω·r", x: time, y: &wheel_rear },
                     ],
                 },
-                Panel {
-                    y_label: "slip ratio (-)",
-                    series: vec![
-                        Series { label: "front left", x: time, y: column(history, "front_left_slip_ratio") },
-                        Series { label: "rear left", x: time, y: column(history, "rear_left_slip_ratio") },
-                    ],
-                },
+                slip_panel(history),
             ]),
         )?);
     }

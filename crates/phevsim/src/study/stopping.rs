@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use super::dynamics::{common_metrics, options, plant, Outcome};
+use super::dynamics::{common_metrics, options, plant, slip_panel, Outcome};
 use super::{column, write_figure, FigureKind};
 use crate::chassis::{StateIndex as S, VehicleModel, WheelCommand};
 use crate::config::scenario::Scenario;
@@ -57,13 +57,7 @@ pub(super) fn run(
                 y_label: "acceleration (m/s²)",
                 series: vec![Series { label: "longitudinal", x: time, y: column(history, "acceleration_x_mps2") }],
             },
-            Panel {
-                y_label: "slip ratio (-)",
-                series: vec![
-                    Series { label: "front left", x: time, y: column(history, "front_left_slip_ratio") },
-                    Series { label: "rear left", x: time, y: column(history, "rear_left_slip_ratio") },
-                ],
-            },
+            slip_panel(history),
         ];
         figures.push(write_figure(scenario, out_dir, "", &scenario.spec.title, FigureKind::TimeSeries(&panels))?);
     }
