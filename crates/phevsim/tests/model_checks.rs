@@ -44,11 +44,16 @@ fn every_model_check_meets_its_tolerance() {
     assert!(checked >= 18, "{checked} checked quantities");
 }
 
-fn run_check(file: &str) -> phevsim::study::RunOutcome {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/checks");
-    let scenario = Scenario::load(&root.join(file)).expect("valid scenario");
+/// A scenario from `scenarios/<folder>/<name>.toml`.
+fn load(folder: &str, name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(folder).join(format!("{name}.toml"));
+    Scenario::load(&path).expect("valid scenario")
+}
+
+/// Runs `scenario` into a folder of its own.
+fn run(scenario: &Scenario) -> phevsim::study::RunOutcome {
     let out = tempfile::tempdir().expect("temp dir");
-    run_scenario(&scenario, out.path()).expect("runs")
+    run_scenario(scenario, out.path()).unwrap_or_else(|error| panic!("{}: {error}", scenario.spec.experiment))
 }
 
 fn metric(metrics: &[(String, f64)], name: &str) -> f64 {
@@ -60,7 +65,7 @@ fn metric(metrics: &[(String, f64)], name: &str) -> f64 {
 /// a lucky tuning (docs/DECISIONS.md D15).
 #[test]
 fn the_lane_change_at_80_kmph_tracks_its_path_to_within_6_cm() {
-    let outcome = run_check("double-lane-change.toml");
+    let outcome = run(&load("checks", "double-lane-change"));
     let metrics = &outcome.metrics;
     assert!(metric(metrics, "max_path_deviation_m") < 0.06, "{metrics:?}");
     assert!(metric(metrics, "rms_path_deviation_m") < 0.03, "{metrics:?}");
@@ -79,7 +84,7 @@ fn the_lane_change_at_80_kmph_tracks_its_path_to_within_6_cm() {
 /// D11). Now it rocks back by under 3 cm, once, and is still within 0.5 s.
 #[test]
 fn a_car_stopped_on_locked_wheels_does_not_spring_back() {
-    let outcome = run_check("brake-lock.toml");
+    let outcome = run(&load("checks", "brake-lock"));
     let history = outcome.history.expect("a time series");
     let (time, speed, position) = (
         history.column("time_s").expect("time"),
@@ -103,10 +108,7 @@ fn a_car_stopped_on_locked_wheels_does_not_spring_back() {
 /// thesis's empirical 9.3 s.
 #[test]
 fn full_throttle_acceleration_runs_through_the_gears_without_diverging() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis");
-    let scenario = Scenario::load(&root.join("table-3.3.toml")).expect("valid scenario");
-    let out = tempfile::tempdir().expect("temp dir");
-    let outcome = run_scenario(&scenario, out.path()).expect("runs without a solver failure");
+    let outcome = run(&load("thesis", "table-3.3"));
     let metrics = &outcome.metrics;
     let times: Vec<f64> =
         [30, 40, 50, 60, 70, 80, 90, 100].iter().map(|mph| metric(metrics, &format!("time_to_{mph}_mph_s"))).collect();
@@ -121,18 +123,12 @@ fn full_throttle_acceleration_runs_through_the_gears_without_diverging() {
 /// on locked wheels, and keep the slip off −1.
 #[test]
 fn abs_stops_shorter_than_locked_wheels() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis");
-    let with_abs = Scenario::load(&root.join("table-3.4.toml")).expect("valid scenario");
+    let with_abs = load("thesis", "table-3.4");
     let mut locked = with_abs.clone();
     if let phevsim::config::scenario::AnalysisSpec::StoppingDistance { abs, .. } = &mut locked.spec.analysis {
         *abs = Some(false);
     }
-    let out = tempfile::tempdir().expect("temp dir");
-    let (abs_dir, locked_dir) = (out.path().join("abs"), out.path().join("locked"));
-    std::fs::create_dir_all(&abs_dir).expect("dir");
-    std::fs::create_dir_all(&locked_dir).expect("dir");
-    let abs = run_scenario(&with_abs, &abs_dir).expect("runs");
-    let sliding = run_scenario(&locked, &locked_dir).expect("runs");
+    let (abs, sliding) = (run(&with_abs), run(&locked));
     let (abs_m, sliding_m) =
         (metric(&abs.metrics, "stopping_distance_m"), metric(&sliding.metrics, "stopping_distance_m"));
     assert!(abs_m < 0.95 * sliding_m, "ABS {abs_m} m, locked {sliding_m} m");
@@ -147,16 +143,8 @@ fn abs_stops_shorter_than_locked_wheels() {
 /// (docs/DECISIONS.md D23).
 #[test]
 fn forward_and_backward_runs_agree_on_fuel() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/thesis");
-    let out = tempfile::tempdir().expect("temp dir");
     for (forward, backward) in [("table-4.2-forward", "table-4.2"), ("table-4.4-forward", "table-4.4")] {
-        let fuel = |name: &str| {
-            let scenario = Scenario::load(&root.join(format!("{name}.toml"))).expect("valid scenario");
-            let dir = out.path().join(name);
-            std::fs::create_dir_all(&dir).expect("dir");
-            run_scenario(&scenario, &dir).expect("runs").metrics
-        };
-        let (ahead, behind) = (fuel(forward), fuel(backward));
+        let (ahead, behind) = (run(&load("thesis", forward)).metrics, run(&load("thesis", backward)).metrics);
         let (ahead_fuel, behind_fuel) = (metric(&ahead, "fuel_l_per_100km"), metric(&behind, "fuel_l_per_100km"));
         assert!((ahead_fuel / behind_fuel - 1.0).abs() < 0.10, "{forward}: {ahead_fuel} vs {behind_fuel}");
         assert!(metric(&ahead, "mean_speed_error_mps") < 0.5, "{forward}: {ahead:?}");
