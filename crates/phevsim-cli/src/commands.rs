@@ -7,11 +7,12 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
+use phevsim::chassis::VehicleModel;
 use phevsim::config::scenario::Scenario;
 use phevsim::config::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
 use phevsim::cycle::{self, CycleReport, ReportConvention};
 use phevsim::results::prepare_output_dir;
-use phevsim::study::{self, ReproduceOptions, ValidationRow};
+use phevsim::study::{self, ReproduceOptions, RunMode, ValidationRow};
 
 const DEFAULT_OUT_DIR: &str = "out/reproduce";
 
@@ -38,6 +39,31 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The main job: one vehicle over one cycle. Prints the fuel, the
+    /// electricity per km, the final SOCs, the speed-trace error and the
+    /// energy balance; writes the time series and figures with --out.
+    Drive {
+        /// A built-in vehicle (pacifica-stock, pacifica-phev) or a spec file.
+        vehicle: String,
+        /// A built-in cycle (udds, hwfet, us06) or a cycle file.
+        cycle: String,
+        /// `backward`: the quasi-static run, which meets the cycle where the
+        /// powertrain can; `forward`: the PID driver chases it on the plant.
+        #[arg(long, value_enum, default_value_t = Mode::Backward)]
+        mode: Mode,
+        /// The body model of the forward run.
+        #[arg(long, value_enum, default_value_t = Model::Ers)]
+        model: Model,
+        /// Write summary.json, the time series and a figure into this folder.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write into a non-empty output folder.
+        #[arg(long)]
+        force: bool,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = DriveFormat::Table)]
+        format: DriveFormat,
+    },
     /// Drive cycles: list the built-ins, print statistics.
     Cycle {
         #[command(subcommand)]
@@ -135,6 +161,24 @@ enum Format {
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
+enum Mode {
+    Backward,
+    Forward,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum Model {
+    Ers,
+    Longitudinal,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum DriveFormat {
+    Table,
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
 enum SpecFormat {
     Toml,
     Json,
@@ -158,6 +202,17 @@ impl From<Convention> for ReportConvention {
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<ExitCode> {
     let text = match cli.command {
+        Command::Drive { vehicle, cycle, mode, model, out, force, format } => {
+            let model = match model {
+                Model::Ers => VehicleModel::Ers,
+                Model::Longitudinal => VehicleModel::Longitudinal,
+            };
+            let mode = match mode {
+                Mode::Backward => RunMode::Backward,
+                Mode::Forward => RunMode::Forward(model),
+            };
+            drive(&vehicle, &cycle, mode, out, force, format)?
+        }
         Command::Cycle { command } => match command {
             CycleCommand::List => cycle_list(),
             CycleCommand::Stats { cycle, vehicle, format, convention } => {
@@ -194,6 +249,52 @@ fn print_all(text: &str) -> Result<()> {
         Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         other => other.context("cannot write to stdout"),
     }
+}
+
+fn drive(
+    vehicle: &str,
+    cycle_name: &str,
+    mode: RunMode,
+    out: Option<PathBuf>,
+    force: bool,
+    format: DriveFormat,
+) -> Result<String> {
+    let spec = VehicleSpec::resolve(vehicle)?;
+    let drive_cycle = cycle::resolve(cycle_name)?;
+    if let Some(out) = &out {
+        prepare_output_dir(out, force)?;
+    }
+    let outcome = study::drive(&spec, &drive_cycle, mode)?;
+    let mut text = match format {
+        DriveFormat::Json => {
+            let metrics: serde_json::Map<String, serde_json::Value> =
+                outcome.metrics.iter().map(|(name, value)| (name.clone(), (*value).into())).collect();
+            let value = serde_json::json!({ "vehicle": outcome.vehicle, "cycle": outcome.cycle, "metrics": metrics });
+            format!("{}\n", serde_json::to_string_pretty(&value)?)
+        }
+        DriveFormat::Table => {
+            let run = match mode {
+                RunMode::Backward => "backward quasi-static run".to_string(),
+                RunMode::Forward(model) => format!("forward run, {} model", model.name()),
+            };
+            let mut text = format!("{} over {}, {run}\n", outcome.vehicle, outcome.cycle.to_uppercase());
+            for (name, value) in &outcome.metrics {
+                let unit = phevsim::units::unit_of_name(name);
+                let _ = writeln!(text, "{name:<34} {value:>14.4} {}", if unit == "1" { "" } else { unit });
+            }
+            text
+        }
+    };
+    if let Some(out) = &out {
+        for file in study::write_drive_outputs(&outcome, out)? {
+            // Status lines go to stderr so that --format json stays parseable.
+            eprintln!("wrote {}", out.join(file).display());
+        }
+    }
+    if matches!(format, DriveFormat::Table) {
+        text.push('\n');
+    }
+    Ok(text)
 }
 
 fn cycle_list() -> String {

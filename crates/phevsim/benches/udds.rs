@@ -1,7 +1,8 @@
-//! One benchmark for each run mode on UDDS (1369 s) with the stock
-//! Pacifica: the backward quasi-static run, and the forward run with the
-//! PID driver, driveline, brakes and ABS on the 5-mass longitudinal model
-//! and on the ERS model (adaptive Dormand–Prince 5(4) at its defaults, outputs every 1 s).
+//! One benchmark for each run mode on UDDS (1369 s): the backward
+//! quasi-static run of the stock Pacifica and of the PHEV in EV mode, and
+//! the forward run with the PID driver, powertrain, brakes and ABS on the
+//! 5-mass longitudinal model and on the ERS model (adaptive Dormand–Prince
+//! 5(4) at its defaults, outputs every 1 s).
 //!
 //! Run with `cargo bench -p phevsim --bench udds`. The real-time factor is
 //! 1369 s over the time per iteration.
@@ -9,29 +10,36 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use phevsim::chassis::VehicleModel;
 use phevsim::config::scenario::SolverSpec;
-use phevsim::config::vehicle::VehicleSpec;
 use phevsim::cycle;
-use phevsim::sim::{run_forward_cycle, run_quasi_static, DynamicOptions};
+use phevsim::sim::{run_backward, run_forward_cycle, DynamicOptions};
+use phevsim::vehicle::Vehicle;
 
 fn benchmarks(c: &mut Criterion) {
-    let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+    let stock = Vehicle::builtin("pacifica-stock").expect("built-in");
+    let phev = Vehicle::builtin("pacifica-phev").expect("built-in");
     let udds = cycle::builtin("udds").expect("built-in").expect("valid");
     c.bench_function("UDDS backward quasi-static", |b| {
-        b.iter(|| run_quasi_static(&vehicle, &udds).expect("runs").fuel_kg)
+        b.iter(|| run_backward(&stock, &udds, None).expect("runs").fuel_kg)
+    });
+    c.bench_function("UDDS backward quasi-static, PHEV in EV mode", |b| {
+        b.iter(|| run_backward(&phev, &udds, None).expect("runs").distance_m)
     });
     let options = DynamicOptions {
         method: SolverSpec::default().method(),
         duration_s: udds.duration_s(),
-        control_period_s: vehicle.control.control_period_s,
+        control_period_s: stock.control_period_s,
         output_interval_s: 1.0,
     };
     let mut group = c.benchmark_group("UDDS forward");
     group.sample_size(10);
     for (name, model) in [("longitudinal", VehicleModel::Longitudinal), ("ERS", VehicleModel::Ers)] {
         group.bench_function(name, |b| {
-            b.iter(|| run_forward_cycle(&vehicle, &udds, model, &options).expect("runs").fuel_kg)
+            b.iter(|| run_forward_cycle(&stock, &udds, model, &options, None).expect("runs").fuel_kg)
         });
     }
+    group.bench_function("ERS, PHEV in EV mode", |b| {
+        b.iter(|| run_forward_cycle(&phev, &udds, VehicleModel::Ers, &options, None).expect("runs").fuel_kg)
+    });
     group.finish();
 }
 

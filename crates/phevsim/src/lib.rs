@@ -35,5 +35,6 @@ pub mod table;
 pub mod tire;
 pub mod units;
 mod validate;
+pub mod vehicle;
 
 pub use error::{Error, Result};

@@ -123,6 +123,7 @@ pub fn percent_from_fraction(fraction: f64) -> f64 {
 pub fn unit_of_name(name: &str) -> &'static str {
     const SUFFIXES: &[(&str, &str)] = &[
         ("_kwh_per_km", "kWh/km"),
+        ("_wh_per_km", "Wh/km"),
         ("_g_per_kwh", "g/kWh"),
         ("_l_per_h", "L/h"),
         ("_deg_per_g", "deg/g"),

@@ -110,12 +110,12 @@ fn allocations_in(run: impl FnOnce()) -> usize {
 fn cycle_runs_allocate_the_same_for_a_short_and_a_long_cycle() {
     use phevsim::chassis::VehicleModel;
     use phevsim::config::scenario::SolverSpec;
-    use phevsim::config::vehicle::VehicleSpec;
     use phevsim::cycle::{self, DriveCycle};
-    use phevsim::sim::{run_electric_range, run_forward_cycle, run_quasi_static, DynamicOptions};
+    use phevsim::sim::{run_backward, run_electric_range, run_forward_cycle, DynamicOptions};
+    use phevsim::vehicle::Vehicle;
 
-    let stock = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-    let phev = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    let stock = Vehicle::builtin("pacifica-stock").expect("built-in");
+    let phev = Vehicle::builtin("pacifica-phev").expect("built-in");
     let udds = cycle::builtin("udds").expect("built-in").expect("valid");
     let short = DriveCycle::new("udds-300", udds.time_s()[..=300].to_vec(), udds.speed_mps()[..=300].to_vec(), None)
         .expect("valid");
@@ -127,15 +127,17 @@ fn cycle_runs_allocate_the_same_for_a_short_and_a_long_cycle() {
     };
     for cycle in [&short, &udds] {
         // Warm up whatever a first call sets up lazily.
-        run_quasi_static(&stock, cycle).expect("runs");
+        run_backward(&stock, cycle, None).expect("runs");
     }
-    let backward = [&short, &udds].map(|cycle| allocations_in(|| drop(run_quasi_static(&stock, cycle))));
-    assert_eq!(backward[0], backward[1], "backward: {backward:?}");
-    let forward = [&short, &udds].map(|cycle| {
-        let options = options(cycle);
-        allocations_in(|| drop(run_forward_cycle(&stock, cycle, VehicleModel::Longitudinal, &options)))
-    });
-    assert_eq!(forward[0], forward[1], "forward: {forward:?}");
+    for vehicle in [&stock, &phev] {
+        let backward = [&short, &udds].map(|cycle| allocations_in(|| drop(run_backward(vehicle, cycle, None))));
+        assert_eq!(backward[0], backward[1], "backward, {}: {backward:?}", vehicle.name);
+        let forward = [&short, &udds].map(|cycle| {
+            let options = options(cycle);
+            allocations_in(|| drop(run_forward_cycle(vehicle, cycle, VehicleModel::Longitudinal, &options, None)))
+        });
+        assert_eq!(forward[0], forward[1], "forward, {}: {forward:?}", vehicle.name);
+    }
     let range = [&short, &udds].map(|cycle| allocations_in(|| drop(run_electric_range(&phev, cycle, 1))));
     assert_eq!(range[0], range[1], "electric range: {range:?}");
 }

@@ -40,6 +40,16 @@ pub enum VehicleModel {
     Ers,
 }
 
+impl VehicleModel {
+    /// The model's name as scenarios and the command line spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            VehicleModel::Longitudinal => "longitudinal",
+            VehicleModel::Ers => "ers",
+        }
+    }
+}
+
 /// Commands held between control ticks.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelCommand {

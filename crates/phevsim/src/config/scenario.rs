@@ -268,6 +268,12 @@ pub enum AnalysisSpec {
     /// The all-electric range over the input cycle, repeated until the
     /// battery's minimum SOC (section 5.2.1, Fig. 5.3).
     ElectricRange { max_repeats: u32 },
+    /// The hybrid in EV mode driven forward over the input cycle, with and
+    /// without regeneration, beside its backward run (section 7.1).
+    EvCycle {
+        #[serde(default = "default_acceleration_model")]
+        model: ModelSpec,
+    },
     /// The input cycle driven forward by the PID driver through the
     /// conventional driveline, brakes and ABS (Tables 4.2–4.10).
     CycleForward {
@@ -328,6 +334,30 @@ pub const CYCLE_FUEL_METRICS: [&str; 8] = [
     "mean_engine_speed_rpm",
 ];
 
+/// The metrics of the ev-cycle analysis.
+pub const EV_CYCLE_METRICS: [&str; 20] = [
+    "max_speed_error_mps",
+    "mean_speed_variation_mps",
+    "trace_lost_duration_s",
+    "distance_km",
+    "fuel_used_kg",
+    "final_battery_soc",
+    "final_ultracapacitor_soc",
+    "min_ultracapacitor_soc",
+    "ultracapacitor_first_empty_time_s",
+    "ultracapacitor_empty_duration_s",
+    "battery_soc_used",
+    "regeneration_soc_gain",
+    "aer_estimate_km",
+    "electricity_wh_per_km",
+    "energy_balance_error_fraction",
+    "regenerated_energy_kwh",
+    "friction_brake_energy_kwh",
+    "resistor_energy_kwh",
+    "backward_final_battery_soc",
+    "backward_soc_drop_difference_fraction",
+];
+
 /// Metrics every dynamic run reports.
 pub const DYNAMIC_METRICS: [&str; 7] = [
     "final_speed_mps",
@@ -358,6 +388,7 @@ impl AnalysisSpec {
             AnalysisSpec::StoppingDistance { .. } => "stopping-distance",
             AnalysisSpec::CycleForward { .. } => "cycle-forward",
             AnalysisSpec::ElectricRange { .. } => "electric-range",
+            AnalysisSpec::EvCycle { .. } => "ev-cycle",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -371,6 +402,7 @@ impl AnalysisSpec {
                 | AnalysisSpec::CycleFuel {}
                 | AnalysisSpec::CycleForward { .. }
                 | AnalysisSpec::ElectricRange { .. }
+                | AnalysisSpec::EvCycle { .. }
         )
     }
 
@@ -439,11 +471,16 @@ impl AnalysisSpec {
                     "battery_energy_kwh",
                     "battery_energy_kwh_per_km",
                     "regenerated_energy_kwh",
-                    "unmet_demand_time_s",
+                    "reached_min_soc_flag",
+                    "trace_missed_flag",
+                    "cycle_repeats_count",
                 ]
                 .iter()
                 .map(|key| key.to_string())
                 .collect();
+            }
+            AnalysisSpec::EvCycle { .. } => {
+                return EV_CYCLE_METRICS.iter().map(|key| key.to_string()).collect();
             }
             AnalysisSpec::CycleForward { .. } => vec![
                 "max_speed_error_mps".into(),
@@ -739,7 +776,10 @@ impl ScenarioSpec {
                 section.within("min_lookahead_m", *min_lookahead_m, 0.5, 100.0)?;
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;
             }
-            AnalysisSpec::EngineMap {} | AnalysisSpec::CycleFuel {} | AnalysisSpec::CycleForward { .. } => {}
+            AnalysisSpec::EngineMap {}
+            | AnalysisSpec::CycleFuel {}
+            | AnalysisSpec::CycleForward { .. }
+            | AnalysisSpec::EvCycle { .. } => {}
             AnalysisSpec::ElectricRange { max_repeats } => {
                 if !(1..=1000).contains(max_repeats) {
                     return Err(section.fail("max_repeats", max_repeats, "must be in [1, 1000]"));

@@ -9,11 +9,13 @@
 //! electrical power positive drawn from the bus.
 
 pub mod battery;
+pub mod bus;
 pub mod dcdc;
 pub mod motor;
 pub mod ultracapacitor;
 
 pub use battery::{BatteryParams, BatteryState};
+pub use bus::{BusAccounts, BusFlow, BusLimits, BusParams, BusState, PeakingSource};
 pub use dcdc::DcDcParams;
 pub use motor::MotorParams;
 pub use ultracapacitor::{UltracapacitorParams, UltracapacitorState};

@@ -3,15 +3,20 @@
 //! power above it, nothing beyond the maximum speed.
 //!
 //! Losses, generated unless a measured efficiency map is given, with
-//! s = ω/ω_max:
+//! s = ω/ω_max and T the electromagnetic (air-gap) torque:
 //!
 //!   P_cu = P_cu,peak·(T/T_peak)²            copper, ∝ current²
 //!   P_fe = P_fe,max·s^1.5                    iron (hysteresis and eddy)
-//!   P_fw = P_fw,max·(s + s³)/2               friction (∝ ω) and windage (∝ ω³)
-//!   P_ac = T·ω + P_cu + P_fe + P_fw
+//!   P_ac = T·ω + P_cu + P_fe
 //!   P_dc = P_ac + P_inv,0 + k_inv·|P_ac|     inverter
 //!
-//! With a map η(ω, |T|) instead: P_dc = T·ω/η motoring, T·ω·η generating.
+//! With the inverter idle (T = 0) the stator carries no current: no
+//! copper, iron or inverter loss, and P_dc = 0 (D28). Friction and windage,
+//! P_fw = P_fw,max·(s + s³)/2, are a mechanical drag on the shaft whatever
+//! the inverter does: the shaft gives T − T_fw with T_fw = P_fw/ω.
+//!
+//! With a map η(ω, |T|) instead: P_dc = T·ω/η motoring, T·ω·η generating,
+//! and the map's η already holds the friction.
 //!
 //! Signs: torque and mechanical power positive motoring; electrical power
 //! P_dc positive drawn from the bus.
@@ -81,16 +86,35 @@ impl MotorParams {
         }
     }
 
-    /// Motor losses before the inverter, W, ≥ 0.
+    /// Electromagnetic losses before the inverter, W, ≥ 0 (0 at T = 0).
     pub fn motor_loss_w(&self, torque_nm: f64, speed_radps: f64) -> f64 {
+        if torque_nm == 0.0 {
+            return 0.0;
+        }
         let share = speed_radps.abs() / self.max_speed_radps;
         self.copper_loss_at_peak_torque_w * (torque_nm / self.peak_torque_nm).powi(2)
             + self.iron_loss_at_max_speed_w * share.powf(1.5)
-            + self.friction_loss_at_max_speed_w * 0.5 * (share + share.powi(3))
     }
 
-    /// Electrical power drawn from the bus (negative: fed back), W.
+    /// Friction and windage as a torque opposing rotation, N·m (signed
+    /// against `speed_radps`); it fades out below 1 rad/s so that a
+    /// standing rotor feels none.
+    pub fn friction_torque_nm(&self, speed_radps: f64) -> f64 {
+        if self.efficiency_map.is_some() {
+            return 0.0;
+        }
+        let share = speed_radps.abs() / self.max_speed_radps;
+        // P_fw/ω = P_fw,max·(1 + s²)/(2·ω_max).
+        let magnitude = self.friction_loss_at_max_speed_w * 0.5 * (1.0 + share * share) / self.max_speed_radps;
+        -magnitude * speed_radps.clamp(-1.0, 1.0)
+    }
+
+    /// Electrical power drawn from the bus (negative: fed back) at an
+    /// electromagnetic torque, W; 0 with the inverter idle.
     pub fn electrical_power_w(&self, torque_nm: f64, speed_radps: f64) -> f64 {
+        if torque_nm == 0.0 {
+            return 0.0;
+        }
         let mechanical = torque_nm * speed_radps;
         if let Some(map) = &self.efficiency_map {
             let efficiency = map.lookup(speed_radps.abs(), torque_nm.abs()).clamp(1e-3, 1.0);
@@ -100,15 +124,39 @@ impl MotorParams {
         terminal + self.inverter_constant_loss_w + self.inverter_loss_fraction * terminal.abs()
     }
 
-    /// Efficiency of motor and inverter together: mechanical over electrical
-    /// motoring, electrical over mechanical generating (0 where no power
-    /// passes or losses exceed what generating gives).
+    /// The electromagnetic torque of the sign of `target_w` whose electrical
+    /// power is `target_w` (drawn > 0, fed back < 0), within ±`limit_nm`, by
+    /// bisection on the monotonic P_dc(T); where no torque reaches it, the
+    /// limit. Used only when a bus limit binds.
+    pub fn torque_for_electrical_power_nm(&self, target_w: f64, speed_radps: f64, limit_nm: f64) -> f64 {
+        let sign = if target_w >= 0.0 { 1.0 } else { -1.0 };
+        let power = |magnitude: f64| sign * self.electrical_power_w(sign * magnitude, speed_radps);
+        let goal = target_w.abs();
+        if power(limit_nm) <= goal {
+            return sign * limit_nm;
+        }
+        let (mut low, mut high) = (0.0, limit_nm);
+        for _ in 0..48 {
+            let middle = 0.5 * (low + high);
+            if power(middle) <= goal {
+                low = middle;
+            } else {
+                high = middle;
+            }
+        }
+        sign * low
+    }
+
+    /// Efficiency of motor and inverter together, at the shaft: shaft over
+    /// electrical power motoring, electrical over shaft generating (0 where
+    /// no power passes or losses exceed what generating gives).
     pub fn efficiency(&self, torque_nm: f64, speed_radps: f64) -> f64 {
-        let (mechanical, electrical) = (torque_nm * speed_radps, self.electrical_power_w(torque_nm, speed_radps));
-        if mechanical > 0.0 {
-            mechanical / electrical
-        } else if mechanical < 0.0 {
-            (electrical / mechanical).max(0.0)
+        let shaft = (torque_nm + self.friction_torque_nm(speed_radps)) * speed_radps;
+        let electrical = self.electrical_power_w(torque_nm, speed_radps);
+        if shaft > 0.0 && electrical > 0.0 {
+            shaft / electrical
+        } else if shaft < 0.0 {
+            (electrical / shaft).max(0.0)
         } else {
             0.0
         }
@@ -176,6 +224,47 @@ mod tests {
         assert!(motor.electrical_power_w(torque, speed) > torque * speed);
         let fed_back = motor.electrical_power_w(-torque, speed);
         assert!(fed_back < 0.0 && fed_back > -torque * speed);
-        assert_relative_eq!(motor.efficiency(-torque, speed), fed_back / (-torque * speed), max_relative = 1e-12);
+        let shaft = (-torque + motor.friction_torque_nm(speed)) * speed;
+        assert_relative_eq!(motor.efficiency(-torque, speed), fed_back / shaft, max_relative = 1e-12);
+    }
+
+    /// Regression: the idle inverter drew iron, friction and standby losses
+    /// from the battery, 2.9 kW at 100 km/h with no torque asked.
+    #[test]
+    fn an_idle_inverter_draws_nothing_and_friction_drags_the_shaft() {
+        let motor = motor();
+        let speed = 100.0 / 3.6 / 0.432 * 17.5;
+        assert_eq!(motor.electrical_power_w(0.0, speed), 0.0);
+        let drag = motor.friction_torque_nm(speed);
+        // P_fw at s = 0.733: 1000·(0.733 + 0.394)/2 = 563 W, as a torque.
+        let share = speed / motor.max_speed_radps;
+        assert_relative_eq!(-drag * speed, 1000.0 * 0.5 * (share + share.powi(3)), max_relative = 1e-12);
+        assert_eq!(motor.friction_torque_nm(0.0), 0.0);
+        assert!(motor.friction_torque_nm(-speed) > 0.0, "drag opposes rotation either way");
+    }
+
+    #[test]
+    fn locked_rotor_and_overspeed_saturate_without_nan() {
+        let motor = motor();
+        // Locked rotor: full torque at no speed draws copper and inverter losses only.
+        let locked = motor.electrical_power_w(190.0, 0.0);
+        assert!(locked.is_finite() && locked > 5000.0 && locked < 6000.0, "{locked}");
+        assert_eq!(motor.efficiency(190.0, 0.0), 0.0);
+        // Past the top speed no torque is available, so none is drawn.
+        let over = motor.max_speed_radps * 1.2;
+        assert_eq!(motor.max_torque_nm(over), 0.0);
+        let torque = motor.torque_for_electrical_power_nm(30_000.0, over, motor.max_torque_nm(over));
+        assert_eq!(torque, 0.0);
+    }
+
+    #[test]
+    fn the_torque_for_a_power_inverts_the_electrical_power() {
+        let motor = motor();
+        for (power, speed) in [(20_000.0, 800.0), (-15_000.0, 1200.0), (5_000.0, 100.0)] {
+            let torque = motor.torque_for_electrical_power_nm(power, speed, 190.0);
+            assert_relative_eq!(motor.electrical_power_w(torque, speed), power, max_relative = 1e-9);
+        }
+        // Asking more than the envelope gives gives the envelope.
+        assert_eq!(motor.torque_for_electrical_power_nm(1.0e6, 800.0, 83.75), 83.75);
     }
 }

@@ -26,6 +26,34 @@ impl History {
     /// Creates columns for `names` (the first must be `time_s`), with room
     /// for a run of `duration_s` recorded every `output_interval_s`.
     pub fn new(names: &[&str], duration_s: f64, output_interval_s: f64) -> Result<Self> {
+        Self::check_names(names)?;
+        if !(output_interval_s.is_finite() && output_interval_s > 0.0) {
+            return Err(Error::invalid("outputs.output_interval_s", output_interval_s, "must be > 0"));
+        }
+        if !(duration_s.is_finite() && duration_s >= 0.0) {
+            return Err(Error::invalid("history.duration_s", duration_s, "must be finite and >= 0"));
+        }
+        // One row per interval plus both ends, and a margin for rounding.
+        let rows = (duration_s / output_interval_s).ceil() + 2.0;
+        if rows > super::record::MAX_ROWS as f64 {
+            return Err(Error::invalid(
+                "outputs.output_interval_s",
+                output_interval_s,
+                format!("asks for {rows:.0} rows over {duration_s} s; at most {} are kept", super::record::MAX_ROWS),
+            ));
+        }
+        let capacity = rows as usize;
+        Ok(History {
+            names: names.iter().map(|name| (*name).to_string()).collect(),
+            columns: names.iter().map(|_| Vec::with_capacity(capacity)).collect(),
+            output_interval_s,
+            next_output_time_s: f64::NEG_INFINITY,
+        })
+    }
+
+    /// Checks signal names: `time_s` first, each ending in its unit or a
+    /// dimensionless suffix, none twice.
+    pub(crate) fn check_names(names: &[&str]) -> Result<()> {
         if names.first() != Some(&"time_s") {
             return Err(Error::invalid(
                 "history.names[0]",
@@ -47,20 +75,15 @@ impl History {
                 return Err(Error::invalid(format!("history.names[{index}]"), name, "duplicate signal name"));
             }
         }
-        if !(output_interval_s.is_finite() && output_interval_s > 0.0) {
-            return Err(Error::invalid("outputs.output_interval_s", output_interval_s, "must be > 0"));
+        Ok(())
+    }
+
+    /// Appends a row whatever the output interval.
+    pub(crate) fn push_row(&mut self, time_s: f64, values: &[f64]) {
+        self.columns[0].push(time_s);
+        for (column, value) in self.columns[1..].iter_mut().zip(values) {
+            column.push(*value);
         }
-        if !(duration_s.is_finite() && duration_s >= 0.0) {
-            return Err(Error::invalid("history.duration_s", duration_s, "must be finite and >= 0"));
-        }
-        // One row per interval plus both ends, and a margin for rounding.
-        let capacity = (duration_s / output_interval_s).ceil() as usize + 2;
-        Ok(History {
-            names: names.iter().map(|name| (*name).to_string()).collect(),
-            columns: names.iter().map(|_| Vec::with_capacity(capacity)).collect(),
-            output_interval_s,
-            next_output_time_s: f64::NEG_INFINITY,
-        })
     }
 
     /// Offers one row; it is kept if `time_s` has reached the next output

@@ -1,185 +1,184 @@
-//! The all-electric range by the backward quasi-static range simulator of
-//! the thesis's section 5.2.1 (Fig. 5.2): the cycle is repeated until the
-//! battery reaches its minimum SOC, with the rear motor alone driving.
+//! The all-electric range by the backward range simulator of the
+//! thesis's section 5.2.1 (Fig. 5.2): the cycle is driven backward in EV
+//! mode (sim::run_backward) and repeated, each repeat starting where the
+//! last left the battery and ultracapacitor, until the range ends.
 //!
-//! In each interval, at the mean speed v̄ with wheel torque T_w = F·r
-//! (cycle::RoadLoad):
-//! - driving, the motor gives T_m = T_w/(G·η_g) at ω_m = v̄/r·G, up to its
-//!   envelope (beyond it the demand is capped and counted unmet);
-//! - braking, it takes back T_m = T_w·η_g/G down to its envelope and to the
-//!   battery's charge power; the friction brakes take the rest;
-//! - the battery gives the motor's electrical power (electric::motor) and its
-//!   SOC follows eq. 2.3 (electric::battery). At rest the inverter is off.
+//! The range ends at whichever comes first (D31):
+//! - the battery reaches its SOC_min: the distance is interpolated to the
+//!   crossing within its interval;
+//! - the trace is missed: an interval the motor and bus could not power
+//!   (SAE J1711's rule for the end of a charge-depleting test). Its
+//!   distance is not counted.
 //!
-//! The regeneration here takes all of a stop's braking the motor and
-//! battery can absorb, on the rear axle alone; the thesis's regenerative
-//! braking optimisation (chapter 6) is the controlled version.
+//! Every limit of the backward run holds here: the motor's envelope and
+//! minimum regeneration speed, the battery's current and power limits both
+//! ways, and the ultracapacitor's floor.
 
-use crate::config::vehicle::VehicleSpec;
-use crate::cycle::{self, DriveCycle};
-use crate::electric::{BatteryParams, BatteryState, MotorParams};
+use super::backward::{run_backward, BackwardRecord, InitialCharge};
+use crate::cycle::DriveCycle;
 use crate::error::{Error, Result};
-use crate::results::History;
+use crate::results::Recorder;
+use crate::vehicle::Vehicle;
 
-/// The recorded signals, one row per cycle interval over all repeats.
-pub const ELECTRIC_RANGE_SIGNALS: [&str; 6] =
-    ["time_s", "distance_m", "speed_mps", "battery_soc", "battery_power_w", "motor_torque_nm"];
+crate::record! {
+    /// One row per cycle interval over all repeats.
+    pub struct RangeRecord {
+        pub distance_m: f64,
+        pub speed_mps: f64,
+        pub battery_soc: f64,
+        pub ultracapacitor_soc: f64,
+        pub motor_electrical_power_w: f64,
+        pub motor_torque_nm: f64,
+    }
+}
+
+/// Why the range ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RangeEnd {
+    /// The battery reached its minimum SOC.
+    MinimumSoc,
+    /// An interval could not be powered.
+    TraceMissed,
+    /// Neither, within the repeats allowed.
+    NotReached,
+}
 
 /// What an electric-range run found.
 #[derive(Debug, Clone)]
 pub struct ElectricRangeRun {
-    pub history: History,
-    /// Distance at which the SOC reached its minimum, m (the whole distance
-    /// driven if it never did).
+    pub records: Recorder<RangeRecord>,
+    /// Distance at which the range ended, m (all that was driven if it did not).
     pub range_m: f64,
-    pub reached_min_soc: bool,
+    pub end: RangeEnd,
     /// Energy out of the battery's terminals, net of what regeneration put
-    /// back, J.
+    /// back, up to the end, J.
     pub battery_energy_j: f64,
-    /// Energy regeneration put back into the battery, J.
+    /// Energy the motor fed back into the bus, up to the end, J.
     pub regenerated_energy_j: f64,
-    /// Time in which the motor or battery could not meet the cycle, s.
-    pub unmet_time_s: f64,
+    pub repeats_count: u32,
 }
 
-/// Runs `vehicle` on its motor over `drive_cycle`, repeated up to
-/// `max_repeats` times, from its battery's maximum SOC.
-pub fn run_electric_range(
-    vehicle: &VehicleSpec,
-    drive_cycle: &DriveCycle,
-    max_repeats: u32,
-) -> Result<ElectricRangeRun> {
-    let (Some(motor_spec), Some(battery_spec)) = (&vehicle.motor, &vehicle.battery) else {
-        return Err(Error::invalid("vehicle", &vehicle.name, "the electric range needs a [motor] and a [battery]"));
+/// Runs `vehicle` in EV mode over `drive_cycle`, repeated up to
+/// `max_repeats` times, from both sources full.
+pub fn run_electric_range(vehicle: &Vehicle, drive_cycle: &DriveCycle, max_repeats: u32) -> Result<ElectricRangeRun> {
+    let Some(bus) = vehicle.powertrain.bus() else {
+        return Err(Error::invalid(
+            "driveline.layout",
+            format!("vehicle {}", vehicle.name),
+            format!(
+                "the electric-range analysis needs a motor and a battery; a {} has none",
+                vehicle.powertrain.name()
+            ),
+        ));
     };
-    let motor = MotorParams::from_spec(motor_spec);
-    let battery = BatteryParams::from_spec(battery_spec);
-    let road_load = vehicle.road_load();
-    let radius = vehicle.tires.rolling_radius_m;
     let duration = drive_cycle.duration_s() * f64::from(max_repeats);
-    let shortest_step = drive_cycle.shortest_step_s();
     let mut run = ElectricRangeRun {
-        history: History::new(&ELECTRIC_RANGE_SIGNALS, duration, shortest_step)?,
+        records: Recorder::new(duration, drive_cycle.shortest_step_s(), "cycle time step")?,
         range_m: 0.0,
-        reached_min_soc: false,
+        end: RangeEnd::NotReached,
         battery_energy_j: 0.0,
         regenerated_energy_j: 0.0,
-        unmet_time_s: 0.0,
+        repeats_count: 0,
     };
-    let mut state = BatteryState { soc: battery.soc_max };
+    let soc_min = bus.battery.soc_min;
+    let mut charge = InitialCharge::full(bus);
     let mut time_offset = 0.0;
-    'repeats: for _ in 0..max_repeats {
-        for interval in cycle::intervals(drive_cycle, &road_load) {
-            let speed = interval.mean_speed_mps;
-            let motor_radps = speed / radius * motor.gear_ratio;
-            let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius } else { 0.0 };
-            let asked_nm = if wheel_nm >= 0.0 {
-                wheel_nm / (motor.gear_ratio * motor.gear_efficiency)
+    for _ in 0..max_repeats {
+        let repeat = run_backward(vehicle, drive_cycle, Some(charge))?;
+        run.repeats_count += 1;
+        let electrical = repeat.electrical.expect("a vehicle with a bus has an electrical run");
+        let mut soc_before = charge.battery_soc;
+        for (time, row) in repeat.records.time_s().iter().zip(repeat.records.rows()) {
+            if row.unmet_power_w > 0.0 {
+                run.end = RangeEnd::TraceMissed;
+                return Ok(run);
+            }
+            let step = interval_s(drive_cycle, *time);
+            // The share of the interval before the SOC reaches its minimum.
+            let fraction = if row.battery_soc <= soc_min {
+                ((soc_before - soc_min) / (soc_before - row.battery_soc)).clamp(0.0, 1.0)
             } else {
-                wheel_nm * motor.gear_efficiency / motor.gear_ratio
+                1.0
             };
-            let limit = motor.max_torque_nm(motor_radps);
-            let mut torque = asked_nm.clamp(-limit, limit);
-            if asked_nm > limit {
-                run.unmet_time_s += interval.step_s;
+            run.range_m += fraction * row.speed_mps * step;
+            run.battery_energy_j += fraction * row.battery_power_w * step;
+            run.regenerated_energy_j += fraction * (-row.motor_electrical_power_w).max(0.0) * step;
+            if fraction < 1.0 || row.battery_soc <= soc_min {
+                run.end = RangeEnd::MinimumSoc;
+                run.records.record(time_offset + time, range_row(row, run.range_m, soc_min));
+                return Ok(run);
             }
-            let mut power = if speed > 0.0 { motor.electrical_power_w(torque, motor_radps) } else { 0.0 };
-            if power < -battery.max_power_w {
-                // Regeneration limited by what the battery takes.
-                power = -battery.max_power_w;
-                torque = torque.max(-battery.max_power_w / motor_radps);
-            }
-            let current = match battery.current_for_power_a(state.soc, power) {
-                Some(current) if current <= battery.max_discharge_current_a => current,
-                _ => {
-                    run.unmet_time_s += interval.step_s;
-                    battery.max_discharge_current_a
-                }
-            };
-            let terminal_power = battery.terminal_voltage_v(state.soc, current) * current;
-            let soc_next = state.soc + battery.soc_rate_per_s(current) * interval.step_s;
-            let distance_step = speed * interval.step_s;
-            if soc_next <= battery.soc_min {
-                let fraction = (state.soc - battery.soc_min) / (state.soc - soc_next);
-                run.range_m += fraction * distance_step;
-                run.battery_energy_j += fraction * terminal_power * interval.step_s;
-                run.reached_min_soc = true;
-                run.history.record(
-                    time_offset + interval.start_time_s + fraction * interval.step_s,
-                    &[run.range_m, speed, battery.soc_min, terminal_power, torque],
-                );
-                break 'repeats;
-            }
-            state.soc = soc_next;
-            run.range_m += distance_step;
-            run.battery_energy_j += terminal_power * interval.step_s;
-            if terminal_power < 0.0 {
-                run.regenerated_energy_j -= terminal_power * interval.step_s;
-            }
-            run.history
-                .record(time_offset + interval.start_time_s, &[run.range_m, speed, state.soc, terminal_power, torque]);
+            soc_before = row.battery_soc;
+            run.records.record(time_offset + time, range_row(row, run.range_m, row.battery_soc));
         }
+        charge = InitialCharge {
+            battery_soc: electrical.end.battery.soc,
+            ultracapacitor_soc: electrical.end.ultracapacitor_soc(bus),
+        };
         time_offset += drive_cycle.duration_s();
     }
     Ok(run)
 }
 
+/// The length of the cycle interval that starts at `time_s`, s.
+fn interval_s(drive_cycle: &DriveCycle, time_s: f64) -> f64 {
+    let time = drive_cycle.time_s();
+    let next = time.partition_point(|t| *t <= time_s).min(time.len() - 1);
+    time[next] - time_s
+}
+
+fn range_row(row: &BackwardRecord, distance_m: f64, battery_soc: f64) -> RangeRecord {
+    RangeRecord {
+        distance_m,
+        speed_mps: row.speed_mps,
+        battery_soc,
+        ultracapacitor_soc: row.ultracapacitor_soc,
+        motor_electrical_power_w: row.motor_electrical_power_w,
+        motor_torque_nm: row.motor_torque_nm,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use approx::assert_relative_eq;
+    use crate::config::vehicle::VehicleSpec;
 
-    fn phev() -> VehicleSpec {
-        VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid")
-    }
-
-    #[test]
-    fn a_steady_cruise_drains_the_battery_at_the_road_load_over_the_driveline() {
-        // 20 m/s for 600 s: the battery gives P_elec(T_m, ω_m) all along.
-        let vehicle = phev();
-        let time: Vec<f64> = (0..=600).map(f64::from).collect();
-        let cruise = DriveCycle::new("cruise", time, vec![20.0; 601], None).expect("valid");
-        let run = run_electric_range(&vehicle, &cruise, 1).expect("runs");
-        let motor = MotorParams::from_spec(vehicle.motor.as_ref().expect("motor"));
-        let radius = vehicle.tires.rolling_radius_m;
-        let force = vehicle.road_load().wheel_force_n(20.0, 0.0, 0.0);
-        let torque = force * radius / (motor.gear_ratio * motor.gear_efficiency);
-        let power = motor.electrical_power_w(torque, 20.0 / radius * motor.gear_ratio);
-        assert_relative_eq!(run.battery_energy_j, power * 600.0, max_relative = 1e-9);
-        assert_relative_eq!(run.range_m, 12_000.0, max_relative = 1e-12);
-        assert!(!run.reached_min_soc);
-        assert_eq!(run.unmet_time_s, 0.0);
+    fn udds() -> DriveCycle {
+        crate::cycle::builtin("udds").expect("built-in").expect("valid")
     }
 
     #[test]
     fn udds_repeats_until_the_battery_is_down_to_its_minimum() {
-        let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
-        let run = run_electric_range(&phev(), &udds, 20).expect("runs");
-        assert!(run.reached_min_soc);
-        let soc = run.history.column("battery_soc").expect("soc");
+        let run = run_electric_range(&Vehicle::builtin("pacifica-phev").expect("built-in"), &udds(), 20).expect("runs");
+        assert_eq!(run.end, RangeEnd::MinimumSoc);
+        let soc = run.records.series(|row| row.battery_soc);
         assert!(soc.windows(2).all(|pair| pair[1] <= pair[0] + 1e-3), "regeneration only nudges it up");
-        // 0.8 of 9.6 kWh out over tens of km.
         assert!((20_000.0..=120_000.0).contains(&run.range_m), "{} m", run.range_m);
         assert!(run.regenerated_energy_j > 0.0);
-        // UDDS's hardest accelerations ask more than the battery's 100 A
-        // (27.3 kW): the peaking source's job. With a stronger battery none
-        // are unmet, so the motor's 67 kW is not what limits.
-        assert!(run.unmet_time_s > 0.0);
-        let mut strong = phev();
-        let battery = strong.battery.as_mut().expect("battery");
-        battery.max_discharge_current_a = 400.0;
-        battery.max_power_w = 100_000.0;
-        let unlimited = run_electric_range(&strong, &udds, 20).expect("runs");
-        assert_eq!(unlimited.unmet_time_s, 0.0);
-        // Capped intervals still count their distance but not the energy
-        // they lacked, so the limited battery's range is the longer.
-        assert!(unlimited.range_m < run.range_m);
+        let last = soc.last().copied().expect("rows");
+        assert!((last - 0.2).abs() < 1e-12);
+    }
+
+    /// Regression: the range simulator enforced only the battery's current
+    /// limit, not its 27.3 kW power limit, and counted the distance of the
+    /// intervals it could not power.
+    #[test]
+    fn a_battery_alone_misses_the_trace_at_udds_first_hard_acceleration() {
+        let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        spec.ultracapacitor = None;
+        spec.dcdc = None;
+        let vehicle = Vehicle::from_spec(&spec).expect("valid");
+        let run = run_electric_range(&vehicle, &udds(), 20).expect("runs");
+        assert_eq!(run.end, RangeEnd::TraceMissed);
+        assert!(run.range_m < 12_000.0, "within the first cycle: {} m", run.range_m);
+        let peak = run.records.rows().iter().map(|row| row.motor_electrical_power_w).fold(0.0, f64::max);
+        assert!(peak <= 27_300.0 + 1e-6, "{peak} W over the battery's limit");
     }
 
     #[test]
     fn a_conventional_vehicle_has_no_electric_range() {
-        let stock = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
-        assert!(run_electric_range(&stock, &udds, 1).is_err());
+        let error = run_electric_range(&Vehicle::builtin("pacifica-stock").expect("built-in"), &udds(), 1)
+            .expect_err("refused");
+        assert!(error.to_string().contains("electric-range"), "{error}");
     }
 }

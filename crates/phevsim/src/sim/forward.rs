@@ -1,116 +1,289 @@
-//! The forward run of a conventional vehicle over a drive cycle: the
-//! reactive PID driver (control::driver) chases the cycle's speed through
-//! the conventional driveline and the brakes with ABS, on the vehicle
-//! plant, all ticking at the control period.
+//! The forward run of any vehicle under any driver: at each control tick
+//! the driver reads the plant and returns a pedal in [−1, 1] and a steer
+//! angle; the powertrain turns the pedal into wheel torques (limits first,
+//! then the solve), the brakes and ABS into brake torques; the plant
+//! integrates with them held to the next tick.
+//!
+//! By layout:
+//! - conventional: the accelerator is the throttle of the conventional
+//!   driveline (vehicle::ConventionalDriveline) on the engine's wheels;
+//! - through the road, EV mode: the engine is off and declutched, and the
+//!   rear motor follows the pedal with its lag within the bus's limits; the
+//!   brake pedal goes to the motor first and to the friction brakes for the
+//!   rest (vehicle::MotorDrive::ev_command). The bus is advanced over the
+//!   tick with its currents held (electric::bus).
 
-use super::{run_dynamic, BrakeSystem, ConventionalDriveline, DynamicOptions, DynamicRun};
+use super::backward::{ElectricalRun, InitialCharge};
+use super::{run_dynamic, DynamicOptions, DynamicRun};
 use crate::chassis::{StateIndex as S, VehicleModel, VehiclePlant, WheelCommand};
-use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
-use crate::control::driver::{SpeedTracker, TrackerState};
+use crate::control::abs::AbsPhase;
+use crate::control::driver::TrackerState;
 use crate::cycle::DriveCycle;
+use crate::electric::{BusAccounts, BusState};
 use crate::error::Result;
+use crate::results::Recorder;
+use crate::vehicle::{BrakeSystem, ConventionalDriveline, MotorState, Powertrain, Vehicle};
 
-/// The wheels the engine drives, each with its share of the engine's
-/// wheel torque (the shares sum to 1), corners FL, FR, RL, RR.
+crate::record! {
+    /// The powertrain's signals, at the plant's output instants.
+    pub struct PowertrainRecord {
+        /// The driver's pedal: accelerator > 0, brake < 0.
+        pub pedal_fraction: f64,
+        pub gear_index: f64,
+        pub engine_speed_radps: f64,
+        pub engine_torque_nm: f64,
+        pub fuel_used_kg: f64,
+        pub motor_speed_radps: f64,
+        pub motor_torque_nm: f64,
+        pub motor_electrical_power_w: f64,
+        pub battery_soc: f64,
+        pub ultracapacitor_soc: f64,
+        pub battery_current_a: f64,
+        pub ultracapacitor_current_a: f64,
+        /// Brake torque capacity over all four wheels.
+        pub friction_brake_torque_nm: f64,
+    }
+}
+
+/// What the driver reads each tick.
+#[derive(Debug, Clone, Copy)]
+pub struct Observation<'a> {
+    pub time_s: f64,
+    pub speed_mps: f64,
+    /// The plant's whole state (chassis::StateIndex).
+    pub state: &'a [f64],
+}
+
+/// What the driver commands for the next tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DriverCommand {
+    /// Accelerator > 0, brake < 0, in [−1, 1].
+    pub pedal_fraction: f64,
+    /// Road-wheel steer angle, rad, positive left.
+    pub steer_angle_rad: f64,
+    /// The selector in neutral: the engine's driveline is declutched and
+    /// the motor's inverter idles (its rotor still turns with the wheels).
+    pub neutral: bool,
+}
+
+/// A driver: a pure tick with its own state.
+pub trait Driver {
+    fn tick(&mut self, period_s: f64, observation: &Observation<'_>) -> DriverCommand;
+
+    /// The road's grade under the vehicle at this time (rise over run).
+    fn grade_fraction(&self, _time_s: f64) -> f64 {
+        0.0
+    }
+}
+
+/// The thesis's reactive PID driver on a drive cycle (control::driver),
+/// with the cycle's grade.
+#[derive(Debug, Clone)]
+pub struct CycleDriver<'a> {
+    pub cycle: &'a DriveCycle,
+    pub tracker: crate::control::driver::SpeedTracker,
+    pub state: TrackerState,
+}
+
+impl<'a> CycleDriver<'a> {
+    pub fn new(vehicle: &Vehicle, cycle: &'a DriveCycle) -> Self {
+        CycleDriver { cycle, tracker: vehicle.driver, state: TrackerState::default() }
+    }
+}
+
+impl Driver for CycleDriver<'_> {
+    fn tick(&mut self, period_s: f64, observation: &Observation<'_>) -> DriverCommand {
+        let (target, _) = self.cycle.sample_at(observation.time_s + self.tracker.preview_time_s);
+        let (pedal, next) = self.tracker.tick(self.state, period_s, target, observation.speed_mps);
+        self.state = next;
+        DriverCommand { pedal_fraction: pedal, steer_angle_rad: 0.0, neutral: false }
+    }
+
+    fn grade_fraction(&self, time_s: f64) -> f64 {
+        self.cycle.sample_at(time_s).1
+    }
+}
+
+/// A pedal held from the start: 1 is full throttle, −1 a full-pedal stop.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DrivenWheels {
-    pub share: [f64; 4],
+pub struct HeldPedal {
+    pub pedal_fraction: f64,
+    pub neutral: bool,
 }
 
-impl DrivenWheels {
-    pub fn of(vehicle: &VehicleSpec) -> Self {
-        let share = match vehicle.driveline.layout {
-            DrivelineLayout::Fwd | DrivelineLayout::ThroughTheRoad => [0.5, 0.5, 0.0, 0.0],
-            DrivelineLayout::Rwd => [0.0, 0.0, 0.5, 0.5],
-            DrivelineLayout::Awd => {
-                let front = vehicle.driveline.awd_front_torque_fraction;
-                [0.5 * front, 0.5 * front, 0.5 * (1.0 - front), 0.5 * (1.0 - front)]
-            }
-        };
-        DrivenWheels { share }
-    }
-
-    /// The share-weighted mean spin of the driven wheels, rad/s.
-    pub fn speed_radps(&self, state: &[f64]) -> f64 {
-        (0..4).map(|wheel| self.share[wheel] * state[S::WHEEL_SPEED + wheel]).sum()
-    }
-
-    /// A total over the driven wheels (a torque, an inertia), split by share.
-    pub fn split(&self, total: f64) -> [f64; 4] {
-        self.share.map(|fraction| fraction * total)
+impl Driver for HeldPedal {
+    fn tick(&mut self, _period_s: f64, _observation: &Observation<'_>) -> DriverCommand {
+        DriverCommand { pedal_fraction: self.pedal_fraction, steer_angle_rad: 0.0, neutral: self.neutral }
     }
 }
 
-/// What a forward cycle run leaves.
+/// What a forward run leaves.
 #[derive(Debug, Clone)]
 pub struct ForwardRun {
     pub run: DynamicRun,
+    pub powertrain: Recorder<PowertrainRecord>,
     pub fuel_kg: f64,
     pub abs_releases_count: u32,
+    /// Times of the up-shifts, s, in order.
+    pub upshift_times_s: Vec<f64>,
+    /// Σ brake torque capacity·|ω_wheel| over the run, J.
+    pub friction_brake_energy_j: f64,
+    pub electrical: Option<ElectricalRun>,
 }
 
-/// Drives `drive_cycle` forward with `vehicle` on `model`, on the cycle's
-/// grade at the vehicle's position in time (held over each tick).
+/// The powertrain's run-time state.
+struct Workspace {
+    driveline: ConventionalDriveline,
+    motor: MotorState,
+    bus: Option<BusState>,
+    electrical: Option<ElectricalRun>,
+    brakes: BrakeSystem,
+    upshift_times_s: Vec<f64>,
+    friction_brake_energy_j: f64,
+    row: PowertrainRecord,
+}
+
+/// Drives `vehicle` on `model` under `driver` for the options' duration.
+/// `charge` sets where a hybrid's stored energy starts (default: full);
+/// `initial_speed_mps` where the vehicle does.
+pub fn run_forward(
+    vehicle: &Vehicle,
+    driver: &mut impl Driver,
+    model: VehicleModel,
+    options: &DynamicOptions,
+    initial_speed_mps: f64,
+    charge: Option<InitialCharge>,
+) -> Result<ForwardRun> {
+    vehicle.powertrain.check_supported(&vehicle.name, "forward")?;
+    let mut plant = VehiclePlant::new(vehicle.chassis.clone(), vehicle.tire.clone(), model);
+    let initial = plant.initial_state(initial_speed_mps);
+    let period = options.control_period_s;
+    let engine = vehicle.powertrain.engine();
+    let bus_start = vehicle.powertrain.bus().map(|bus| charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus));
+    let mut work = Workspace {
+        driveline: ConventionalDriveline::new(engine),
+        motor: MotorState::default(),
+        bus: bus_start,
+        electrical: bus_start.map(|start| ElectricalRun {
+            start,
+            end: start,
+            accounts: BusAccounts::default(),
+            motor_air_gap_work_j: 0.0,
+            motor_loss_j: 0.0,
+        }),
+        brakes: BrakeSystem::new(&vehicle.brakes, vehicle.abs),
+        upshift_times_s: Vec::with_capacity(engine.transmission.gear_count()),
+        friction_brake_energy_j: 0.0,
+        row: PowertrainRecord::default(),
+    };
+    let full_brake_nm: f64 =
+        vehicle.brakes.torque_per_pressure_nm_per_pa.iter().map(|k| k * vehicle.brakes.max_pressure_pa).sum();
+    let mut records = Recorder::new(options.duration_s, options.output_interval_s, "outputs.output_interval_s")?;
+    let run = run_dynamic(&mut plant, initial, options, |time_s, state, plant| {
+        let speed_mps = state[S::SPEED_X];
+        plant.grade_fraction = driver.grade_fraction(time_s);
+        let command = driver.tick(period, &Observation { time_s, speed_mps, state });
+        let pedal = command.pedal_fraction.clamp(-1.0, 1.0);
+        let slip = [0, 1, 2, 3].map(|wheel| state[S::SLIP_RATIO + wheel]);
+        let wheel_speeds = [0, 1, 2, 3].map(|wheel| state[S::WHEEL_SPEED + wheel]);
+        let (drive_torque_nm, driveline_inertia_kgm2, friction_pedal) = match &vehicle.powertrain {
+            Powertrain::Conventional { .. } if command.neutral => ([0.0; 4], [0.0; 4], (-pedal).max(0.0)),
+            Powertrain::Conventional { engine } => {
+                let gear = work.driveline.state.shift.gear;
+                let output = work.driveline.tick(period, pedal.max(0.0), engine.wheels.speed_radps(state), speed_mps);
+                if work.driveline.state.shift.gear > gear
+                    && work.upshift_times_s.len() < work.upshift_times_s.capacity()
+                {
+                    work.upshift_times_s.push(time_s);
+                }
+                work.row.gear_index = work.driveline.state.shift.gear as f64;
+                work.row.engine_speed_radps = work.driveline.state.engine.speed_radps;
+                work.row.engine_torque_nm = output.engine_torque_nm;
+                work.row.fuel_used_kg = work.driveline.state.fuel_kg;
+                (
+                    engine.wheels.split(output.wheel_torque_nm),
+                    engine.wheels.split(output.reflected_inertia_kgm2),
+                    (-pedal).max(0.0),
+                )
+            }
+            Powertrain::ThroughTheRoad { motor, bus, .. } => {
+                let (Some(bus_state), Some(electrical)) = (&mut work.bus, &mut work.electrical) else {
+                    unreachable!("a through-the-road vehicle has a bus")
+                };
+                let speed_radps = motor.motor_speed_radps(motor.wheels.speed_radps(state));
+                let limits = bus.limits(bus_state, period);
+                let rear_abs = work.brakes.wheels[2..].iter().any(|wheel| wheel.phase == AbsPhase::Release);
+                let ev = if command.neutral {
+                    crate::vehicle::EvCommand { torque_nm: 0.0, friction_pedal: (-pedal).max(0.0) }
+                } else {
+                    motor.ev_command(pedal, speed_mps, speed_radps, &limits, full_brake_nm, rear_abs)
+                };
+                // The inverter holds the lagged torque inside the range.
+                let (lowest, highest) = motor.torque_range_nm(speed_radps, &limits);
+                let lagged = motor.lagged(work.motor, ev.torque_nm, period).torque_nm.clamp(lowest, highest);
+                work.motor = MotorState { torque_nm: lagged };
+                let point = crate::vehicle::MotorOperatingPoint {
+                    speed_radps,
+                    torque_nm: lagged,
+                    wheel_torque_nm: motor.wheel_torque_nm(lagged, speed_radps),
+                    electrical_power_w: motor.motor.electrical_power_w(lagged, speed_radps),
+                };
+                let flow = if point.electrical_power_w == 0.0 {
+                    crate::electric::BusFlow::default()
+                } else {
+                    bus.split(bus_state, &limits, point.electrical_power_w)
+                };
+                super::backward::account_motor(electrical, &point, &flow, period);
+                *bus_state = bus.advance(bus_state, &flow, period, &mut electrical.accounts);
+                electrical.end = *bus_state;
+                work.row.motor_speed_radps = speed_radps;
+                work.row.motor_torque_nm = lagged;
+                work.row.motor_electrical_power_w = point.electrical_power_w;
+                work.row.battery_soc = bus_state.battery.soc;
+                work.row.ultracapacitor_soc = bus_state.ultracapacitor_soc(bus);
+                work.row.battery_current_a = flow.battery_current_a;
+                work.row.ultracapacitor_current_a = flow.ultracapacitor_current_a;
+                let inertia = motor.reflected_inertia_kgm2();
+                (motor.wheels.split(point.wheel_torque_nm), motor.wheels.split(inertia), ev.friction_pedal)
+            }
+        };
+        let brake_torque_nm = work.brakes.tick(period, friction_pedal, &slip, speed_mps);
+        let brake_total: f64 = brake_torque_nm.iter().sum();
+        work.friction_brake_energy_j +=
+            brake_torque_nm.iter().zip(&wheel_speeds).map(|(torque, omega)| torque * omega.abs()).sum::<f64>() * period;
+        work.row.pedal_fraction = pedal;
+        work.row.friction_brake_torque_nm = brake_total;
+        records.record(time_s, work.row);
+        WheelCommand {
+            steer_angle_rad: command.steer_angle_rad,
+            drive_torque_nm,
+            brake_torque_nm,
+            driveline_inertia_kgm2,
+        }
+    })?;
+    Ok(ForwardRun {
+        run,
+        powertrain: records,
+        fuel_kg: work.driveline.state.fuel_kg,
+        abs_releases_count: work.brakes.releases_count,
+        upshift_times_s: work.upshift_times_s,
+        friction_brake_energy_j: work.friction_brake_energy_j,
+        electrical: work.electrical,
+    })
+}
+
+/// Drives `drive_cycle` forward with the vehicle's PID driver on `model`,
+/// on the cycle's grade, from the cycle's first speed.
 pub fn run_forward_cycle(
-    vehicle: &VehicleSpec,
+    vehicle: &Vehicle,
     drive_cycle: &DriveCycle,
     model: VehicleModel,
     options: &DynamicOptions,
+    charge: Option<InitialCharge>,
 ) -> Result<ForwardRun> {
-    let mut plant = VehiclePlant::new(vehicle.chassis_params(), vehicle.tire_params()?, model);
-    let initial = plant.initial_state(drive_cycle.speed_mps()[0]);
-    let driven = DrivenWheels::of(vehicle);
-    let period = options.control_period_s;
-    let driver = SpeedTracker::from_spec(&vehicle.control.driver);
-    let mut tracker = TrackerState::default();
-    let mut driveline = ConventionalDriveline::new(vehicle);
-    let mut brakes = BrakeSystem::new(vehicle);
-    let run = run_dynamic(&mut plant, initial, options, |time, state, plant| {
-        let speed = state[S::SPEED_X];
-        let (target, _) = drive_cycle.sample_at(time + driver.preview_time_s);
-        plant.grade_fraction = drive_cycle.sample_at(time).1;
-        let (pedal, next) = driver.tick(tracker, period, target, speed);
-        tracker = next;
-        let drive = driveline.tick(period, pedal.max(0.0), driven.speed_radps(state), speed);
-        let slip = [0, 1, 2, 3].map(|wheel| state[S::SLIP_RATIO + wheel]);
-        WheelCommand {
-            steer_angle_rad: 0.0,
-            drive_torque_nm: driven.split(drive.wheel_torque_nm),
-            brake_torque_nm: brakes.tick(period, (-pedal).max(0.0), &slip, speed),
-            driveline_inertia_kgm2: driven.split(drive.reflected_inertia_kgm2),
-        }
-    })?;
-    Ok(ForwardRun { run, fuel_kg: driveline.state.fuel_kg, abs_releases_count: brakes.releases_count })
+    let mut driver = CycleDriver::new(vehicle, drive_cycle);
+    run_forward(vehicle, &mut driver, model, options, drive_cycle.speed_mps()[0], charge)
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::config::scenario::SolverSpec;
-
-    /// Holding 15 m/s up a 5 % grade burns more fuel than on the level, by
-    /// about the climb's work over the engine and driveline's efficiency.
-    #[test]
-    fn a_graded_cycle_is_driven_uphill() {
-        let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        let time: Vec<f64> = (0..=60).map(f64::from).collect();
-        let options = DynamicOptions {
-            method: SolverSpec::default().method(),
-            duration_s: 60.0,
-            control_period_s: 0.01,
-            output_interval_s: 1.0,
-        };
-        let run = |grade: f64| {
-            let cycle = DriveCycle::new("hill", time.clone(), vec![15.0; 61], Some(vec![grade; 61])).expect("valid");
-            run_forward_cycle(&vehicle, &cycle, VehicleModel::Longitudinal, &options).expect("runs")
-        };
-        let (level, hill) = (run(0.0), run(0.05));
-        let extra_kg = hill.fuel_kg - level.fuel_kg;
-        // m·g·sin(atan 0.05)·v·t = 2299·9.81·0.04994·15·60 J of climbing.
-        let climb_j = 2299.0 * 9.81 * 0.05_f64.atan().sin() * 15.0 * 60.0;
-        let efficiency = climb_j / (extra_kg * 44.3e6);
-        assert!((0.15..=0.40).contains(&efficiency), "marginal efficiency {efficiency}");
-        let speed = hill.run.history.column("speed_x_mps").expect("speed");
-        assert!((speed[speed.len() - 1] - 15.0).abs() < 0.5, "holds the speed uphill");
-    }
-}
+mod tests;

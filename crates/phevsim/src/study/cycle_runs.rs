@@ -8,10 +8,12 @@ use super::{column, write_figure, Figure, FigureKind};
 use crate::config::scenario::{KinematicSignal, Scenario};
 use crate::config::vehicle::VehicleSpec;
 use crate::cycle::{self, CycleReport, DriveCycle, ReportConvention};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
+use crate::sim::RangeEnd;
 use crate::units;
+use crate::vehicle::{Powertrain, Vehicle};
 
 const TRACE_SIGNALS: [&str; 5] = ["time_s", "speed_mps", "distance_m", "acceleration_mps2", "wheel_power_w"];
 
@@ -116,16 +118,31 @@ pub(super) fn fuel(
     out_dir: &Path,
 ) -> Result<(Metrics, Option<History>, Vec<Figure>)> {
     let drive_cycle = scenario.cycle()?;
-    let run = crate::sim::run_quasi_static(vehicle, &drive_cycle)?;
-    let history = &run.history;
+    let built = Vehicle::from_spec(vehicle)?;
+    if !matches!(built.powertrain, Powertrain::Conventional { .. }) {
+        return Err(Error::invalid(
+            "analysis.kind",
+            "\"cycle-fuel\"",
+            format!(
+                "vehicle {}: cycle-fuel reports a conventional engine's fuel; a {} runs as \"ev-cycle\"",
+                vehicle.name,
+                built.powertrain.name()
+            ),
+        ));
+    }
+    let run = crate::sim::run_backward(&built, &drive_cycle, None)?;
+    let records = &run.records;
     let fuel_l = run.fuel_kg / vehicle.engine.fuel_density_kg_per_l;
     let per_100km = units::l_per_100km_from_volume(fuel_l, run.distance_m);
-    let (speed, rate, time) =
-        (column(history, "speed_mps"), column(history, "fuel_rate_kg_per_s"), column(history, "time_s"));
+    let (time, rows) = (records.time_s(), records.rows());
     let steps: Vec<f64> = time.windows(2).map(|pair| pair[1] - pair[0]).chain([1.0]).collect();
-    let idle_fuel: f64 =
-        speed.iter().zip(rate).zip(&steps).filter(|((v, _), _)| **v == 0.0).map(|((_, r), dt)| r * dt).sum();
-    let engine_speed = column(history, "engine_speed_radps");
+    let idle_fuel: f64 = rows
+        .iter()
+        .zip(&steps)
+        .filter(|(row, _)| row.speed_mps == 0.0)
+        .map(|(row, dt)| row.fuel_rate_kg_per_s * dt)
+        .sum();
+    let engine_speed = records.series(|row| row.engine_speed_radps);
     let mean_rpm = units::rpm_from_radps(engine_speed.iter().sum::<f64>() / engine_speed.len().max(1) as f64);
     let metrics: Metrics = vec![
         ("fuel_used_kg".into(), run.fuel_kg),
@@ -139,16 +156,14 @@ pub(super) fn fuel(
     ];
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        let speed_kmph: Vec<f64> = speed.iter().map(|v| units::kmph_from_mps(*v)).collect();
+        let speed_kmph = records.series(|row| units::kmph_from_mps(row.speed_mps));
         let engine_rpm: Vec<f64> = engine_speed.iter().map(|w| units::rpm_from_radps(*w)).collect();
-        let fuel_g: Vec<f64> = column(history, "fuel_used_kg").iter().map(|kg| kg * 1000.0).collect();
+        let fuel_g = records.series(|row| row.fuel_used_kg * 1000.0);
+        let gears = records.series(|row| row.gear_index);
         let title = format!("{}: {} fuel, backward quasi-static", drive_cycle.name().to_uppercase(), vehicle.name);
         let panels = [
             Panel { y_label: "speed (km/h)", series: vec![Series { label: "cycle speed", x: time, y: &speed_kmph }] },
-            Panel {
-                y_label: "gear (-)",
-                series: vec![Series { label: "gear", x: time, y: column(history, "gear_index") }],
-            },
+            Panel { y_label: "gear (-)", series: vec![Series { label: "gear", x: time, y: &gears }] },
             Panel {
                 y_label: "engine speed (rpm)",
                 series: vec![Series { label: "engine speed", x: time, y: &engine_rpm }],
@@ -158,9 +173,9 @@ pub(super) fn fuel(
         figures.push(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
         let points: Vec<(f64, f64)> = engine_rpm
             .iter()
-            .zip(column(history, "engine_torque_nm"))
-            .filter(|(_, torque)| **torque > 0.0)
-            .map(|(rpm, torque)| (*rpm, *torque))
+            .zip(rows)
+            .filter(|(_, row)| row.engine_torque_nm > 0.0)
+            .map(|(rpm, row)| (*rpm, row.engine_torque_nm))
             .collect();
         let map_title = format!("{}: engine operating points on the BSFC map", drive_cycle.name().to_uppercase());
         figures.push(super::engine_map::bsfc_map_figure(
@@ -172,7 +187,7 @@ pub(super) fn fuel(
             (&points, "operating points, one a second"),
         )?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.records.to_history()?), figures))
 }
 
 /// The all-electric range (section 5.2.1, Fig. 5.3): SOC against distance
@@ -184,26 +199,40 @@ pub(super) fn electric_range(
     out_dir: &Path,
 ) -> Result<(Metrics, Option<History>, Vec<Figure>)> {
     let drive_cycle = scenario.cycle()?;
-    let run = crate::sim::run_electric_range(vehicle, &drive_cycle, max_repeats)?;
+    let built = Vehicle::from_spec(vehicle)?;
+    let run = crate::sim::run_electric_range(&built, &drive_cycle, max_repeats)?;
     let range_km = units::km_from_m(run.range_m);
     let energy_kwh = units::kwh_from_j(run.battery_energy_j);
+    let ended = |end: RangeEnd| f64::from(u8::from(run.end == end));
     let metrics: Metrics = vec![
-        ("electric_range_km".into(), if run.reached_min_soc { range_km } else { f64::NAN }),
+        ("electric_range_km".into(), range_km),
         ("battery_energy_kwh".into(), energy_kwh),
         ("battery_energy_kwh_per_km".into(), energy_kwh / range_km),
         ("regenerated_energy_kwh".into(), units::kwh_from_j(run.regenerated_energy_j)),
-        ("unmet_demand_time_s".into(), run.unmet_time_s),
+        ("reached_min_soc_flag".into(), ended(RangeEnd::MinimumSoc)),
+        ("trace_missed_flag".into(), ended(RangeEnd::TraceMissed)),
+        ("cycle_repeats_count".into(), f64::from(run.repeats_count)),
     ];
+    if run.end == RangeEnd::NotReached {
+        return Err(Error::Scenario {
+            scenario: scenario.spec.experiment.clone(),
+            message: format!(
+                "the range did not end within analysis.max_repeats = {max_repeats} repeats of {} ({range_km:.1} km driven); \
+                 raise max_repeats",
+                drive_cycle.name()
+            ),
+        });
+    }
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        let history = &run.history;
-        let distance_km: Vec<f64> = column(history, "distance_m").iter().map(|d| units::km_from_m(*d)).collect();
+        let distance_km = run.records.series(|row| units::km_from_m(row.distance_m));
+        let soc = run.records.series(|row| row.battery_soc);
         let title = format!(
             "{}: state of charge against distance, {} repeated",
             vehicle.name,
             drive_cycle.name().to_uppercase()
         );
-        let curves = [Series { label: "battery SOC", x: &distance_km, y: column(history, "battery_soc") }];
+        let curves = [Series { label: "battery SOC", x: &distance_km, y: &soc }];
         figures.push(write_figure(
             scenario,
             out_dir,
@@ -212,5 +241,5 @@ pub(super) fn electric_range(
             FigureKind::Curves { x_label: "distance (km)", y_label: "state of charge (-)", curves: &curves },
         )?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.records.to_history()?), figures))
 }

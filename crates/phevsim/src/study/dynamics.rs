@@ -16,9 +16,10 @@ use crate::control::steer::{SteerInput, SteerShape};
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
-use crate::sim::{run_dynamic, DrivenWheels, DynamicOptions, DynamicRun};
+use crate::sim::{run_dynamic, DynamicOptions, DynamicRun};
 use crate::tire::{first_peak, longitudinal_set};
 use crate::units::GRAVITY_MPS2;
+use crate::vehicle::DrivenWheels;
 
 pub(super) type Outcome = (Metrics, Option<History>, Vec<Figure>);
 
@@ -129,7 +130,7 @@ pub(super) fn speed_holding_driver(
     mut steer: impl FnMut(f64, &[f64], &VehiclePlant) -> f64,
 ) -> impl FnMut(f64, &[f64], &mut VehiclePlant) -> WheelCommand {
     let mut hold = SpeedHold::new(target_speed_mps);
-    let driven = DrivenWheels::of(vehicle);
+    let driven = DrivenWheels::of_engine(vehicle);
     let period = vehicle.control.control_period_s;
     move |time, state, plant| {
         let speed = state[S::SPEED_X];
@@ -202,6 +203,7 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
             double_lane_change(scenario, vehicle, *speed_mps, follower, path, out_dir)
         }
         AnalysisSpec::CycleForward { model } => super::forward_cycle::run(scenario, vehicle, (*model).into(), out_dir),
+        AnalysisSpec::EvCycle { model } => super::ev_cycle::run(scenario, vehicle, (*model).into(), out_dir),
         AnalysisSpec::StoppingDistance { model, initial_speed_mps, duration_s, abs } => {
             super::stopping::run(scenario, vehicle, (*model).into(), *initial_speed_mps, *duration_s, *abs, out_dir)
         }

@@ -1,7 +1,7 @@
 //! A drive cycle driven forward (thesis chapter 4, Tables 4.2–4.10): the
 //! reactive PID driver (control::driver) chases the cycle's speed through
-//! the conventional driveline (sim::ConventionalDriveline), the brakes and
-//! the ABS (sim::BrakeSystem), on the vehicle plant. Reported: the
+//! the vehicle's powertrain, the brakes and the ABS (sim::run_forward), on
+//! the vehicle plant. Reported: the
 //! largest and mean |v − v_cycle| (the thesis's "velocity variation") and
 //! the fuel.
 
@@ -15,6 +15,7 @@ use crate::config::vehicle::VehicleSpec;
 use crate::plot::{Panel, Series};
 use crate::sim::run_forward_cycle;
 use crate::units;
+use crate::vehicle::Vehicle;
 
 pub(super) fn run(
     scenario: &Scenario,
@@ -23,8 +24,9 @@ pub(super) fn run(
     out_dir: &Path,
 ) -> crate::error::Result<Outcome> {
     let drive_cycle = scenario.cycle()?;
-    let forward =
-        run_forward_cycle(vehicle, &drive_cycle, model, &options(scenario, vehicle, drive_cycle.duration_s()))?;
+    let built = Vehicle::from_spec(vehicle)?;
+    let options = options(scenario, vehicle, drive_cycle.duration_s());
+    let forward = run_forward_cycle(&built, &drive_cycle, model, &options, None)?;
     let run = forward.run;
     let history = &run.history;
     let (time, speed, position) =

@@ -5,8 +5,10 @@
 
 mod acceleration;
 mod cycle_runs;
+mod drive;
 mod dynamics;
 mod engine_map;
+mod ev_cycle;
 mod forward_cycle;
 mod lane_change;
 mod report;
@@ -18,6 +20,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+pub use drive::{drive, write_drive_outputs, DriveOutcome, DriveRun, RunMode};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceOutcome, ScenarioFailure};
 pub use validation::{Tolerance, ValidationRow};
 

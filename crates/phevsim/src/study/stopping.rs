@@ -5,13 +5,14 @@
 
 use std::path::Path;
 
-use super::dynamics::{common_metrics, options, plant, slip_panel, Outcome};
+use super::dynamics::{common_metrics, options, slip_panel, Outcome};
 use super::{column, write_figure, FigureKind};
-use crate::chassis::{StateIndex as S, VehicleModel, WheelCommand};
+use crate::chassis::VehicleModel;
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
 use crate::plot::{Panel, Series};
-use crate::sim::{run_dynamic, BrakeSystem};
+use crate::sim::{run_forward, HeldPedal};
+use crate::vehicle::Vehicle;
 
 /// Speed below which the car counts as stopped, m/s.
 const AT_REST_MPS: f64 = 0.05;
@@ -25,17 +26,15 @@ pub(super) fn run(
     abs_override: Option<bool>,
     out_dir: &Path,
 ) -> crate::error::Result<Outcome> {
-    let mut plant = plant(vehicle, model)?;
-    let initial = plant.initial_state(initial_speed_mps);
-    let mut brakes = BrakeSystem::new(vehicle);
+    let mut built = Vehicle::from_spec(vehicle)?;
     if let Some(enabled) = abs_override {
-        brakes.abs.enabled = enabled;
+        built.abs.enabled = enabled;
     }
-    let period = vehicle.control.control_period_s;
-    let run = run_dynamic(&mut plant, initial, &options(scenario, vehicle, duration_s), |_, state, _| {
-        let slip = [0, 1, 2, 3].map(|wheel| state[S::SLIP_RATIO + wheel]);
-        WheelCommand { brake_torque_nm: brakes.tick(period, 1.0, &slip, state[S::SPEED_X]), ..WheelCommand::default() }
-    })?;
+    // The selector in neutral: the driveline is declutched.
+    let mut driver = HeldPedal { pedal_fraction: -1.0, neutral: true };
+    let options = options(scenario, vehicle, duration_s);
+    let forward = run_forward(&built, &mut driver, model, &options, initial_speed_mps, None)?;
+    let run = forward.run;
     let history = &run.history;
     let (time, speed, position) =
         (column(history, "time_s"), column(history, "speed_x_mps"), column(history, "position_x_m"));
@@ -47,7 +46,7 @@ pub(super) fn run(
         ("stopping_distance_m".into(), stopping_distance),
         ("stopping_time_s".into(), stopping_time),
         ("mean_deceleration_mps2".into(), initial_speed_mps * initial_speed_mps / (2.0 * stopping_distance)),
-        ("abs_releases_count".into(), f64::from(brakes.releases_count)),
+        ("abs_releases_count".into(), f64::from(forward.abs_releases_count)),
     ]);
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {

@@ -50,6 +50,17 @@ pub enum HybridMode {
     Blend,
 }
 
+impl HybridMode {
+    /// The name as a spec spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            HybridMode::Ev => "ev",
+            HybridMode::ChargeSustaining => "charge-sustaining",
+            HybridMode::Blend => "blend",
+        }
+    }
+}
+
 /// The integrated hybrid controller (eqs. 6.1–6.2) and engine on/off.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

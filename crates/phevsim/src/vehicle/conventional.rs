@@ -29,9 +29,9 @@
 //!
 //! Signs: torques positive driving forward; the throttle is in [0, 1].
 
-use crate::config::vehicle::VehicleSpec;
-use crate::control::shift_logic::{ShiftSchedule, ShiftState};
-use crate::powertrain::{EngineParams, EngineState, TorqueConverterParams, TransmissionParams};
+use super::EngineDrive;
+use crate::control::shift_logic::ShiftState;
+use crate::powertrain::EngineState;
 use crate::units::radps_from_rpm;
 
 /// Sub-steps of the engine's spin per control tick.
@@ -40,26 +40,6 @@ const SUBSTEPS: usize = 4;
 const IDLE_GOVERNOR_PER_RADPS: f64 = 0.2;
 /// Engine speed above which a closed throttle cuts the fuel, rpm.
 pub const FUEL_CUT_OFF_SPEED_RPM: f64 = 1100.0;
-
-/// The most wheel power any gear could give at `speed_mps`, W: the
-/// full-load power at the engine speed each gear gives (within idle and
-/// redline), the best of them, through the gearbox's efficiency.
-pub(crate) fn available_wheel_power_w(
-    engine: &EngineParams,
-    transmission: &TransmissionParams,
-    radius_m: f64,
-    speed_mps: f64,
-) -> f64 {
-    let wheel_radps = speed_mps / radius_m;
-    (1..=transmission.gear_count())
-        .map(|gear| {
-            let engine_radps =
-                (wheel_radps * transmission.overall_ratio(gear)).clamp(engine.idle_speed_radps, engine.redline_radps);
-            engine.full_load_torque_nm(engine_radps) * engine_radps
-        })
-        .fold(0.0, f64::max)
-        * transmission.efficiency
-}
 
 /// The driveline's discrete and continuous state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,39 +67,27 @@ pub struct DriveOutput {
 /// The driveline of a conventional vehicle.
 #[derive(Debug, Clone)]
 pub struct ConventionalDriveline {
-    pub engine: EngineParams,
-    pub converter: TorqueConverterParams,
-    pub transmission: TransmissionParams,
-    pub schedule: ShiftSchedule,
+    pub drive: EngineDrive,
     pub state: ConventionalState,
-    pub rolling_radius_m: f64,
 }
 
 impl ConventionalDriveline {
     /// At rest in first, the engine idling.
-    pub fn new(vehicle: &VehicleSpec) -> Self {
-        let engine = EngineParams::from_spec(&vehicle.engine);
+    pub fn new(drive: &EngineDrive) -> Self {
         let state = ConventionalState {
-            engine: EngineState { speed_radps: engine.idle_speed_radps },
+            engine: EngineState { speed_radps: drive.engine.idle_speed_radps },
             shift: ShiftState::default(),
             shift_remaining_s: 0.0,
             turbine_speed_radps: 0.0,
             fuel_kg: 0.0,
         };
-        ConventionalDriveline {
-            engine,
-            converter: TorqueConverterParams::from_spec(&vehicle.torque_converter),
-            transmission: TransmissionParams::from_spec(&vehicle.transmission),
-            schedule: ShiftSchedule::from_spec(&vehicle.transmission.shift_schedule, vehicle.transmission.shift_time_s),
-            state,
-            rolling_radius_m: vehicle.tires.rolling_radius_m,
-        }
+        ConventionalDriveline { drive: drive.clone(), state }
     }
 
     /// The engine's brake torque at this throttle and speed, with the idle
     /// governor, the closed-throttle fuel cut and the rev limiter.
     fn engine_torque_nm(&self, throttle: f64, speed_radps: f64) -> f64 {
-        let engine = &self.engine;
+        let engine = &self.drive.engine;
         if speed_radps >= engine.redline_radps {
             return -engine.friction_torque_nm(speed_radps);
         }
@@ -135,21 +103,20 @@ impl ConventionalDriveline {
     /// Advances one control tick of `period_s`.
     pub fn tick(&mut self, period_s: f64, throttle: f64, wheel_radps: f64, vehicle_speed_mps: f64) -> DriveOutput {
         let previous_gear = self.state.shift.gear;
-        let asked_w = self.engine.torque_at_throttle_nm(throttle, self.state.engine.speed_radps).max(0.0)
+        let asked_w = self.drive.engine.torque_at_throttle_nm(throttle, self.state.engine.speed_radps).max(0.0)
             * self.state.engine.speed_radps;
-        let available_w =
-            available_wheel_power_w(&self.engine, &self.transmission, self.rolling_radius_m, vehicle_speed_mps);
-        let demand = (asked_w * self.transmission.efficiency / available_w).clamp(0.0, 1.0);
-        self.state.shift = self.schedule.tick(self.state.shift, period_s, vehicle_speed_mps, demand);
+        let available_w = self.drive.available_wheel_power_w(vehicle_speed_mps);
+        let demand = (asked_w * self.drive.transmission.efficiency / available_w).clamp(0.0, 1.0);
+        self.state.shift = self.drive.schedule.tick(self.state.shift, period_s, vehicle_speed_mps, demand);
         if self.state.shift.gear != previous_gear {
-            self.state.shift_remaining_s = self.transmission.shift_time_s;
+            self.state.shift_remaining_s = self.drive.transmission.shift_time_s;
         }
         let gear = self.state.shift.gear;
-        let ratio = self.transmission.overall_ratio(gear);
+        let ratio = self.drive.transmission.overall_ratio(gear);
         let turbine = wheel_radps.max(0.0) * ratio;
         self.state.turbine_speed_radps = turbine;
-        let inertia = self.engine.inertia_kgm2 + self.converter.impeller_inertia_kgm2;
-        let locked = self.converter.locked_in(gear) && turbine >= self.engine.idle_speed_radps;
+        let inertia = self.drive.engine.inertia_kgm2 + self.drive.converter.impeller_inertia_kgm2;
+        let locked = self.drive.converter.locked_in(gear) && turbine >= self.drive.engine.idle_speed_radps;
         let (turbine_nm, engine_nm) = if locked {
             self.state.engine.speed_radps = turbine;
             let engine_nm = self.engine_torque_nm(throttle, turbine);
@@ -160,7 +127,7 @@ impl ConventionalDriveline {
             let mut speed = self.state.engine.speed_radps;
             // The engine and converter torques at ω_e, one evaluation each.
             let torques_at =
-                |omega: f64| (self.engine_torque_nm(throttle, omega), self.converter.torques(omega, turbine));
+                |omega: f64| (self.engine_torque_nm(throttle, omega), self.drive.converter.torques(omega, turbine));
             for _ in 0..SUBSTEPS {
                 // Explicit midpoint on the engine's spin; the midpoint's
                 // torques also give the tick's mean turbine torque.
@@ -175,18 +142,21 @@ impl ConventionalDriveline {
             (turbine_sum / SUBSTEPS as f64, engine_sum / SUBSTEPS as f64)
         };
         let mut wheel_nm = if turbine_nm >= 0.0 {
-            turbine_nm * ratio * self.transmission.efficiency
+            turbine_nm * ratio * self.drive.transmission.efficiency
         } else {
-            turbine_nm * ratio / self.transmission.efficiency
+            turbine_nm * ratio / self.drive.transmission.efficiency
         };
         if self.state.shift_remaining_s > 0.0 {
             self.state.shift_remaining_s -= period_s;
             wheel_nm = 0.0;
         }
-        let fuel_rate = self.engine.fuel_rate_kg_per_s(self.state.engine.speed_radps, engine_nm);
+        let fuel_rate = self.drive.engine.fuel_rate_kg_per_s(self.state.engine.speed_radps, engine_nm);
         self.state.fuel_kg += fuel_rate * period_s;
-        let turning =
-            if locked { inertia + self.converter.turbine_inertia_kgm2 } else { self.converter.turbine_inertia_kgm2 };
+        let turning = if locked {
+            inertia + self.drive.converter.turbine_inertia_kgm2
+        } else {
+            self.drive.converter.turbine_inertia_kgm2
+        };
         DriveOutput {
             wheel_torque_nm: wheel_nm,
             reflected_inertia_kgm2: turning * ratio * ratio,
@@ -202,7 +172,8 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn driveline() -> ConventionalDriveline {
-        ConventionalDriveline::new(&VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid"))
+        let spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        ConventionalDriveline::new(&crate::vehicle::build::engine_drive(&spec))
     }
 
     #[test]
@@ -211,13 +182,13 @@ mod tests {
         for _ in 0..500 {
             driveline.tick(0.01, 0.0, 0.0, 0.0);
         }
-        let idle = driveline.engine.idle_speed_radps;
+        let idle = driveline.drive.engine.idle_speed_radps;
         let speed = driveline.state.engine.speed_radps;
         // A proportional governor: a 2 % droop.
         assert!(speed < idle && speed > 0.98 * idle, "{speed} vs idle {idle}");
         // The wheels, held, feel the converter's stall torque times TR(0)·i·η.
         let output = driveline.tick(0.01, 0.0, 0.0, 0.0);
-        let creep = driveline.converter.torques(speed, 0.0).turbine_nm * 2.84 * 4.27 * 0.92;
+        let creep = driveline.drive.converter.torques(speed, 0.0).turbine_nm * 2.84 * 4.27 * 0.92;
         assert_relative_eq!(output.wheel_torque_nm, creep, max_relative = 0.02);
         assert!(output.fuel_rate_kg_per_s > 0.0);
     }
@@ -231,8 +202,8 @@ mod tests {
         }
         let rpm = crate::units::rpm_from_radps(driveline.state.engine.speed_radps);
         assert!((2000.0..=2300.0).contains(&rpm), "{rpm} rpm");
-        let engine_nm = driveline.engine.full_load_torque_nm(driveline.state.engine.speed_radps);
-        let pump_nm = driveline.converter.torques(driveline.state.engine.speed_radps, 0.0).pump_nm;
+        let engine_nm = driveline.drive.engine.full_load_torque_nm(driveline.state.engine.speed_radps);
+        let pump_nm = driveline.drive.converter.torques(driveline.state.engine.speed_radps, 0.0).pump_nm;
         assert_relative_eq!(engine_nm, pump_nm, max_relative = 0.01);
     }
 

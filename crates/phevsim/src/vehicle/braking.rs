@@ -2,7 +2,6 @@
 //! under the ABS (control::abs), advanced together at the control tick.
 
 use crate::brakes::{BrakeParams, BrakeState};
-use crate::config::vehicle::VehicleSpec;
 use crate::control::abs::{Abs, AbsPhase, AbsWheel};
 
 /// Brakes, ABS and their states.
@@ -17,10 +16,10 @@ pub struct BrakeSystem {
 }
 
 impl BrakeSystem {
-    pub fn new(vehicle: &VehicleSpec) -> Self {
+    pub fn new(brakes: &BrakeParams, abs: Abs) -> Self {
         BrakeSystem {
-            brakes: BrakeParams::from_spec(&vehicle.brakes),
-            abs: Abs::from_spec(&vehicle.brakes.abs),
+            brakes: brakes.clone(),
+            abs,
             pressure: BrakeState::default(),
             wheels: [AbsWheel::default(); 4],
             releases_count: 0,

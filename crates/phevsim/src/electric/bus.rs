@@ -1,0 +1,412 @@
+//! The electrical bus: the battery on the bus directly, the ultracapacitor
+//! behind the DC/DC converter, and a resistor bank for what neither can
+//! take. The motor's inverter draws from it (or feeds it) a power at its
+//! DC terminals; the bus says how that power is met.
+//!
+//! Limits first, then the split: [`BusParams::limits`] gives the most the
+//! bus can give and take over the next interval, and [`BusParams::split`]
+//! shares one demand between the sources by the peaking-power-source
+//! strategy. This module has the thesis's "optimal" PPS control (section
+//! 6.3.3, D27): discharging, the battery supplies up to its current and
+//! power limits and the ultracapacitor the rest; regenerating, the
+//! ultracapacitor takes what it can first, then the battery, and the
+//! resistor bank the surplus.
+//!
+//! [`BusParams::advance`] integrates the sources over the interval with
+//! their currents held: the battery's SOC by eq. 2.3, the ultracapacitor's
+//! voltage by the closed form of eq. 5.1 under a constant current (eq. 5.2).
+//!
+//! Signs: power and current positive discharging (out of a source, into
+//! the motor); a demand is positive when the motor draws.
+
+use super::{BatteryParams, BatteryState, DcDcParams, UltracapacitorParams, UltracapacitorState};
+
+/// The ultracapacitor and its converter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeakingSource {
+    pub converter: DcDcParams,
+    pub ultracapacitor: UltracapacitorParams,
+}
+
+/// The bus's components.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BusParams {
+    pub battery: BatteryParams,
+    pub peaking: Option<PeakingSource>,
+}
+
+/// The energy the sources store.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BusState {
+    pub battery: BatteryState,
+    /// `None` without an ultracapacitor.
+    pub ultracapacitor: Option<UltracapacitorState>,
+}
+
+impl BusState {
+    /// The ultracapacitor's SOC, V_c/V_max (D27), or 0 without one.
+    pub fn ultracapacitor_soc(&self, bus: &BusParams) -> f64 {
+        match (self.ultracapacitor, &bus.peaking) {
+            (Some(state), Some(peaking)) => state.voltage_v / peaking.ultracapacitor.max_voltage_v,
+            _ => 0.0,
+        }
+    }
+}
+
+/// What the bus can give (discharge) and take (charge) at the motor's
+/// terminals over the next interval, W, both ≥ 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BusLimits {
+    pub battery_discharge_w: f64,
+    pub battery_charge_w: f64,
+    /// At the bus side of the converter.
+    pub ultracapacitor_discharge_w: f64,
+    pub ultracapacitor_charge_w: f64,
+}
+
+impl BusLimits {
+    pub fn discharge_w(&self) -> f64 {
+        self.battery_discharge_w + self.ultracapacitor_discharge_w
+    }
+
+    /// What the storage accepts; the resistor bank takes the rest.
+    pub fn charge_w(&self) -> f64 {
+        self.battery_charge_w + self.ultracapacitor_charge_w
+    }
+}
+
+/// How one demand was met.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BusFlow {
+    /// The motor's demand, W.
+    pub demand_w: f64,
+    pub battery_current_a: f64,
+    /// At the battery's terminals, which are the bus.
+    pub battery_power_w: f64,
+    pub ultracapacitor_current_a: f64,
+    /// At the ultracapacitor's terminals.
+    pub ultracapacitor_power_w: f64,
+    /// Lost in the converter, W, ≥ 0.
+    pub converter_loss_w: f64,
+    /// Burnt in the resistor bank, W, ≥ 0.
+    pub resistor_power_w: f64,
+    /// Demand the sources could not give, W, ≥ 0.
+    pub unmet_power_w: f64,
+}
+
+/// Energy and charge accounts over a run, per source. Energies in J,
+/// charges in C, each positive out of the source.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BusAccounts {
+    /// ∫U_oc·I dt: the pack's chemical energy out, net.
+    pub battery_internal_energy_j: f64,
+    pub battery_terminal_energy_j: f64,
+    /// Internal resistance I²R, J.
+    pub battery_resistance_loss_j: f64,
+    /// Charge put in but not stored ((1 − η_c) of it), as energy at U_oc, J.
+    pub battery_coulombic_loss_j: f64,
+    pub battery_charge_c: f64,
+    /// −Δ(½·C·V_c²) over the run: stored energy out, net.
+    pub ultracapacitor_internal_energy_j: f64,
+    pub ultracapacitor_terminal_energy_j: f64,
+    /// Series resistance i²R, J.
+    pub ultracapacitor_resistance_loss_j: f64,
+    /// Leakage through R_L, J.
+    pub ultracapacitor_leakage_loss_j: f64,
+    pub ultracapacitor_charge_c: f64,
+    pub converter_loss_j: f64,
+    pub resistor_energy_j: f64,
+    pub unmet_energy_j: f64,
+    /// Energy the motor fed back into the bus, J (≥ 0).
+    pub regenerated_energy_j: f64,
+    /// Energy the motor drew, J (≥ 0).
+    pub drawn_energy_j: f64,
+}
+
+impl BusAccounts {
+    /// Net energy delivered to the motor's terminals, J.
+    pub fn delivered_energy_j(&self) -> f64 {
+        self.drawn_energy_j - self.regenerated_energy_j
+    }
+
+    /// Every loss between the sources' stored energy and the motor's
+    /// terminals, J.
+    pub fn losses_j(&self) -> f64 {
+        self.battery_resistance_loss_j
+            + self.battery_coulombic_loss_j
+            + self.ultracapacitor_resistance_loss_j
+            + self.ultracapacitor_leakage_loss_j
+            + self.converter_loss_j
+            + self.resistor_energy_j
+    }
+}
+
+/// The battery's terminal power at a current, W.
+fn battery_power_w(battery: &BatteryParams, soc: f64, current_a: f64) -> f64 {
+    battery.terminal_voltage_v(soc, current_a) * current_a
+}
+
+impl BusParams {
+    /// What each source can give and take over `interval_s` from `state`.
+    /// The battery stays inside [soc_min, soc_max] and its current and power
+    /// limits; the ultracapacitor inside [floor, V_max] and its power limit,
+    /// and the converter inside its own.
+    pub fn limits(&self, state: &BusState, interval_s: f64) -> BusLimits {
+        let battery = &self.battery;
+        let soc = state.battery.soc;
+        let mut limits = BusLimits::default();
+        if soc > battery.soc_min {
+            // The pack delivers at most V²/(4R); past that current the power falls.
+            let resistance = battery.resistance_ohm(soc, 1.0);
+            let best_current = battery.open_circuit_voltage_v(soc) / (2.0 * resistance);
+            let current = battery.max_discharge_current_a.min(best_current);
+            limits.battery_discharge_w = battery_power_w(battery, soc, current).min(battery.max_power_w);
+        }
+        if soc < battery.soc_max {
+            let power = -battery_power_w(battery, soc, -battery.max_charge_current_a);
+            limits.battery_charge_w = power.min(battery.max_power_w);
+        }
+        if let (Some(peaking), Some(uc_state)) = (&self.peaking, state.ultracapacitor) {
+            let (uc, converter) = (&peaking.ultracapacitor, &peaking.converter);
+            let voltage = uc_state.voltage_v;
+            let floor = uc.min_voltage_fraction * uc.max_voltage_v;
+            let terminal_cap = uc.max_power_w.min(converter.max_power_w);
+            // Currents that reach the floor or V_max by the end of the interval.
+            let discharge_current = ((voltage - floor) * uc.capacitance_f / interval_s).max(0.0);
+            let best_current = voltage / (2.0 * uc.series_resistance_ohm.max(1e-12));
+            let current = discharge_current.min(best_current);
+            let terminal = (uc.terminal_voltage_v(&uc_state, current) * current).clamp(0.0, terminal_cap);
+            limits.ultracapacitor_discharge_w = terminal * converter.efficiency;
+            let charge_current = ((uc.max_voltage_v - voltage) * uc.capacitance_f / interval_s).max(0.0);
+            let terminal_in = (uc.terminal_voltage_v(&uc_state, -charge_current) * charge_current).min(terminal_cap);
+            limits.ultracapacitor_charge_w = terminal_in / converter.efficiency;
+        }
+        limits
+    }
+
+    /// Shares `demand_w` between the sources, battery first (section 6.3.3):
+    /// the battery gives up to its limit and the ultracapacitor the rest;
+    /// regeneration fills the ultracapacitor first, then the battery, and
+    /// the resistor bank burns the surplus. `limits` are this state's.
+    pub fn split(&self, state: &BusState, limits: &BusLimits, demand_w: f64) -> BusFlow {
+        let mut flow = BusFlow { demand_w, ..BusFlow::default() };
+        let (battery_bus_w, peaking_bus_w) = if demand_w >= 0.0 {
+            let battery = demand_w.min(limits.battery_discharge_w);
+            let peaking = (demand_w - battery).min(limits.ultracapacitor_discharge_w);
+            flow.unmet_power_w = demand_w - battery - peaking;
+            (battery, peaking)
+        } else {
+            let accepted = -demand_w;
+            let peaking = accepted.min(limits.ultracapacitor_charge_w);
+            let battery = (accepted - peaking).min(limits.battery_charge_w);
+            flow.resistor_power_w = accepted - peaking - battery;
+            (-battery, -peaking)
+        };
+        let soc = state.battery.soc;
+        if battery_bus_w != 0.0 {
+            // Within the limits the current always exists; the fallback is the
+            // linear estimate for an edge the root-finder rounds away.
+            let current = self
+                .battery
+                .current_for_power_a(soc, battery_bus_w)
+                .unwrap_or(battery_bus_w / self.battery.open_circuit_voltage_v(soc));
+            flow.battery_current_a = current;
+            flow.battery_power_w = battery_bus_w;
+        }
+        if let (Some(peaking), Some(uc_state), true) = (&self.peaking, state.ultracapacitor, peaking_bus_w != 0.0) {
+            let efficiency = peaking.converter.efficiency;
+            let terminal = if peaking_bus_w > 0.0 { peaking_bus_w / efficiency } else { peaking_bus_w * efficiency };
+            let current = peaking
+                .ultracapacitor
+                .current_for_power_a(&uc_state, terminal)
+                .unwrap_or(terminal / uc_state.voltage_v);
+            flow.ultracapacitor_current_a = current;
+            flow.ultracapacitor_power_w = terminal;
+            flow.converter_loss_w = (terminal - peaking_bus_w).abs();
+        }
+        flow
+    }
+
+    /// The state after `interval_s` with the flow's currents held, and the
+    /// accounts updated.
+    pub fn advance(&self, state: &BusState, flow: &BusFlow, interval_s: f64, accounts: &mut BusAccounts) -> BusState {
+        let battery = &self.battery;
+        let (soc, current) = (state.battery.soc, flow.battery_current_a);
+        let soc_next = soc + battery.soc_rate_per_s(current) * interval_s;
+        let open_circuit = battery.open_circuit_voltage_v(soc);
+        let resistance_loss = battery.resistance_ohm(soc, current) * current * current * interval_s;
+        let stored_charge = -(soc_next - soc) * battery.capacity_c;
+        accounts.battery_charge_c += current * interval_s;
+        accounts.battery_internal_energy_j += open_circuit * current * interval_s;
+        accounts.battery_terminal_energy_j += flow.battery_power_w * interval_s;
+        accounts.battery_resistance_loss_j += resistance_loss;
+        accounts.battery_coulombic_loss_j += open_circuit * (stored_charge - current * interval_s);
+        let ultracapacitor = match (&self.peaking, state.ultracapacitor) {
+            (Some(peaking), Some(uc_state)) => {
+                let uc = &peaking.ultracapacitor;
+                let current = flow.ultracapacitor_current_a;
+                // Eq. 5.2 with i held: V_c(t) = (V_c0 + i·R_L)·e^(−t/τ) − i·R_L.
+                let (leakage, tau) = (uc.leakage_resistance_ohm, uc.leakage_resistance_ohm * uc.capacitance_f);
+                let voltage = (uc_state.voltage_v + current * leakage) * (-interval_s / tau).exp() - current * leakage;
+                let next = UltracapacitorState { voltage_v: voltage };
+                let stored_out = uc.energy_j(&uc_state) - uc.energy_j(&next);
+                let mean_voltage = 0.5 * (uc_state.voltage_v + voltage);
+                let resistance_loss = uc.series_resistance_ohm * current * current * interval_s;
+                accounts.ultracapacitor_charge_c += current * interval_s;
+                accounts.ultracapacitor_internal_energy_j += stored_out;
+                accounts.ultracapacitor_terminal_energy_j += flow.ultracapacitor_power_w * interval_s;
+                accounts.ultracapacitor_resistance_loss_j += resistance_loss;
+                // ∫V_c²/R_L dt over the interval, by the mean voltage.
+                accounts.ultracapacitor_leakage_loss_j += mean_voltage * mean_voltage / leakage * interval_s;
+                accounts.converter_loss_j += flow.converter_loss_w * interval_s;
+                Some(next)
+            }
+            _ => None,
+        };
+        accounts.resistor_energy_j += flow.resistor_power_w * interval_s;
+        accounts.unmet_energy_j += flow.unmet_power_w * interval_s;
+        let delivered = flow.demand_w - flow.unmet_power_w;
+        if delivered >= 0.0 {
+            accounts.drawn_energy_j += delivered * interval_s;
+        } else {
+            accounts.regenerated_energy_j -= delivered * interval_s;
+        }
+        BusState { battery: BatteryState { soc: soc_next }, ultracapacitor }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::vehicle::VehicleSpec;
+    use crate::vehicle::build;
+    use approx::assert_relative_eq;
+
+    fn bus() -> BusParams {
+        let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        build::bus(&spec).expect("valid").expect("a bus")
+    }
+
+    fn full(bus: &BusParams) -> BusState {
+        BusState {
+            battery: BatteryState { soc: 0.9 },
+            ultracapacitor: bus
+                .peaking
+                .as_ref()
+                .map(|p| UltracapacitorState { voltage_v: p.ultracapacitor.max_voltage_v }),
+        }
+    }
+
+    #[test]
+    fn the_battery_gives_up_to_its_power_limit_and_the_ultracapacitor_the_rest() {
+        let bus = bus();
+        let state = full(&bus);
+        let limits = bus.limits(&state, 0.01);
+        // Table A.1: 27.3 kW; 100 A at about 3.9 V a cell lands just below it.
+        assert!(limits.battery_discharge_w <= 27_300.0 + 1e-9);
+        assert!(limits.battery_discharge_w > 25_000.0, "{}", limits.battery_discharge_w);
+        // The ultracapacitor through the 98 % converter, within 65.7 kW.
+        assert_relative_eq!(limits.ultracapacitor_discharge_w, 65_700.0 * 0.98, max_relative = 1e-9);
+        let flow = bus.split(&state, &limits, 50_000.0);
+        assert_relative_eq!(flow.battery_power_w, limits.battery_discharge_w, max_relative = 1e-12);
+        assert_relative_eq!(
+            flow.ultracapacitor_power_w * 0.98,
+            50_000.0 - limits.battery_discharge_w,
+            max_relative = 1e-9
+        );
+        assert_eq!(flow.unmet_power_w, 0.0);
+        // Beyond both, the rest is unmet.
+        let flow = bus.split(&state, &limits, 200_000.0);
+        assert_relative_eq!(flow.unmet_power_w, 200_000.0 - limits.discharge_w(), max_relative = 1e-9);
+        // Below the battery's limit the ultracapacitor rests.
+        let flow = bus.split(&state, &limits, 10_000.0);
+        assert_eq!(flow.ultracapacitor_current_a, 0.0);
+        assert_relative_eq!(
+            bus.battery.terminal_voltage_v(0.9, flow.battery_current_a) * flow.battery_current_a,
+            10_000.0,
+            max_relative = 1e-9
+        );
+    }
+
+    #[test]
+    fn regeneration_fills_the_ultracapacitor_then_the_battery_then_the_resistor() {
+        let bus = bus();
+        let mut state = full(&bus);
+        let peaking = bus.peaking.as_ref().expect("ultracapacitor");
+        state.ultracapacitor = Some(UltracapacitorState { voltage_v: 0.8 * peaking.ultracapacitor.max_voltage_v });
+        let limits = bus.limits(&state, 0.01);
+        let flow = bus.split(&state, &limits, -20_000.0);
+        assert!(flow.ultracapacitor_current_a < 0.0 && flow.battery_current_a == 0.0);
+        // Full ultracapacitor: the battery takes it, up to its charge limit.
+        let state = full(&bus);
+        let limits = bus.limits(&state, 0.01);
+        assert_eq!(limits.ultracapacitor_charge_w, 0.0);
+        let flow = bus.split(&state, &limits, -150_000.0);
+        assert_relative_eq!(-flow.battery_power_w, limits.battery_charge_w, max_relative = 1e-9);
+        assert_relative_eq!(flow.resistor_power_w, 150_000.0 - limits.battery_charge_w, max_relative = 1e-9);
+        // At SOC max the battery takes nothing.
+        let top = BusState { battery: BatteryState { soc: 1.0 }, ..state };
+        assert_eq!(bus.limits(&top, 0.01).battery_charge_w, 0.0);
+        let bottom = BusState { battery: BatteryState { soc: bus.battery.soc_min }, ..state };
+        assert_eq!(bus.limits(&bottom, 0.01).battery_discharge_w, 0.0);
+    }
+
+    #[test]
+    fn the_ultracapacitor_never_goes_below_its_floor() {
+        let bus = bus();
+        let mut state = full(&bus);
+        let mut accounts = BusAccounts::default();
+        let uc = &bus.peaking.as_ref().expect("ultracapacitor").ultracapacitor;
+        let floor = uc.min_voltage_fraction * uc.max_voltage_v;
+        let tau = uc.leakage_resistance_ohm * uc.capacitance_f;
+        for tick in 1..=20_000 {
+            let limits = bus.limits(&state, 0.01);
+            let flow = bus.split(&state, &limits, 80_000.0);
+            state = bus.advance(&state, &flow, 0.01, &mut accounts);
+            let voltage = state.ultracapacitor.expect("ultracapacitor").voltage_v;
+            // At the floor it gives nothing more; only its own leakage lowers it.
+            let leaked_floor = floor * (-f64::from(tick) * 0.01 / tau).exp();
+            assert!(voltage >= leaked_floor - 1e-9, "{voltage} V below {leaked_floor}");
+            assert!(state.battery.soc >= bus.battery.soc_min - 1e-4);
+        }
+        assert!(accounts.unmet_energy_j > 0.0);
+    }
+
+    #[test]
+    fn charge_is_conserved_across_the_converter_and_energy_across_the_bus() {
+        // A mixed demand: the bus-side energy plus every loss equals the
+        // stored energy the sources gave up, and each source's charge is the
+        // change in what it stores.
+        let bus = bus();
+        let start = BusState {
+            battery: BatteryState { soc: 0.7 },
+            ultracapacitor: Some(UltracapacitorState { voltage_v: 190.0 }),
+        };
+        let mut state = start;
+        let mut accounts = BusAccounts::default();
+        for tick in 0..6000 {
+            let demand = 45_000.0 * (f64::from(tick) * 0.01 * 0.3).sin() + 5000.0;
+            let limits = bus.limits(&state, 0.01);
+            let flow = bus.split(&state, &limits, demand);
+            state = bus.advance(&state, &flow, 0.01, &mut accounts);
+        }
+        let stored_battery = bus.battery.energy_j(state.battery.soc, start.battery.soc);
+        let uc = &bus.peaking.as_ref().expect("ultracapacitor").ultracapacitor;
+        let stored_uc =
+            uc.energy_j(&start.ultracapacitor.expect("uc")) - uc.energy_j(&state.ultracapacitor.expect("uc"));
+        let out = stored_battery + stored_uc;
+        let accounted = accounts.delivered_energy_j() + accounts.losses_j();
+        assert_relative_eq!(out, accounted, max_relative = 2e-3);
+        // The ultracapacitor's charge out is C·ΔV plus the leakage's.
+        let voltage_drop = start.ultracapacitor.expect("uc").voltage_v - state.ultracapacitor.expect("uc").voltage_v;
+        let leak_c = accounts.ultracapacitor_leakage_loss_j / 190.0;
+        assert_relative_eq!(
+            accounts.ultracapacitor_charge_c + leak_c,
+            uc.capacitance_f * voltage_drop,
+            max_relative = 0.02
+        );
+        // Converter: the bus-side energy is η of the terminal's one way, 1/η the other.
+        assert!(accounts.converter_loss_j > 0.0);
+        assert!(accounts.ultracapacitor_terminal_energy_j.abs() > 0.0);
+    }
+}

@@ -1,0 +1,194 @@
+//! Typed records: a run's recorded signals as a struct whose field names
+//! are its columns, each ending in its unit ([`record!`]). A [`Recorder`]
+//! keeps one row per output instant in storage sized before the run, and is
+//! read back by field ([`Recorder::series`]) rather than by column name or
+//! position, so a renamed signal is a compile error, not an empty column.
+
+use std::io::Write;
+
+use super::History;
+use crate::error::{Error, Result};
+
+/// A row of recorded signals.
+pub trait Record: Copy + Default {
+    /// Field names in declaration order: the columns after `time_s`.
+    const COLUMNS: &'static [&'static str];
+    /// The field values, in the order of [`Record::COLUMNS`].
+    fn write_values(&self, out: &mut Vec<f64>);
+}
+
+/// Declares a record struct of `f64` fields and its [`Record`] table.
+#[macro_export]
+macro_rules! record {
+    ($(#[$meta:meta])* pub struct $name:ident { $($(#[$field_meta:meta])* pub $field:ident: f64,)* }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, Default, PartialEq)]
+        pub struct $name { $($(#[$field_meta])* pub $field: f64,)* }
+
+        impl $crate::results::Record for $name {
+            const COLUMNS: &'static [&'static str] = &[$(stringify!($field)),*];
+            fn write_values(&self, out: &mut Vec<f64>) {
+                $(out.push(self.$field);)*
+            }
+        }
+    };
+}
+
+/// The largest number of rows a run may ask for (a day at 100 Hz).
+pub const MAX_ROWS: usize = 8_640_000;
+
+/// Rows of one record type with their times, preallocated for the run and
+/// decimated to the output interval.
+#[derive(Debug, Clone)]
+pub struct Recorder<R: Record> {
+    time_s: Vec<f64>,
+    rows: Vec<R>,
+    output_interval_s: f64,
+    next_output_time_s: f64,
+}
+
+impl<R: Record> Recorder<R> {
+    /// Room for a run of `duration_s` recorded every `output_interval_s`.
+    /// `interval_key` names the option that set the interval, for errors.
+    pub fn new(duration_s: f64, output_interval_s: f64, interval_key: &str) -> Result<Self> {
+        // The names are checked as History checks them.
+        let names: Vec<&str> = std::iter::once("time_s").chain(R::COLUMNS.iter().copied()).collect();
+        History::check_names(&names)?;
+        if !(output_interval_s.is_finite() && output_interval_s > 0.0) {
+            return Err(Error::invalid(interval_key, output_interval_s, "must be > 0"));
+        }
+        if !(duration_s.is_finite() && duration_s >= 0.0) {
+            return Err(Error::invalid("duration_s", duration_s, "must be finite and >= 0"));
+        }
+        let rows = (duration_s / output_interval_s).ceil() + 2.0;
+        if rows > MAX_ROWS as f64 {
+            return Err(Error::invalid(
+                interval_key,
+                output_interval_s,
+                format!("asks for {rows:.0} rows over {duration_s} s; at most {MAX_ROWS} are kept"),
+            ));
+        }
+        let capacity = rows as usize;
+        Ok(Recorder {
+            time_s: Vec::with_capacity(capacity),
+            rows: Vec::with_capacity(capacity),
+            output_interval_s,
+            next_output_time_s: f64::NEG_INFINITY,
+        })
+    }
+
+    /// Whether a row offered at `time_s` would be kept.
+    pub fn is_due(&self, time_s: f64) -> bool {
+        time_s >= self.next_output_time_s - 1e-9 * self.output_interval_s.max(time_s.abs())
+    }
+
+    /// Offers a row; it is kept if due. Never allocates within capacity.
+    pub fn record(&mut self, time_s: f64, row: R) -> bool {
+        if !self.is_due(time_s) || self.rows.len() == self.rows.capacity() {
+            return false;
+        }
+        self.time_s.push(time_s);
+        self.rows.push(row);
+        let base = if self.next_output_time_s.is_finite() { self.next_output_time_s } else { time_s };
+        self.next_output_time_s = base + self.output_interval_s;
+        true
+    }
+
+    /// Records `row` whatever the interval (a run's last instant).
+    pub fn record_final(&mut self, time_s: f64, row: R) {
+        if self.time_s.last() != Some(&time_s) {
+            self.next_output_time_s = f64::NEG_INFINITY;
+            self.record(time_s, row);
+        }
+    }
+
+    pub fn time_s(&self) -> &[f64] {
+        &self.time_s
+    }
+
+    pub fn rows(&self) -> &[R] {
+        &self.rows
+    }
+
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    pub fn last(&self) -> Option<&R> {
+        self.rows.last()
+    }
+
+    /// One signal over the run, by field.
+    pub fn series(&self, field: impl Fn(&R) -> f64) -> Vec<f64> {
+        self.rows.iter().map(field).collect()
+    }
+
+    /// As CSV with unit-suffixed headers.
+    pub fn write_csv(&self, writer: &mut dyn Write) -> std::io::Result<()> {
+        let mut csv_writer = csv::Writer::from_writer(writer);
+        csv_writer.write_field("time_s")?;
+        csv_writer.write_record(R::COLUMNS)?;
+        let mut values = Vec::with_capacity(R::COLUMNS.len());
+        for (time, row) in self.time_s.iter().zip(&self.rows) {
+            values.clear();
+            row.write_values(&mut values);
+            csv_writer.write_field(time.to_string())?;
+            csv_writer.write_record(values.iter().map(|value| value.to_string()))?;
+        }
+        csv_writer.flush()
+    }
+
+    /// The rows as a [`History`] of named columns (for the report's
+    /// generic writers and figures).
+    pub fn to_history(&self) -> Result<History> {
+        let names: Vec<&str> = std::iter::once("time_s").chain(R::COLUMNS.iter().copied()).collect();
+        let mut history = History::new(&names, self.len() as f64, 1.0)?;
+        let mut values = Vec::with_capacity(R::COLUMNS.len());
+        for (index, row) in self.rows.iter().enumerate() {
+            values.clear();
+            row.write_values(&mut values);
+            history.push_row(self.time_s[index], &values);
+        }
+        Ok(history)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    crate::record! {
+        /// A test row.
+        pub struct Sample {
+            pub speed_mps: f64,
+            pub battery_soc: f64,
+        }
+    }
+
+    #[test]
+    fn columns_come_from_the_fields_and_rows_are_decimated() {
+        assert_eq!(Sample::COLUMNS, &["speed_mps", "battery_soc"]);
+        let mut recorder: Recorder<Sample> = Recorder::new(1.0, 0.1, "outputs.output_interval_s").expect("valid");
+        for tick in 0..=100 {
+            let time = f64::from(tick) * 0.01;
+            recorder.record(time, Sample { speed_mps: time, battery_soc: 1.0 - time });
+        }
+        assert_eq!(recorder.len(), 11);
+        assert_eq!(recorder.series(|row| row.speed_mps)[3], recorder.time_s()[3]);
+        let mut text = Vec::new();
+        recorder.write_csv(&mut text).expect("writes");
+        let text = String::from_utf8(text).expect("utf-8");
+        assert!(text.starts_with("time_s,speed_mps,battery_soc\n0,0,1\n"), "{text}");
+    }
+
+    #[test]
+    fn an_impossible_row_count_is_an_input_error_naming_the_key() {
+        let error = Recorder::<Sample>::new(1000.0, 1e-9, "outputs.output_interval_s").expect_err("refused");
+        assert!(error.is_input_error());
+        assert!(error.to_string().starts_with("outputs.output_interval_s = 0.000000001"), "{error}");
+    }
+}

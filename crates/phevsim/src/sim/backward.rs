@@ -1,0 +1,284 @@
+//! The backward quasi-static run of any vehicle: the cycle's speed is met
+//! exactly where the powertrain can, and the wheel torque it takes is pushed
+//! back through the powertrain at the cycle's own time step (the thesis's
+//! range simulator, Fig. 5.2, and FASTSim's method).
+//!
+//! In each interval [t_i, t_i+1], at the mean speed v̄ and the acceleration
+//! a = Δv/Δt, the wheel torque is T_w = F·r with F the road load (aero,
+//! rolling, grade, inertia with the wheels' rotating mass; cycle::RoadLoad).
+//! Then, by layout:
+//! - conventional: the shift logic picks the gear from v̄ and the driver's
+//!   pedal, the wheel power asked over the most any gear could give at v̄, one
+//!   tick per interval; when the engine cannot make the torque, lower gears
+//!   are tried (kick-down); the engine's point and fuel follow
+//!   (vehicle::EngineDrive); braking, the friction brakes take the torque;
+//! - through the road, EV mode: the engine is off and declutched; the rear
+//!   motor gives T_w within its envelope and what the bus can give
+//!   (vehicle::MotorDrive, electric::bus), regenerates within what the bus
+//!   accepts above its minimum speed, and the friction brakes take the rest.
+//!
+//! Demand beyond what the powertrain can give is capped and counted as
+//! unmet time. Nothing here allocates after the recorder is made.
+
+use crate::cycle::{self, DriveCycle};
+use crate::electric::{BusAccounts, BusFlow, BusParams, BusState};
+use crate::error::Result;
+use crate::results::Recorder;
+use crate::vehicle::{EngineDrive, MotorDrive, MotorOperatingPoint, Powertrain, Vehicle};
+
+use crate::control::shift_logic::ShiftState;
+
+crate::record! {
+    /// One row per cycle interval, at its start.
+    pub struct BackwardRecord {
+        pub speed_mps: f64,
+        pub acceleration_mps2: f64,
+        pub wheel_torque_nm: f64,
+        pub gear_index: f64,
+        pub engine_speed_radps: f64,
+        pub engine_torque_nm: f64,
+        pub throttle_fraction: f64,
+        pub converter_speed_ratio: f64,
+        pub fuel_rate_kg_per_s: f64,
+        pub fuel_used_kg: f64,
+        pub motor_speed_radps: f64,
+        pub motor_torque_nm: f64,
+        pub motor_electrical_power_w: f64,
+        pub friction_brake_power_w: f64,
+        pub unmet_power_w: f64,
+        pub battery_soc: f64,
+        pub ultracapacitor_soc: f64,
+        pub battery_current_a: f64,
+        pub battery_power_w: f64,
+        pub ultracapacitor_current_a: f64,
+        pub distance_m: f64,
+    }
+}
+
+/// Where the stored energy starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InitialCharge {
+    pub battery_soc: f64,
+    /// V_c/V_max.
+    pub ultracapacitor_soc: f64,
+}
+
+impl InitialCharge {
+    /// Both sources full: the battery at its SOC_max, the ultracapacitor at
+    /// V_max (the thesis's chapter 7 starts).
+    pub fn full(bus: &BusParams) -> Self {
+        InitialCharge { battery_soc: bus.battery.soc_max, ultracapacitor_soc: 1.0 }
+    }
+
+    pub fn state(&self, bus: &BusParams) -> BusState {
+        BusState {
+            battery: crate::electric::BatteryState { soc: self.battery_soc },
+            ultracapacitor: bus.peaking.as_ref().map(|peaking| crate::electric::UltracapacitorState {
+                voltage_v: self.ultracapacitor_soc * peaking.ultracapacitor.max_voltage_v,
+            }),
+        }
+    }
+}
+
+/// The electrical side of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElectricalRun {
+    pub start: BusState,
+    pub end: BusState,
+    pub accounts: BusAccounts,
+    /// ∫T·ω dt at the motor's air gap, J (net: motoring less generating).
+    pub motor_air_gap_work_j: f64,
+    /// ∫(P_dc − T·ω) dt: the motor's and inverter's electrical losses, J.
+    pub motor_loss_j: f64,
+}
+
+/// What a backward run found.
+#[derive(Debug, Clone)]
+pub struct BackwardRun {
+    pub records: Recorder<BackwardRecord>,
+    pub fuel_kg: f64,
+    pub distance_m: f64,
+    /// Time in which the powertrain could not give the torque asked, s.
+    pub unmet_time_s: f64,
+    /// Engine work out and the fuel's heat in, over the positive-work
+    /// intervals, J.
+    pub engine_work_j: f64,
+    pub fuel_energy_j: f64,
+    /// Energy the friction brakes took at the wheels, J.
+    pub friction_brake_energy_j: f64,
+    pub electrical: Option<ElectricalRun>,
+}
+
+/// Runs `vehicle` backward over `drive_cycle`. `charge` sets where a
+/// hybrid's stored energy starts (default: full).
+pub fn run_backward(vehicle: &Vehicle, drive_cycle: &DriveCycle, charge: Option<InitialCharge>) -> Result<BackwardRun> {
+    vehicle.powertrain.check_supported(&vehicle.name, "backward")?;
+    // One row per interval: record every one.
+    let records = Recorder::new(drive_cycle.duration_s(), drive_cycle.shortest_step_s(), "cycle time step")?;
+    let mut run = BackwardRun {
+        records,
+        fuel_kg: 0.0,
+        distance_m: 0.0,
+        unmet_time_s: 0.0,
+        engine_work_j: 0.0,
+        fuel_energy_j: 0.0,
+        friction_brake_energy_j: 0.0,
+        electrical: None,
+    };
+    match &vehicle.powertrain {
+        Powertrain::Conventional { engine } => conventional(vehicle, engine, drive_cycle, &mut run),
+        Powertrain::ThroughTheRoad { motor, bus, .. } => {
+            let start = charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus);
+            electric(vehicle, motor, bus, start, drive_cycle, &mut run);
+        }
+    }
+    Ok(run)
+}
+
+fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle, run: &mut BackwardRun) {
+    let mut shift = ShiftState::default();
+    let radius = drive.rolling_radius_m;
+    for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
+        let speed = interval.mean_speed_mps;
+        let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius } else { 0.0 };
+        let pedal = (interval.wheel_power_w / drive.available_wheel_power_w(speed)).clamp(0.0, 1.0);
+        shift = drive.schedule.tick(shift, interval.step_s, speed, pedal);
+        // Driving, the engine's wheels turn faster than the road by their slip.
+        let slip = vehicle.slip_ratio(&drive.wheels, wheel_nm.max(0.0) / radius, interval.acceleration_mps2);
+        let wheel_speed = speed * (1.0 + slip);
+        let point = if wheel_nm > 0.0 {
+            let scheduled = drive.driving(shift.gear, wheel_nm, wheel_speed, interval.acceleration_mps2);
+            if scheduled.met {
+                scheduled
+            } else {
+                // Kick-down: the highest lower gear that makes the torque.
+                let lower = (1..shift.gear)
+                    .rev()
+                    .map(|gear| drive.driving(gear, wheel_nm, wheel_speed, interval.acceleration_mps2))
+                    .find(|point| point.met);
+                match lower {
+                    Some(point) => {
+                        shift = ShiftState { gear: point.gear, time_in_gear_s: 0.0 };
+                        point
+                    }
+                    None => scheduled,
+                }
+            }
+        } else {
+            drive.not_driving(shift.gear, speed)
+        };
+        let engine = &drive.engine;
+        let fuel_rate = engine.fuel_rate_kg_per_s(point.engine_speed_radps, point.engine_torque_nm);
+        run.fuel_kg += fuel_rate * interval.step_s;
+        if !point.met {
+            run.unmet_time_s += interval.step_s;
+        }
+        let engine_power = point.engine_torque_nm * point.engine_speed_radps;
+        if engine_power > 0.0 {
+            run.engine_work_j += engine_power * interval.step_s;
+            run.fuel_energy_j += fuel_rate * interval.step_s * engine.lower_heating_value_j_per_kg;
+        }
+        let friction_power = (-interval.wheel_power_w).max(0.0);
+        run.friction_brake_energy_j += friction_power * interval.step_s;
+        run.records.record(
+            interval.start_time_s,
+            BackwardRecord {
+                speed_mps: speed,
+                acceleration_mps2: interval.acceleration_mps2,
+                wheel_torque_nm: wheel_nm,
+                gear_index: point.gear as f64,
+                engine_speed_radps: point.engine_speed_radps,
+                engine_torque_nm: point.engine_torque_nm,
+                throttle_fraction: drive.throttle_fraction(&point),
+                converter_speed_ratio: point.speed_ratio,
+                fuel_rate_kg_per_s: fuel_rate,
+                fuel_used_kg: run.fuel_kg,
+                friction_brake_power_w: friction_power,
+                distance_m: run.distance_m,
+                ..BackwardRecord::default()
+            },
+        );
+        run.distance_m += speed * interval.step_s;
+    }
+}
+
+fn electric(
+    vehicle: &Vehicle,
+    drive: &MotorDrive,
+    bus: &BusParams,
+    start: BusState,
+    drive_cycle: &DriveCycle,
+    run: &mut BackwardRun,
+) {
+    let radius = drive.rolling_radius_m;
+    let mut state = start;
+    let mut electrical = ElectricalRun {
+        start,
+        end: start,
+        accounts: BusAccounts::default(),
+        motor_air_gap_work_j: 0.0,
+        motor_loss_j: 0.0,
+    };
+    for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
+        let speed = interval.mean_speed_mps;
+        let step = interval.step_s;
+        let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius } else { 0.0 };
+        let limits = bus.limits(&state, step);
+        // The rear tires slip by the force the motor puts through them, ahead
+        // of the road driving and behind it regenerating.
+        let slip = vehicle.slip_ratio(&drive.wheels, wheel_nm / radius, interval.acceleration_mps2);
+        let point = drive.backward(wheel_nm, speed * (1.0 + slip), interval.acceleration_mps2, &limits);
+        let flow = if point.electrical_power_w == 0.0 {
+            BusFlow::default()
+        } else {
+            bus.split(&state, &limits, point.electrical_power_w)
+        };
+        let wheel_radps = if speed > 0.0 { speed / radius } else { 0.0 };
+        // Braking the motor does not take goes to the friction brakes.
+        let friction_power = ((point.wheel_torque_nm - wheel_nm) * wheel_radps).max(0.0);
+        // Below a millionth of the demand, what is left is rounding.
+        let shortfall = ((wheel_nm - point.wheel_torque_nm) * wheel_radps).max(0.0) + flow.unmet_power_w;
+        let unmet_power = if shortfall > 1e-6 * interval.wheel_power_w.abs().max(1.0) { shortfall } else { 0.0 };
+        if unmet_power > 0.0 {
+            run.unmet_time_s += step;
+        }
+        run.friction_brake_energy_j += friction_power * step;
+        account_motor(&mut electrical, &point, &flow, step);
+        state = bus.advance(&state, &flow, step, &mut electrical.accounts);
+        run.records.record(
+            interval.start_time_s,
+            BackwardRecord {
+                speed_mps: speed,
+                acceleration_mps2: interval.acceleration_mps2,
+                wheel_torque_nm: wheel_nm,
+                motor_speed_radps: point.speed_radps,
+                motor_torque_nm: point.torque_nm,
+                motor_electrical_power_w: point.electrical_power_w,
+                friction_brake_power_w: friction_power,
+                unmet_power_w: unmet_power,
+                battery_soc: state.battery.soc,
+                ultracapacitor_soc: state.ultracapacitor_soc(bus),
+                battery_current_a: flow.battery_current_a,
+                battery_power_w: flow.battery_power_w,
+                ultracapacitor_current_a: flow.ultracapacitor_current_a,
+                distance_m: run.distance_m,
+                ..BackwardRecord::default()
+            },
+        );
+        run.distance_m += speed * step;
+    }
+    electrical.end = state;
+    run.electrical = Some(electrical);
+}
+
+/// The motor's share of the energy accounts over one interval; what the
+/// bus could not give is taken off the air-gap work in proportion.
+pub(super) fn account_motor(electrical: &mut ElectricalRun, point: &MotorOperatingPoint, flow: &BusFlow, step_s: f64) {
+    let air_gap_w = point.torque_nm * point.speed_radps;
+    let met = if flow.demand_w > 0.0 { (flow.demand_w - flow.unmet_power_w) / flow.demand_w } else { 1.0 };
+    electrical.motor_air_gap_work_j += met * air_gap_w * step_s;
+    electrical.motor_loss_j += met * (point.electrical_power_w - air_gap_w) * step_s;
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,154 @@
+use super::*;
+use crate::config::vehicle::{HybridMode, VehicleSpec};
+use crate::cycle::builtin;
+use crate::electric::UltracapacitorState;
+use approx::assert_relative_eq;
+
+fn vehicle(name: &str) -> Vehicle {
+    Vehicle::builtin(name).expect("built-in")
+}
+
+fn cruise(speed_mps: f64, duration_s: u32) -> DriveCycle {
+    let time: Vec<f64> = (0..=duration_s).map(f64::from).collect();
+    DriveCycle::new("cruise", time, vec![speed_mps; duration_s as usize + 1], None).expect("valid")
+}
+
+#[test]
+fn standing_still_the_engine_idles_at_stall_and_burns_its_idle_fuel() {
+    let vehicle = vehicle("pacifica-stock");
+    let still = DriveCycle::new("still", vec![0.0, 60.0], vec![0.0, 0.0], None).expect("valid cycle");
+    let run = run_backward(&vehicle, &still, None).expect("runs");
+    let drive = vehicle.powertrain.engine();
+    let (engine, converter) = (&drive.engine, &drive.converter);
+    let stall_nm = converter.torques(engine.idle_speed_radps, 0.0).pump_nm;
+    // (73.3 rad/s / 12.5)² = 34.4 N·m of converter drag at idle.
+    assert_relative_eq!(stall_nm, (engine.idle_speed_radps / 12.5).powi(2), max_relative = 1e-12);
+    let expected = engine.fuel_rate_kg_per_s(engine.idle_speed_radps, stall_nm) * 60.0;
+    assert_relative_eq!(run.fuel_kg, expected, max_relative = 1e-12);
+    assert_eq!(run.distance_m, 0.0);
+}
+
+#[test]
+fn a_steady_cruise_burns_what_the_road_load_over_the_engine_and_driveline_asks() {
+    // 25 m/s for 100 s: once up in 4th and locked, the fuel rate is the
+    // map's at T_e = F·r/(i·η), ω_e = v/r·i.
+    let vehicle = vehicle("pacifica-stock");
+    let run = run_backward(&vehicle, &cruise(25.0, 100), None).expect("runs");
+    let force = vehicle.road_load.wheel_force_n(25.0, 0.0, 0.0);
+    let drive = vehicle.powertrain.engine();
+    let radius = drive.rolling_radius_m;
+    let ratio = drive.transmission.overall_ratio(4);
+    let torque = force * radius / (ratio * 0.92);
+    // The front tires turn faster than the road by F/(2·C_κ) each.
+    let slip = vehicle.slip_ratio(&drive.wheels, force, 0.0);
+    assert!((0.001..0.02).contains(&slip), "{slip}");
+    let expected = drive.engine.fuel_rate_kg_per_s(25.0 * (1.0 + slip) / radius * ratio, torque);
+    let last = run.records.last().expect("rows");
+    assert_relative_eq!(last.fuel_rate_kg_per_s, expected, max_relative = 1e-9);
+    assert_relative_eq!(run.distance_m, 2500.0, max_relative = 1e-12);
+    assert_eq!(run.unmet_time_s, 0.0);
+    let gears = run.records.series(|row| row.gear_index);
+    assert_eq!(&gears[..4], &[2.0, 3.0, 4.0, 4.0], "one up-shift a tick");
+}
+
+#[test]
+fn udds_fuel_lies_near_the_real_vehicle_and_every_second_is_met() {
+    let run = run_backward(&vehicle("pacifica-stock"), &builtin("udds").expect("built-in").expect("valid"), None)
+        .expect("runs");
+    let litres_per_100km = run.fuel_kg / 0.688 / (run.distance_m / 1.0e5);
+    // EPA unadjusted UDDS value for the 2004-2006 Pacifica, about 12.4
+    // L/100 km (docs/DECISIONS.md D30); the thesis's own model gave 23.6.
+    assert!((10.0..=15.0).contains(&litres_per_100km), "{litres_per_100km} L/100 km");
+    assert_eq!(run.unmet_time_s, 0.0);
+    let gears = run.records.series(|row| row.gear_index);
+    assert!(gears.contains(&4.0) && gears.contains(&1.0));
+    assert!(run.electrical.is_none());
+}
+
+#[test]
+fn an_ev_cruise_drains_the_battery_alone_at_the_road_load_over_the_rear_driveline() {
+    // 20 m/s for 600 s, below the battery's 27.3 kW: the ultracapacitor
+    // rests and the battery gives P_dc(T, ω) all along, with no fuel.
+    let vehicle = vehicle("pacifica-phev");
+    let run = run_backward(&vehicle, &cruise(20.0, 600), None).expect("runs");
+    let Powertrain::ThroughTheRoad { motor, .. } = &vehicle.powertrain else { panic!("a hybrid") };
+    let force = vehicle.road_load.wheel_force_n(20.0, 0.0, 0.0);
+    let slip = vehicle.slip_ratio(&motor.wheels, force, 0.0);
+    let speed = 20.0 * (1.0 + slip) / motor.rolling_radius_m * motor.motor.gear_ratio;
+    let wheel_nm = force * motor.rolling_radius_m;
+    let torque = motor.torque_for_wheel_nm(wheel_nm, speed);
+    let power = motor.motor.electrical_power_w(torque, speed);
+    let electrical = run.electrical.expect("a bus");
+    assert_relative_eq!(electrical.accounts.battery_terminal_energy_j, power * 600.0, max_relative = 1e-9);
+    assert_eq!(electrical.accounts.ultracapacitor_charge_c, 0.0);
+    assert_eq!(run.fuel_kg, 0.0);
+    assert_eq!(run.unmet_time_s, 0.0);
+    assert_relative_eq!(run.distance_m, 12_000.0, max_relative = 1e-12);
+}
+
+/// The energy out of storage, from the SOC and voltage changes alone.
+fn stored_energy_out_j(vehicle: &Vehicle, electrical: &ElectricalRun) -> f64 {
+    let bus = vehicle.powertrain.bus().expect("a bus");
+    let battery = bus.battery.energy_j(electrical.end.battery.soc, electrical.start.battery.soc);
+    let ultracapacitor = match (&bus.peaking, electrical.start.ultracapacitor, electrical.end.ultracapacitor) {
+        (Some(peaking), Some(start), Some(end)) => {
+            peaking.ultracapacitor.energy_j(&start) - peaking.ultracapacitor.energy_j(&end)
+        }
+        _ => 0.0,
+    };
+    battery + ultracapacitor
+}
+
+#[test]
+fn ev_energy_out_of_storage_is_the_air_gap_work_plus_every_loss_on_every_built_in_cycle() {
+    let vehicle = vehicle("pacifica-phev");
+    for name in ["udds", "hwfet", "us06"] {
+        let run = run_backward(&vehicle, &builtin(name).expect("built-in").expect("valid"), None).expect("runs");
+        let electrical = run.electrical.expect("a bus");
+        let out = stored_energy_out_j(&vehicle, &electrical);
+        let accounted = electrical.motor_air_gap_work_j + electrical.motor_loss_j + electrical.accounts.losses_j();
+        assert_relative_eq!(out, accounted, max_relative = 0.01);
+        assert!(out > 0.0 && electrical.accounts.regenerated_energy_j > 0.0, "{name}");
+        assert_eq!(run.fuel_kg, 0.0);
+    }
+}
+
+#[test]
+fn ev_regeneration_raises_the_final_soc_and_off_leaves_it_to_the_friction_brakes() {
+    let udds = builtin("udds").expect("built-in").expect("valid");
+    let with = run_backward(&vehicle("pacifica-phev"), &udds, None).expect("runs");
+    let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    spec.control.regen.as_mut().expect("regen").strategy = crate::config::vehicle::RegenStrategy::Off;
+    let without = run_backward(&Vehicle::from_spec(&spec).expect("valid"), &udds, None).expect("runs");
+    let soc = |run: &BackwardRun| run.electrical.expect("bus").end.battery.soc;
+    assert!(soc(&with) > soc(&without) + 0.01, "{} vs {}", soc(&with), soc(&without));
+    assert!(without.friction_brake_energy_j > with.friction_brake_energy_j);
+    assert_eq!(without.electrical.expect("bus").accounts.regenerated_energy_j, 0.0);
+}
+
+#[test]
+fn a_hybrid_mode_not_built_yet_is_refused_not_run_as_another() {
+    let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    spec.control.hybrid.as_mut().expect("hybrid").mode = HybridMode::Blend;
+    let vehicle = Vehicle::from_spec(&spec).expect("valid");
+    let error = run_backward(&vehicle, &cruise(10.0, 10), None).expect_err("refused");
+    let message = error.to_string();
+    assert!(message.contains("control.hybrid.mode") && message.contains("pacifica-phev"), "{message}");
+    assert!(error.is_input_error());
+}
+
+#[test]
+fn an_empty_ultracapacitor_and_a_weak_battery_leave_a_hard_launch_unmet() {
+    let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    spec.battery.as_mut().expect("battery").max_power_w = 5000.0;
+    let vehicle = Vehicle::from_spec(&spec).expect("valid");
+    let bus = vehicle.powertrain.bus().expect("bus");
+    let floor = bus.peaking.as_ref().map(|p| p.ultracapacitor.min_voltage_fraction).expect("uc");
+    let launch = DriveCycle::new("launch", vec![0.0, 5.0, 10.0], vec![0.0, 12.0, 20.0], None).expect("valid");
+    let charge = InitialCharge { battery_soc: 0.9, ultracapacitor_soc: floor };
+    let run = run_backward(&vehicle, &launch, Some(charge)).expect("runs");
+    assert!(run.unmet_time_s > 0.0);
+    let end = run.electrical.expect("bus").end;
+    assert!(end.ultracapacitor.map(|uc: UltracapacitorState| uc.voltage_v).expect("uc") > 0.0);
+    assert!(run.records.rows().iter().all(|row| row.unmet_power_w.is_finite() && row.battery_soc.is_finite()));
+}

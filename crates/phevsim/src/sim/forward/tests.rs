@@ -1,0 +1,78 @@
+use super::*;
+use crate::config::scenario::SolverSpec;
+use crate::sim::run_backward;
+
+fn options(duration_s: f64) -> DynamicOptions {
+    DynamicOptions {
+        method: SolverSpec::default().method(),
+        duration_s,
+        control_period_s: 0.01,
+        output_interval_s: 1.0,
+    }
+}
+
+/// Holding 15 m/s up a 5 % grade burns more fuel than on the level, by
+/// about the climb's work over the engine and driveline's efficiency.
+#[test]
+fn a_graded_cycle_is_driven_uphill() {
+    let vehicle = Vehicle::builtin("pacifica-stock").expect("built-in");
+    let time: Vec<f64> = (0..=60).map(f64::from).collect();
+    let run = |grade: f64| {
+        let cycle = DriveCycle::new("hill", time.clone(), vec![15.0; 61], Some(vec![grade; 61])).expect("valid");
+        run_forward_cycle(&vehicle, &cycle, VehicleModel::Longitudinal, &options(60.0), None).expect("runs")
+    };
+    let (level, hill) = (run(0.0), run(0.05));
+    let extra_kg = hill.fuel_kg - level.fuel_kg;
+    // m·g·sin(atan 0.05)·v·t = 2299·9.81·0.04994·15·60 J of climbing.
+    let climb_j = 2299.0 * 9.81 * 0.05_f64.atan().sin() * 15.0 * 60.0;
+    let efficiency = climb_j / (extra_kg * 44.3e6);
+    assert!((0.15..=0.40).contains(&efficiency), "marginal efficiency {efficiency}");
+    let speed = hill.run.history.column("speed_x_mps").expect("speed");
+    assert!((speed[speed.len() - 1] - 15.0).abs() < 0.5, "holds the speed uphill");
+}
+
+#[test]
+fn ev_mode_burns_no_fuel_and_drives_the_rear_wheels_only() {
+    let vehicle = Vehicle::builtin("pacifica-phev").expect("built-in");
+    let mut driver = HeldPedal { pedal_fraction: 1.0, neutral: false };
+    let run = run_forward(&vehicle, &mut driver, VehicleModel::Longitudinal, &options(10.0), 0.0, None).expect("runs");
+    assert_eq!(run.fuel_kg, 0.0);
+    let history = &run.run.history;
+    let speed = history.column("speed_x_mps").expect("speed");
+    assert!(speed[speed.len() - 1] > 15.0, "{} m/s after 10 s", speed[speed.len() - 1]);
+    let front = history.column("front_left_longitudinal_force_n").expect("front force");
+    let rear = history.column("rear_left_longitudinal_force_n").expect("rear force");
+    assert!(front[5] < 0.0 && rear[5] > 1000.0, "front {} N rolling, rear {} N driving", front[5], rear[5]);
+    let soc = run.powertrain.series(|row| row.battery_soc);
+    assert!(soc[soc.len() - 1] < soc[0]);
+    // 190 N·m through 17.5:1 at low speed, on both rear wheels.
+    let torque = run.powertrain.series(|row| row.motor_torque_nm);
+    assert!(torque[2] > 180.0 && torque[2] <= 190.0, "{}", torque[2]);
+}
+
+#[test]
+fn ev_udds_forward_closes_its_energy_balance_and_agrees_with_the_backward_run() {
+    let vehicle = Vehicle::builtin("pacifica-phev").expect("built-in");
+    let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
+    let forward = run_forward_cycle(&vehicle, &udds, VehicleModel::Longitudinal, &options(udds.duration_s()), None)
+        .expect("runs");
+    let electrical = forward.electrical.expect("a bus");
+    let bus = vehicle.powertrain.bus().expect("bus");
+    let stored = bus.battery.energy_j(electrical.end.battery.soc, electrical.start.battery.soc)
+        + bus.peaking.as_ref().map_or(0.0, |peaking| {
+            let uc = &peaking.ultracapacitor;
+            uc.energy_j(&electrical.start.ultracapacitor.expect("uc"))
+                - uc.energy_j(&electrical.end.ultracapacitor.expect("uc"))
+        });
+    let accounted = electrical.motor_air_gap_work_j + electrical.motor_loss_j + electrical.accounts.losses_j();
+    assert!((stored - accounted).abs() <= 0.01 * stored, "{stored} J out against {accounted} J accounted");
+    let backward = run_backward(&vehicle, &udds, None).expect("runs");
+    let drop = |start: f64, end: f64| start - end;
+    let forward_drop = drop(electrical.start.battery.soc, electrical.end.battery.soc);
+    let backward_electrical = backward.electrical.expect("bus");
+    let backward_drop = drop(backward_electrical.start.battery.soc, backward_electrical.end.battery.soc);
+    assert!(
+        (forward_drop - backward_drop).abs() <= 0.03 * backward_drop,
+        "forward ΔSOC {forward_drop}, backward {backward_drop}"
+    );
+}

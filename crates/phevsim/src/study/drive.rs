@@ -1,0 +1,261 @@
+//! The main job: one vehicle over one cycle, with no scenario file. It
+//! answers "what does this car use on this cycle?": fuel, electricity per
+//! km, final SOCs, the speed-trace error (forward) and the energy balance,
+//! as unit-suffixed metrics; [`write_drive_outputs`] writes the time series
+//! and figures.
+
+use std::path::Path;
+
+use super::ev_cycle::{energy_balance_error_fraction, stored_energy_out_j};
+use crate::chassis::VehicleModel;
+use crate::config::scenario::SolverSpec;
+use crate::config::vehicle::VehicleSpec;
+use crate::cycle::DriveCycle;
+use crate::error::Result;
+use crate::plot::{self, Panel, Series};
+use crate::results::{write_atomic, write_json, Metrics};
+use crate::sim::{run_backward, run_forward_cycle, BackwardRun, DynamicOptions, ElectricalRun, ForwardRun};
+use crate::units;
+use crate::vehicle::Vehicle;
+
+/// Which run answers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunMode {
+    /// Backward quasi-static: the cycle is met where the powertrain can.
+    Backward,
+    /// Forward dynamic: the PID driver chases the cycle on the plant.
+    Forward(VehicleModel),
+}
+
+/// One run's results.
+#[derive(Debug, Clone)]
+pub enum DriveRun {
+    Backward(Box<BackwardRun>),
+    Forward(Box<ForwardRun>),
+}
+
+/// What [`drive`] returns.
+#[derive(Debug, Clone)]
+pub struct DriveOutcome {
+    pub vehicle: String,
+    pub cycle: String,
+    pub mode: RunMode,
+    pub metrics: Metrics,
+    pub run: DriveRun,
+    /// The cycle's speed at each recorded instant, m/s (forward only).
+    pub target_speed_mps: Vec<f64>,
+}
+
+/// The energy terms of a run with a bus, kWh.
+fn electrical_metrics(vehicle: &Vehicle, electrical: &ElectricalRun, distance_m: f64, metrics: &mut Metrics) {
+    let bus = vehicle.powertrain.bus().expect("an electrical run has a bus");
+    let accounts = &electrical.accounts;
+    let stored = stored_energy_out_j(vehicle, electrical);
+    let kwh = units::kwh_from_j;
+    metrics.extend([
+        ("electricity_wh_per_km".into(), stored / units::HOUR_S / units::km_from_m(distance_m)),
+        ("final_battery_soc".into(), electrical.end.battery.soc),
+        ("final_ultracapacitor_soc".into(), electrical.end.ultracapacitor_soc(bus)),
+        ("stored_energy_out_kwh".into(), kwh(stored)),
+        ("motor_air_gap_work_kwh".into(), kwh(electrical.motor_air_gap_work_j)),
+        ("motor_loss_kwh".into(), kwh(electrical.motor_loss_j)),
+        ("battery_loss_kwh".into(), kwh(accounts.battery_resistance_loss_j + accounts.battery_coulombic_loss_j)),
+        (
+            "ultracapacitor_loss_kwh".into(),
+            kwh(accounts.ultracapacitor_resistance_loss_j + accounts.ultracapacitor_leakage_loss_j),
+        ),
+        ("dcdc_loss_kwh".into(), kwh(accounts.converter_loss_j)),
+        ("resistor_energy_kwh".into(), kwh(accounts.resistor_energy_j)),
+        ("regenerated_energy_kwh".into(), kwh(accounts.regenerated_energy_j)),
+        ("energy_balance_error_fraction".into(), energy_balance_error_fraction(vehicle, electrical)),
+    ]);
+}
+
+/// Runs `spec` over `drive_cycle` in `mode`.
+pub fn drive(spec: &VehicleSpec, drive_cycle: &DriveCycle, mode: RunMode) -> Result<DriveOutcome> {
+    let vehicle = Vehicle::from_spec(spec)?;
+    let fuel_l = |kg: f64| kg / spec.engine.fuel_density_kg_per_l;
+    let mut metrics: Metrics = Vec::new();
+    let mut target_speed_mps = Vec::new();
+    let run = match mode {
+        RunMode::Backward => {
+            let run = run_backward(&vehicle, drive_cycle, None)?;
+            metrics.extend([
+                ("distance_km".into(), units::km_from_m(run.distance_m)),
+                ("fuel_used_kg".into(), run.fuel_kg),
+                ("fuel_l_per_100km".into(), units::l_per_100km_from_volume(fuel_l(run.fuel_kg), run.distance_m)),
+                ("unmet_demand_time_s".into(), run.unmet_time_s),
+                (
+                    "fuel_energy_kwh".into(),
+                    units::kwh_from_j(run.fuel_kg * spec.engine.fuel_lower_heating_value_j_per_kg),
+                ),
+                ("friction_brake_energy_kwh".into(), units::kwh_from_j(run.friction_brake_energy_j)),
+            ]);
+            if let Some(electrical) = &run.electrical {
+                electrical_metrics(&vehicle, electrical, run.distance_m, &mut metrics);
+            }
+            DriveRun::Backward(Box::new(run))
+        }
+        RunMode::Forward(model) => {
+            let options = DynamicOptions {
+                method: SolverSpec::default().method(),
+                duration_s: drive_cycle.duration_s(),
+                control_period_s: vehicle.control_period_s,
+                output_interval_s: 0.1,
+            };
+            let run = run_forward_cycle(&vehicle, drive_cycle, model, &options, None)?;
+            let history = &run.run.history;
+            let (time, speed, position) = (
+                history.column("time_s").unwrap_or(&[]),
+                history.column("speed_x_mps").unwrap_or(&[]),
+                history.column("position_x_m").unwrap_or(&[]),
+            );
+            target_speed_mps = time.iter().map(|t| drive_cycle.sample_at(*t).0).collect();
+            let errors: Vec<f64> = speed.iter().zip(&target_speed_mps).map(|(v, goal)| (v - goal).abs()).collect();
+            let distance = position.last().copied().unwrap_or(0.0) - position.first().copied().unwrap_or(0.0);
+            metrics.extend([
+                ("distance_km".into(), units::km_from_m(distance)),
+                ("fuel_used_kg".into(), run.fuel_kg),
+                ("fuel_l_per_100km".into(), units::l_per_100km_from_volume(fuel_l(run.fuel_kg), distance)),
+                ("max_speed_error_mps".into(), errors.iter().fold(0.0_f64, |worst, e| worst.max(*e))),
+                ("mean_speed_error_mps".into(), errors.iter().sum::<f64>() / errors.len().max(1) as f64),
+                (
+                    "fuel_energy_kwh".into(),
+                    units::kwh_from_j(run.fuel_kg * spec.engine.fuel_lower_heating_value_j_per_kg),
+                ),
+                ("friction_brake_energy_kwh".into(), units::kwh_from_j(run.friction_brake_energy_j)),
+            ]);
+            if let Some(electrical) = &run.electrical {
+                electrical_metrics(&vehicle, electrical, distance, &mut metrics);
+            }
+            DriveRun::Forward(Box::new(run))
+        }
+    };
+    Ok(DriveOutcome {
+        vehicle: spec.name.clone(),
+        cycle: drive_cycle.name().to_string(),
+        mode,
+        metrics,
+        run,
+        target_speed_mps,
+    })
+}
+
+/// Writes `summary.json`, the time series and the figures into `out_dir`,
+/// which must exist (see [`crate::results::prepare_output_dir`]). Returns
+/// the files written, relative to `out_dir`.
+pub fn write_drive_outputs(outcome: &DriveOutcome, out_dir: &Path) -> Result<Vec<String>> {
+    let metrics: serde_json::Map<String, serde_json::Value> = outcome
+        .metrics
+        .iter()
+        .map(|(name, value)| {
+            (name.clone(), serde_json::Number::from_f64(*value).map_or(serde_json::Value::Null, Into::into))
+        })
+        .collect();
+    let summary = serde_json::json!({ "vehicle": outcome.vehicle, "cycle": outcome.cycle, "metrics": metrics });
+    write_json(&out_dir.join("summary.json"), &summary)?;
+    let mut files = vec!["summary.json".to_string()];
+    let name = outcome.cycle.to_uppercase();
+    match &outcome.run {
+        DriveRun::Backward(run) => {
+            write_atomic(&out_dir.join("timeseries.csv"), |writer| run.records.write_csv(writer))?;
+            let time = run.records.time_s();
+            let speed = run.records.series(|row| units::kmph_from_mps(row.speed_mps));
+            let fuel_g = run.records.series(|row| row.fuel_used_kg * 1000.0);
+            let soc = run.records.series(|row| row.battery_soc);
+            let mut panels =
+                vec![Panel { y_label: "speed (km/h)", series: vec![Series { label: "cycle", x: time, y: &speed }] }];
+            if run.electrical.is_some() {
+                panels.push(Panel {
+                    y_label: "battery SOC (-)",
+                    series: vec![Series { label: "battery", x: time, y: &soc }],
+                });
+            } else {
+                panels.push(Panel {
+                    y_label: "fuel used (g)",
+                    series: vec![Series { label: "fuel", x: time, y: &fuel_g }],
+                });
+            }
+            let title = format!("{} on {name}, backward run", outcome.vehicle);
+            plot::time_series(&out_dir.join("drive.svg"), &title, "time (s)", &panels)?;
+        }
+        DriveRun::Forward(run) => {
+            write_atomic(&out_dir.join("timeseries.csv"), |writer| run.run.history.write_csv(writer))?;
+            write_atomic(&out_dir.join("powertrain.csv"), |writer| run.powertrain.write_csv(writer))?;
+            files.push("powertrain.csv".into());
+            let history = &run.run.history;
+            let time = history.column("time_s").unwrap_or(&[]);
+            let to_kmph = |values: &[f64]| -> Vec<f64> { values.iter().map(|v| units::kmph_from_mps(*v)).collect() };
+            let speed = to_kmph(history.column("speed_x_mps").unwrap_or(&[]));
+            let target = to_kmph(&outcome.target_speed_mps);
+            let powertrain_time = run.powertrain.time_s();
+            let soc = run.powertrain.series(|row| row.battery_soc);
+            let uc_soc = run.powertrain.series(|row| row.ultracapacitor_soc);
+            let fuel_g = run.powertrain.series(|row| row.fuel_used_kg * 1000.0);
+            let mut panels = vec![Panel {
+                y_label: "speed (km/h)",
+                series: vec![
+                    Series { label: "cycle", x: time, y: &target },
+                    Series { label: "vehicle", x: time, y: &speed },
+                ],
+            }];
+            if run.electrical.is_some() {
+                panels.push(Panel {
+                    y_label: "state of charge (-)",
+                    series: vec![
+                        Series { label: "battery", x: powertrain_time, y: &soc },
+                        Series { label: "ultracapacitor, V/V_max", x: powertrain_time, y: &uc_soc },
+                    ],
+                });
+            } else {
+                panels.push(Panel {
+                    y_label: "fuel used (g)",
+                    series: vec![Series { label: "fuel", x: powertrain_time, y: &fuel_g }],
+                });
+            }
+            let title = format!("{} on {name}, forward run", outcome.vehicle);
+            plot::time_series(&out_dir.join("drive.svg"), &title, "time (s)", &panels)?;
+        }
+    }
+    files.push("timeseries.csv".into());
+    files.push("drive.svg".into());
+    Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn metric(outcome: &DriveOutcome, name: &str) -> f64 {
+        outcome.metrics.iter().find(|(key, _)| key == name).map(|(_, value)| *value).expect("reported")
+    }
+
+    #[test]
+    fn the_phev_on_udds_uses_no_fuel_and_reports_its_electricity_and_balance() {
+        let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
+        let outcome = drive(&spec, &udds, RunMode::Backward).expect("runs");
+        assert_eq!(metric(&outcome, "fuel_used_kg"), 0.0);
+        let electricity = metric(&outcome, "electricity_wh_per_km");
+        assert!((100.0..=250.0).contains(&electricity), "{electricity} Wh/km");
+        assert!(metric(&outcome, "energy_balance_error_fraction") < 0.01);
+        assert!(metric(&outcome, "final_battery_soc") < 1.0);
+        let out = tempfile::tempdir().expect("temporary folder");
+        let files = write_drive_outputs(&outcome, out.path()).expect("writes");
+        for file in files {
+            assert!(out.path().join(&file).is_file(), "{file}");
+        }
+    }
+
+    #[test]
+    fn the_stock_car_forward_reports_its_trace_error_and_fuel() {
+        let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        let time: Vec<f64> = (0..=60).map(f64::from).collect();
+        let speed: Vec<f64> = time.iter().map(|t| (t * 0.5).min(15.0)).collect();
+        let cycle = DriveCycle::new("ramp", time, speed, None).expect("valid");
+        let outcome = drive(&spec, &cycle, RunMode::Forward(VehicleModel::Longitudinal)).expect("runs");
+        assert!(metric(&outcome, "fuel_used_kg") > 0.0);
+        assert!(metric(&outcome, "max_speed_error_mps") < 2.0);
+        assert!(!outcome.metrics.iter().any(|(key, _)| key == "final_battery_soc"));
+    }
+}

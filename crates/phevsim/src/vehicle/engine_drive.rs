@@ -1,0 +1,122 @@
+//! The engine's driveline: engine, torque converter, automatic gearbox and
+//! shift logic on the wheels it drives. Its backward solve gives the
+//! engine's operating point for a wheel torque and speed (D20):
+//!
+//! - the turbine turns at ω_t = v̄/r·i and delivers T_t = T_w/(i·η) plus
+//!   the turbine's inertia torque; locked, the engine turns with it,
+//!   otherwise the pump speed that delivers T_t is solved for, and never
+//!   below idle;
+//! - the engine's torque is the pump torque plus its and the pump's inertia
+//!   torque (J_e + J_p)·a·i/r; the fuel rate is the map's;
+//! - braking or coasting, the engine is cut off while the turbine turns it
+//!   above the fuel cut-off speed, and idles against the converter below it.
+//!
+//! Signs: torques positive driving forward.
+
+use super::conventional::FUEL_CUT_OFF_SPEED_RPM;
+use super::DrivenWheels;
+use crate::control::shift_logic::ShiftSchedule;
+use crate::powertrain::{EngineParams, TorqueConverterParams, TransmissionParams};
+use crate::units::radps_from_rpm;
+
+/// The engine's driveline parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EngineDrive {
+    pub engine: EngineParams,
+    pub converter: TorqueConverterParams,
+    pub transmission: TransmissionParams,
+    pub schedule: ShiftSchedule,
+    pub rolling_radius_m: f64,
+    pub wheels: DrivenWheels,
+}
+
+/// The engine's operating point in one interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineOperatingPoint {
+    pub gear: usize,
+    pub engine_speed_radps: f64,
+    pub engine_torque_nm: f64,
+    pub speed_ratio: f64,
+    /// Whether the engine could make the torque asked of it.
+    pub met: bool,
+}
+
+impl EngineDrive {
+    /// The most wheel power any gear could give at `speed_mps`, W: the
+    /// full-load power at the engine speed each gear gives (within idle and
+    /// redline), the best of them, through the gearbox's efficiency.
+    pub fn available_wheel_power_w(&self, speed_mps: f64) -> f64 {
+        let (engine, transmission) = (&self.engine, &self.transmission);
+        let wheel_radps = speed_mps / self.rolling_radius_m;
+        (1..=transmission.gear_count())
+            .map(|gear| {
+                let engine_radps = (wheel_radps * transmission.overall_ratio(gear))
+                    .clamp(engine.idle_speed_radps, engine.redline_radps);
+                engine.full_load_torque_nm(engine_radps) * engine_radps
+            })
+            .fold(0.0, f64::max)
+            * transmission.efficiency
+    }
+
+    /// The engine's point in `gear` for a wheel torque and speed, driving.
+    pub fn driving(&self, gear: usize, wheel_nm: f64, speed_mps: f64, acceleration_mps2: f64) -> EngineOperatingPoint {
+        let ratio = self.transmission.overall_ratio(gear);
+        let wheel_radps = speed_mps / self.rolling_radius_m;
+        let turbine_radps = wheel_radps * ratio;
+        let spin_up = acceleration_mps2 / self.rolling_radius_m * ratio;
+        let turbine_nm =
+            self.transmission.input_torque_nm(gear, wheel_nm) + self.converter.turbine_inertia_kgm2 * spin_up;
+        let engine = &self.engine;
+        let (pump_radps, pump_nm, speed_ratio) = if self.converter.locked_in(gear) {
+            (turbine_radps.max(engine.idle_speed_radps), turbine_nm, 1.0)
+        } else {
+            match self.converter.pump_for_turbine_torque(turbine_radps, turbine_nm, engine.redline_radps) {
+                Some((pump, torques)) if pump >= engine.idle_speed_radps => {
+                    (pump, torques.pump_nm, turbine_radps / pump)
+                }
+                Some(_) => {
+                    let idle = engine.idle_speed_radps;
+                    (idle, self.converter.torques(idle, turbine_radps).pump_nm, turbine_radps / idle)
+                }
+                None => (engine.redline_radps, f64::INFINITY, turbine_radps / engine.redline_radps),
+            }
+        };
+        let engine_nm = pump_nm + (engine.inertia_kgm2 + self.converter.impeller_inertia_kgm2) * spin_up;
+        let limit = engine.full_load_torque_nm(pump_radps);
+        EngineOperatingPoint {
+            gear,
+            engine_speed_radps: pump_radps,
+            engine_torque_nm: engine_nm.min(limit),
+            speed_ratio,
+            met: engine_nm <= limit,
+        }
+    }
+
+    /// Braking, coasting or at rest: the engine idles against the
+    /// converter or is cut off.
+    pub fn not_driving(&self, gear: usize, speed_mps: f64) -> EngineOperatingPoint {
+        let turbine_radps = speed_mps / self.rolling_radius_m * self.transmission.overall_ratio(gear);
+        let idle = self.engine.idle_speed_radps;
+        let (engine_speed_radps, engine_torque_nm) = if turbine_radps > radps_from_rpm(FUEL_CUT_OFF_SPEED_RPM) {
+            // Driven by the wheels: motored, no fuel.
+            (turbine_radps, -self.engine.friction_torque_nm(turbine_radps))
+        } else {
+            (idle, self.converter.torques(idle, turbine_radps).pump_nm.max(0.0))
+        };
+        EngineOperatingPoint {
+            gear,
+            engine_speed_radps,
+            engine_torque_nm,
+            speed_ratio: (turbine_radps / engine_speed_radps).min(1.0),
+            met: true,
+        }
+    }
+
+    /// The throttle that gives the point's torque at its speed, in [0, 1].
+    pub fn throttle_fraction(&self, point: &EngineOperatingPoint) -> f64 {
+        let engine = &self.engine;
+        let full_load = engine.full_load_torque_nm(point.engine_speed_radps);
+        let friction = engine.friction_torque_nm(point.engine_speed_radps);
+        ((point.engine_torque_nm + friction) / (full_load + friction)).clamp(0.0, 1.0)
+    }
+}

@@ -1,0 +1,185 @@
+//! The assembled vehicle: the chassis plant's parameters, the brakes, the
+//! driver and a [`Powertrain`], built once from a spec ([`Vehicle::from_spec`]).
+//!
+//! The powertrain is a closed set of layouts. Each answers two questions,
+//! limits first and then the solve, so that controllers can ask what is
+//! available before they command it:
+//! - forward ([`crate::sim::run_forward`]): from the driver's pedal and the
+//!   wheel speeds, the torques at the wheels over the next control tick;
+//! - backward ([`crate::sim::run_backward`]): from the wheel torque, speed and
+//!   acceleration over an interval, the operating point and the flows.
+//!
+//! Every Spec→Params builder is in [`build`], so that the component modules
+//! need not know the spec's shape beyond their own section.
+
+mod braking;
+pub mod build;
+mod conventional;
+mod engine_drive;
+mod motor_drive;
+
+pub use braking::BrakeSystem;
+pub use conventional::{ConventionalDriveline, ConventionalState, DriveOutput, FUEL_CUT_OFF_SPEED_RPM};
+pub use engine_drive::{EngineDrive, EngineOperatingPoint};
+pub use motor_drive::{EvCommand, MotorDrive, MotorOperatingPoint, MotorState};
+
+use crate::brakes::BrakeParams;
+use crate::chassis::{ChassisParams, StateIndex as S};
+use crate::config::vehicle::{DrivelineLayout, HybridMode, VehicleSpec};
+use crate::control::abs::Abs;
+use crate::control::driver::SpeedTracker;
+use crate::cycle::RoadLoad;
+use crate::electric::BusParams;
+use crate::error::{Error, Result};
+use crate::tire::TireParams;
+
+/// The wheels one machine drives, each with its share of the machine's
+/// wheel torque (the shares sum to 1), corners FL, FR, RL, RR.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrivenWheels {
+    pub share: [f64; 4],
+}
+
+impl DrivenWheels {
+    pub const FRONT: DrivenWheels = DrivenWheels { share: [0.5, 0.5, 0.0, 0.0] };
+    pub const REAR: DrivenWheels = DrivenWheels { share: [0.0, 0.0, 0.5, 0.5] };
+
+    /// The wheels the engine drives in this spec's layout.
+    pub fn of_engine(vehicle: &VehicleSpec) -> Self {
+        match vehicle.driveline.layout {
+            DrivelineLayout::Fwd | DrivelineLayout::ThroughTheRoad => Self::FRONT,
+            DrivelineLayout::Rwd => Self::REAR,
+            DrivelineLayout::Awd => {
+                let front = vehicle.driveline.awd_front_torque_fraction;
+                DrivenWheels { share: [0.5 * front, 0.5 * front, 0.5 * (1.0 - front), 0.5 * (1.0 - front)] }
+            }
+        }
+    }
+
+    /// The share-weighted mean spin of the driven wheels, rad/s.
+    pub fn speed_radps(&self, state: &[f64]) -> f64 {
+        (0..4).map(|wheel| self.share[wheel] * state[S::WHEEL_SPEED + wheel]).sum()
+    }
+
+    /// A total over the driven wheels (a torque, an inertia), split by share.
+    pub fn split(&self, total: f64) -> [f64; 4] {
+        self.share.map(|fraction| fraction * total)
+    }
+}
+
+/// The largest slip the backward run's linear estimate gives: about the
+/// slip of the Magic Formula's peak.
+const MAX_BACKWARD_SLIP: f64 = 0.15;
+
+/// The closed set of powertrain layouts.
+// One per vehicle, built once: the variants' sizes cost nothing worth a box.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone)]
+pub enum Powertrain {
+    /// Engine, torque converter and automatic gearbox.
+    Conventional { engine: EngineDrive },
+    /// Through the road (Fig. 5.1): the conventional driveline on the front
+    /// axle, the traction motor on the rear, the bus feeding the motor.
+    ThroughTheRoad { engine: EngineDrive, motor: MotorDrive, bus: BusParams, mode: HybridMode },
+}
+
+impl Powertrain {
+    /// The layout's name, for messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Powertrain::Conventional { .. } => "conventional",
+            Powertrain::ThroughTheRoad { .. } => "through-the-road hybrid",
+        }
+    }
+
+    /// The electrical bus, where there is one.
+    pub fn bus(&self) -> Option<&BusParams> {
+        match self {
+            Powertrain::Conventional { .. } => None,
+            Powertrain::ThroughTheRoad { bus, .. } => Some(bus),
+        }
+    }
+
+    /// The engine's driveline.
+    pub fn engine(&self) -> &EngineDrive {
+        match self {
+            Powertrain::Conventional { engine } | Powertrain::ThroughTheRoad { engine, .. } => engine,
+        }
+    }
+
+    /// Refuses a hybrid operating mode the run layer cannot drive yet: a
+    /// spec is never run silently as another vehicle.
+    pub fn check_supported(&self, vehicle: &str, analysis: &str) -> Result<()> {
+        match self {
+            Powertrain::ThroughTheRoad { mode: HybridMode::Ev, .. } | Powertrain::Conventional { .. } => Ok(()),
+            Powertrain::ThroughTheRoad { mode, .. } => Err(Error::invalid(
+                "control.hybrid.mode",
+                format!("\"{}\"", mode.name()),
+                format!(
+                    "vehicle {vehicle}: the {analysis} analysis drives a through-the-road hybrid in \"ev\" mode only \
+                     (the blend and charge-sustaining controllers are not built yet)"
+                ),
+            )),
+        }
+    }
+}
+
+/// A vehicle assembled from its spec.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    pub name: String,
+    pub chassis: ChassisParams,
+    pub tire: TireParams,
+    pub road_load: RoadLoad,
+    pub brakes: BrakeParams,
+    pub abs: Abs,
+    pub driver: SpeedTracker,
+    pub control_period_s: f64,
+    pub powertrain: Powertrain,
+}
+
+impl Vehicle {
+    /// Builds every component once from a validated spec.
+    pub fn from_spec(spec: &VehicleSpec) -> Result<Self> {
+        Ok(Vehicle {
+            name: spec.name.clone(),
+            chassis: spec.chassis_params(),
+            tire: spec.tire_params()?,
+            road_load: spec.road_load(),
+            brakes: build::brakes(spec),
+            abs: build::abs(spec),
+            driver: build::driver(spec),
+            control_period_s: spec.control.control_period_s,
+            powertrain: build::powertrain(spec)?,
+        })
+    }
+
+    /// The mean slip ratio of the tires on `wheels` when together they
+    /// carry `force_n` at a steady acceleration `acceleration_mps2`: each
+    /// corner's share of the force over its longitudinal stiffness C_κ at
+    /// its load, static plus the transfer m·a·h/L (D33). It is what the
+    /// backward run adds to a driven wheel's speed, ω = v·(1 + κ)/r.
+    pub fn slip_ratio(&self, wheels: &DrivenWheels, force_n: f64, acceleration_mps2: f64) -> f64 {
+        let chassis = &self.chassis;
+        let wheelbase = chassis.cg_to_front_axle_m + chassis.cg_to_rear_axle_m;
+        let weight = chassis.mass_kg * crate::units::GRAVITY_MPS2;
+        let transfer = chassis.mass_kg * acceleration_mps2 * chassis.cg_height_m / wheelbase;
+        let front = 0.5 * (weight * chassis.cg_to_rear_axle_m / wheelbase - transfer);
+        let rear = 0.5 * (weight * chassis.cg_to_front_axle_m / wheelbase + transfer);
+        let loads = [front, front, rear, rear];
+        (0..4)
+            .filter(|corner| wheels.share[*corner] > 0.0)
+            .map(|corner| {
+                let stiffness = self.tire.longitudinal_stiffness_n(loads[corner].max(1.0));
+                let slip = (wheels.share[corner] * force_n / stiffness).clamp(-MAX_BACKWARD_SLIP, MAX_BACKWARD_SLIP);
+                wheels.share[corner] * slip
+            })
+            .sum()
+    }
+
+    /// A built-in vehicle, built (for tests and examples).
+    pub fn builtin(name: &str) -> Result<Self> {
+        let spec = VehicleSpec::resolve(name)?;
+        Self::from_spec(&spec)
+    }
+}
