@@ -13,6 +13,7 @@ use phevsim::config::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
 use phevsim::cycle::{self, CycleReport, ReportConvention};
 use phevsim::results::prepare_output_dir;
 use phevsim::study::{self, ReproduceOptions, RunMode, ValidationRow};
+use phevsim::vehicle::build;
 
 const DEFAULT_OUT_DIR: &str = "out/reproduce";
 
@@ -308,7 +309,7 @@ fn cycle_list() -> String {
 fn cycle_stats(cycle_name: &str, vehicle: &str, format: Format, convention: ReportConvention) -> Result<String> {
     let drive_cycle = cycle::resolve(cycle_name)?;
     let spec = VehicleSpec::resolve(vehicle)?;
-    let report = CycleReport::new(&cycle::statistics(&drive_cycle, &spec.road_load()), convention);
+    let report = CycleReport::new(&cycle::statistics(&drive_cycle, &build::road_load(&spec)), convention);
     Ok(match format {
         Format::Json => {
             let mut value = serde_json::to_value(report)?;

@@ -11,6 +11,7 @@ use phevsim::chassis::{VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION
 use phevsim::config::vehicle::VehicleSpec;
 use phevsim::cycle;
 use phevsim::solver::{Integrator, Method, OdeSystem};
+use phevsim::vehicle::build;
 
 const DURATION_S: f64 = 1369.0;
 const PERIOD_S: f64 = 0.01;
@@ -18,8 +19,8 @@ const SPEED_MPS: f64 = 20.0;
 
 fn plant() -> VehiclePlant {
     let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-    let tire = spec.tire_params().expect("valid tire");
-    VehiclePlant::new(spec.chassis_params(), tire, VehicleModel::Ers)
+    let tire = build::tire(&spec).expect("valid tire");
+    VehiclePlant::new(build::chassis(&spec), tire, VehicleModel::Ers)
 }
 
 /// Road load at 20 m/s shared by the front wheels, with a 0.02 rad, 0.2 Hz
@@ -84,7 +85,7 @@ fn benchmarks(criterion: &mut Criterion) {
     let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
     let udds = cycle::builtin("udds").expect("built-in").expect("valid");
     criterion.bench_function("udds_cycle_statistics", |b| {
-        b.iter(|| cycle::statistics(&udds, &spec.road_load()));
+        b.iter(|| cycle::statistics(&udds, &build::road_load(&spec)));
     });
 }
 

@@ -10,6 +10,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use phevsim::results::History;
+use phevsim::vehicle::build;
 
 struct Counting;
 
@@ -77,8 +78,8 @@ fn integrating_the_ers_plant_does_not_allocate() {
     use phevsim::config::vehicle::VehicleSpec;
     use phevsim::solver::{Integrator, Method};
     let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-    let tire = spec.tire_params().expect("valid tire");
-    let mut plant = VehiclePlant::new(spec.chassis_params(), tire, VehicleModel::Ers);
+    let tire = build::tire(&spec).expect("valid tire");
+    let mut plant = VehiclePlant::new(build::chassis(&spec), tire, VehicleModel::Ers);
     let mut state = plant.initial_state(20.0);
     for method in [Method::default(), Method::RungeKutta4 { step_s: 0.005 }] {
         let mut integrator = Integrator::new(method, STATE_DIMENSION).expect("valid method");

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use phevsim::config::vehicle::VehicleSpec;
 use phevsim::cycle::{self, CycleReport, ReportConvention};
+use phevsim::vehicle::build;
 
 /// Thesis values: (cycle, duration min, max km/h, mean km/h, distance km,
 /// propulsion kWh, braking kWh, braking/propulsion ratio).
@@ -39,7 +40,8 @@ fn relative_error(value: f64, reference: f64) -> f64 {
 fn kinematics_within_half_a_percent_of_the_thesis() {
     let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
     for &(name, minutes, max_kmph, mean_kmph, distance_km, ..) in TABLES {
-        let report = CycleReport::new(&cycle::statistics(&load(name), &vehicle.road_load()), ReportConvention::Thesis);
+        let report =
+            CycleReport::new(&cycle::statistics(&load(name), &build::road_load(&vehicle)), ReportConvention::Thesis);
         for (quantity, value, reference) in [
             ("duration_min", report.duration_min, minutes),
             ("max_speed_kmph", report.max_speed_kmph, max_kmph),
@@ -60,7 +62,7 @@ fn braking_ratio_within_15_percent_and_energy_factor_is_uniform() {
     let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
     for &(name, .., propulsion_kwh, braking_kwh, ratio) in TABLES {
         let report =
-            CycleReport::new(&cycle::statistics(&load(name), &vehicle.road_load()), ReportConvention::Standard);
+            CycleReport::new(&cycle::statistics(&load(name), &build::road_load(&vehicle)), ReportConvention::Standard);
         let error = relative_error(report.braking_to_propulsion_ratio, ratio);
         assert!(error < 0.15, "{name}: ratio {} vs thesis {ratio}", report.braking_to_propulsion_ratio);
         for (what, thesis, ours) in [

@@ -10,8 +10,6 @@
 //! Signs: pressures and torque capacities ≥ 0; the torque opposes the
 //! wheel's spin.
 
-use crate::config::vehicle::BrakeSpec;
-
 /// Validated brake parameters, corners in the order FL, FR, RL, RR.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BrakeParams {
@@ -28,17 +26,6 @@ pub struct BrakeState {
 }
 
 impl BrakeParams {
-    pub fn from_spec(spec: &BrakeSpec) -> Self {
-        let per_surface = f64::from(spec.friction_surfaces) * spec.pad_friction_coefficient;
-        let front = per_surface * spec.piston_area_front_m2 * spec.pad_radius_front_m;
-        let rear = per_surface * spec.piston_area_rear_m2 * spec.pad_radius_rear_m;
-        BrakeParams {
-            torque_per_pressure_nm_per_pa: [front, front, rear, rear],
-            max_pressure_pa: spec.max_pressure_pa,
-            pressure_time_constant_s: spec.pressure_time_constant_s,
-        }
-    }
-
     /// Eq. 3.14 at each corner, N·m.
     pub fn torque_nm(&self, state: &BrakeState) -> [f64; 4] {
         let mut torque = [0.0; 4];
@@ -65,10 +52,11 @@ impl BrakeParams {
 mod tests {
     use super::*;
     use crate::config::vehicle::VehicleSpec;
+    use crate::vehicle::build;
     use approx::assert_relative_eq;
 
     fn brakes() -> BrakeParams {
-        BrakeParams::from_spec(&VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid").brakes)
+        build::brake_params(&VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid").brakes)
     }
 
     #[test]

@@ -430,6 +430,7 @@ fn solve4(mut matrix: [[f64; 4]; 4], mut right: [f64; 4]) -> [f64; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vehicle::build;
 
     /// Regression: in a spin the wheel's contact speed passed through zero
     /// with the driven wheel spinning at 20 m/s, and the low-speed damping
@@ -437,7 +438,7 @@ mod tests {
     #[test]
     fn no_tire_force_exceeds_friction_when_a_spinning_wheel_slides_sideways() {
         let spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        let plant = VehiclePlant::new(spec.chassis_params(), spec.tire_params().expect("tire"), VehicleModel::Ers);
+        let plant = VehiclePlant::new(build::chassis(&spec), build::tire(&spec).expect("tire"), VehicleModel::Ers);
         let mut state = plant.initial_state(0.0);
         state[S::SPEED_Y] = 20.0;
         for wheel in 0..2 {

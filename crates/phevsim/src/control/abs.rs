@@ -17,8 +17,6 @@
 //!
 //! Signs: slip ratio negative under braking (ISO 8855).
 
-use crate::config::vehicle::AbsSpec;
-
 /// Share of the lock pressure a release drops to.
 pub const RELEASE_PRESSURE_FRACTION: f64 = 0.7;
 /// Rate at which pressure is re-applied after a release, Pa/s (200 bar/s).
@@ -53,15 +51,6 @@ pub struct Abs {
 }
 
 impl Abs {
-    pub fn from_spec(spec: &AbsSpec) -> Self {
-        Abs {
-            enabled: spec.enabled,
-            release_slip: spec.release_slip,
-            reapply_slip: spec.reapply_slip,
-            min_speed_mps: spec.min_speed_mps,
-        }
-    }
-
     /// One tick of `period_s`: the next wheel states, whose `command_pa`
     /// are the pressure commands, from the driver's demanded pressure, each
     /// wheel's slip ratio and its line pressure now.

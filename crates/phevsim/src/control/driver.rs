@@ -9,8 +9,6 @@
 //! the share of the brakes' full line pressure. The integral stops while
 //! the pedal is saturated in the direction of the error (anti-windup).
 
-use crate::config::vehicle::DriverSpec;
-
 /// The driver's gains.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpeedTracker {
@@ -31,16 +29,6 @@ pub struct TrackerState {
 }
 
 impl SpeedTracker {
-    pub fn from_spec(spec: &DriverSpec) -> Self {
-        SpeedTracker {
-            proportional_gain_s_per_m: spec.proportional_gain_s_per_m,
-            integral_gain_per_m: spec.integral_gain_per_m,
-            derivative_gain_s2_per_m: spec.derivative_gain_s2_per_m,
-            aggressiveness: spec.aggressiveness,
-            preview_time_s: spec.preview_time_s,
-        }
-    }
-
     /// One tick: the pedal in [−1, 1] and the next state.
     pub fn tick(&self, state: TrackerState, period_s: f64, target_mps: f64, speed_mps: f64) -> (f64, TrackerState) {
         let error = target_mps - speed_mps;

@@ -9,8 +9,6 @@
 //! from i+1 to i below v_up,i(θ) − Δv_hyst. A gear, once engaged, is held
 //! for at least the shift time, so that the logic cannot hunt.
 
-use crate::config::vehicle::ShiftScheduleSpec;
-
 /// The schedule, validated with the transmission spec.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShiftSchedule {
@@ -38,16 +36,6 @@ impl Default for ShiftState {
 }
 
 impl ShiftSchedule {
-    pub fn from_spec(spec: &ShiftScheduleSpec, min_time_in_gear_s: f64) -> Self {
-        ShiftSchedule {
-            upshift_light_throttle_mps: spec.upshift_light_throttle_mps.clone(),
-            upshift_full_throttle_mps: spec.upshift_full_throttle_mps.clone(),
-            downshift_hysteresis_mps: spec.downshift_hysteresis_mps,
-            light_throttle_limit_fraction: spec.light_throttle_limit_fraction,
-            min_time_in_gear_s,
-        }
-    }
-
     /// Gears there are.
     pub fn gear_count(&self) -> usize {
         self.upshift_light_throttle_mps.len() + 1

@@ -11,7 +11,6 @@
 //! parameter. Signs: current and power positive discharging.
 
 use super::current_for_power_a;
-use crate::config::vehicle::BatterySpec;
 use crate::table::Table2;
 
 /// Validated battery parameters, SI.
@@ -28,9 +27,9 @@ pub struct BatteryParams {
     pub soc_max: f64,
     pub temperature_k: f64,
     /// Per cell over (temperature K, SOC).
-    open_circuit_voltage_v: Table2,
-    discharge_resistance_ohm: Table2,
-    charge_resistance_ohm: Table2,
+    pub(crate) open_circuit_voltage_v: Table2,
+    pub(crate) discharge_resistance_ohm: Table2,
+    pub(crate) charge_resistance_ohm: Table2,
 }
 
 /// The battery's state.
@@ -40,28 +39,6 @@ pub struct BatteryState {
 }
 
 impl BatteryParams {
-    pub fn from_spec(spec: &BatterySpec) -> Self {
-        let table = |values: &Vec<Vec<f64>>| Table2 {
-            x: spec.tables.temperature_k.clone(),
-            y: spec.tables.soc.clone(),
-            z: values.clone(),
-        };
-        BatteryParams {
-            capacity_c: spec.capacity_ah * 3600.0,
-            cells_in_series: f64::from(spec.cells_in_series),
-            max_power_w: spec.max_power_w,
-            max_discharge_current_a: spec.max_discharge_current_a,
-            max_charge_current_a: spec.max_charge_current_a,
-            coulombic_efficiency: spec.coulombic_efficiency,
-            soc_min: spec.soc_min,
-            soc_max: spec.soc_max,
-            temperature_k: spec.temperature_k,
-            open_circuit_voltage_v: table(&spec.tables.open_circuit_voltage_v),
-            discharge_resistance_ohm: table(&spec.tables.discharge_resistance_ohm),
-            charge_resistance_ohm: table(&spec.tables.charge_resistance_ohm),
-        }
-    }
-
     /// Pack open-circuit voltage U_oc(SOC), V.
     pub fn open_circuit_voltage_v(&self, soc: f64) -> f64 {
         self.cells_in_series * self.open_circuit_voltage_v.lookup(self.temperature_k, soc)
@@ -105,11 +82,12 @@ impl BatteryParams {
 mod tests {
     use super::*;
     use crate::config::vehicle::VehicleSpec;
+    use crate::vehicle::build;
     use approx::assert_relative_eq;
 
     fn battery() -> BatteryParams {
         let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
-        BatteryParams::from_spec(spec.battery.as_ref().expect("a battery"))
+        build::battery(spec.battery.as_ref().expect("a battery"))
     }
 
     #[test]

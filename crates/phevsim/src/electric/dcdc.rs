@@ -6,8 +6,6 @@
 //!
 //! Signs: positive power flows from the ultracapacitor to the bus.
 
-use crate::config::vehicle::DcDcSpec;
-
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DcDcParams {
     pub efficiency: f64,
@@ -15,10 +13,6 @@ pub struct DcDcParams {
 }
 
 impl DcDcParams {
-    pub fn from_spec(spec: &DcDcSpec) -> Self {
-        DcDcParams { efficiency: spec.efficiency, max_power_w: spec.max_power_w }
-    }
-
     /// The power the storage side must give (positive) or take (negative)
     /// for `bus_power_w` on the bus side, W, within the converter's limit.
     pub fn storage_power_w(&self, bus_power_w: f64) -> f64 {

@@ -21,9 +21,7 @@
 //! Signs: torque and mechanical power positive motoring; electrical power
 //! P_dc positive drawn from the bus.
 
-use crate::config::vehicle::MotorSpec;
 use crate::table::Table2;
-use crate::units::radps_from_rpm;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotorParams {
@@ -41,34 +39,10 @@ pub struct MotorParams {
     pub inverter_constant_loss_w: f64,
     pub inverter_loss_fraction: f64,
     /// Measured efficiency over (speed rad/s, |torque| N·m).
-    efficiency_map: Option<Table2>,
+    pub(crate) efficiency_map: Option<Table2>,
 }
 
 impl MotorParams {
-    pub fn from_spec(spec: &MotorSpec) -> Self {
-        let losses = &spec.losses;
-        MotorParams {
-            peak_torque_nm: spec.peak_torque_nm,
-            peak_power_w: spec.peak_power_w,
-            continuous_power_w: spec.continuous_power_w,
-            max_speed_radps: radps_from_rpm(spec.max_speed_rpm),
-            gear_ratio: spec.gear_ratio,
-            gear_efficiency: spec.gear_efficiency,
-            rotor_inertia_kgm2: spec.rotor_inertia_kgm2,
-            torque_time_constant_s: spec.torque_time_constant_s,
-            copper_loss_at_peak_torque_w: losses.copper_loss_at_peak_torque_w,
-            iron_loss_at_max_speed_w: losses.iron_loss_at_max_speed_w,
-            friction_loss_at_max_speed_w: losses.friction_loss_at_max_speed_w,
-            inverter_constant_loss_w: losses.inverter_constant_loss_w,
-            inverter_loss_fraction: losses.inverter_loss_fraction,
-            efficiency_map: spec.efficiency_map.as_ref().map(|map| Table2 {
-                x: map.speed_rpm.iter().map(|n| radps_from_rpm(*n)).collect(),
-                y: map.torque_nm.clone(),
-                z: map.efficiency.clone(),
-            }),
-        }
-    }
-
     /// ω_b = P_peak/T_peak, rad/s.
     pub fn base_speed_radps(&self) -> f64 {
         self.peak_power_w / self.peak_torque_nm
@@ -190,11 +164,12 @@ mod tests {
     use super::*;
     use crate::config::vehicle::VehicleSpec;
     use crate::units::rpm_from_radps;
+    use crate::vehicle::build;
     use approx::assert_relative_eq;
 
     fn motor() -> MotorParams {
         let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
-        MotorParams::from_spec(spec.motor.as_ref().expect("a motor"))
+        build::motor(spec.motor.as_ref().expect("a motor"))
     }
 
     #[test]

@@ -14,7 +14,6 @@
 //! Signs: current and power positive discharging.
 
 use super::current_for_power_a;
-use crate::config::vehicle::UltracapacitorSpec;
 
 /// Validated ultracapacitor parameters, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,17 +33,6 @@ pub struct UltracapacitorState {
 }
 
 impl UltracapacitorParams {
-    pub fn from_spec(spec: &UltracapacitorSpec) -> Self {
-        UltracapacitorParams {
-            capacitance_f: spec.capacitance_f,
-            max_voltage_v: spec.max_voltage_v,
-            series_resistance_ohm: spec.series_resistance_ohm,
-            leakage_resistance_ohm: spec.leakage_resistance_ohm,
-            max_power_w: spec.max_power_w,
-            min_voltage_fraction: spec.min_voltage_fraction,
-        }
-    }
-
     /// dV_c/dt at terminal current `current_a` (eq. 5.1), V/s.
     pub fn voltage_rate_vps(&self, state: &UltracapacitorState, current_a: f64) -> f64 {
         -(current_a + state.voltage_v / self.leakage_resistance_ohm) / self.capacitance_f
@@ -88,11 +76,12 @@ impl UltracapacitorParams {
 mod tests {
     use super::*;
     use crate::config::vehicle::VehicleSpec;
+    use crate::vehicle::build;
     use approx::assert_relative_eq;
 
     fn ultracapacitor() -> UltracapacitorParams {
         let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
-        UltracapacitorParams::from_spec(spec.ultracapacitor.as_ref().expect("an ultracapacitor"))
+        build::ultracapacitor(spec.ultracapacitor.as_ref().expect("an ultracapacitor"))
     }
 
     #[test]

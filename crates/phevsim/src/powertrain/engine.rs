@@ -31,13 +31,12 @@
 
 use std::f64::consts::PI;
 
-use crate::config::vehicle::EngineSpec;
 use crate::table::Table2;
 use crate::units::radps_from_rpm;
 
 /// Fuel model: the generated Willans line or a measured table.
 #[derive(Debug, Clone, PartialEq)]
-enum FuelModel {
+pub(crate) enum FuelModel {
     Willans,
     /// Fuel rate, kg/s, over (engine speed rad/s, brake torque N·m).
     Table(Table2),
@@ -62,7 +61,7 @@ pub struct EngineParams {
     pub heat_loss_mep_at_1000_rpm_pa: f64,
     pub lower_heating_value_j_per_kg: f64,
     pub fuel_density_kg_per_m3: f64,
-    fuel: FuelModel,
+    pub(crate) fuel: FuelModel,
 }
 
 /// The engine's continuous state.
@@ -72,36 +71,6 @@ pub struct EngineState {
 }
 
 impl EngineParams {
-    /// From a spec that `VehicleSpec` validation has accepted.
-    pub fn from_spec(spec: &EngineSpec) -> Self {
-        let rated_speed_radps = radps_from_rpm(spec.rated_speed_rpm);
-        let fuel = match &spec.fuel_map {
-            None => FuelModel::Willans,
-            Some(map) => FuelModel::Table(Table2 {
-                x: map.speed_rpm.iter().map(|n| radps_from_rpm(*n)).collect(),
-                y: map.torque_nm.clone(),
-                z: map.fuel_rate_kg_per_s.clone(),
-            }),
-        };
-        EngineParams {
-            displacement_m3: spec.displacement_m3,
-            peak_torque_nm: spec.peak_torque_nm,
-            peak_torque_speed_radps: radps_from_rpm(spec.peak_torque_speed_rpm),
-            rated_torque_nm: spec.rated_power_w / rated_speed_radps,
-            rated_speed_radps,
-            idle_speed_radps: radps_from_rpm(spec.idle_speed_rpm),
-            redline_radps: radps_from_rpm(spec.redline_rpm),
-            idle_torque_nm: spec.idle_full_load_torque_fraction * spec.peak_torque_nm,
-            inertia_kgm2: spec.inertia_kgm2,
-            indicated_efficiency: spec.indicated_efficiency,
-            friction_mep_pa: spec.friction_mep_pa.clone(),
-            heat_loss_mep_at_1000_rpm_pa: spec.heat_loss_mep_at_1000_rpm_pa,
-            lower_heating_value_j_per_kg: spec.fuel_lower_heating_value_j_per_kg,
-            fuel_density_kg_per_m3: spec.fuel_density_kg_per_l * 1000.0,
-            fuel,
-        }
-    }
-
     /// Full-load (wide-open-throttle) brake torque at `speed_radps`, N·m;
     /// below idle, the idle value; above the redline, 0.
     pub fn full_load_torque_nm(&self, speed_radps: f64) -> f64 {
@@ -212,11 +181,12 @@ mod tests {
     use super::*;
     use crate::config::vehicle::VehicleSpec;
     use crate::units::rpm_from_radps;
+    use crate::vehicle::build;
     use approx::assert_relative_eq;
 
     fn engine() -> EngineParams {
         let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        EngineParams::from_spec(&spec.engine)
+        build::engine(&spec.engine)
     }
 
     #[test]
@@ -284,7 +254,7 @@ mod tests {
             torque_nm: vec![0.0, 300.0],
             fuel_rate_kg_per_s: vec![vec![0.0002, 0.004], vec![0.0006, 0.012]],
         });
-        let engine = EngineParams::from_spec(&spec);
+        let engine = build::engine(&spec);
         // The cell's centre: the mean of its corners.
         assert_relative_eq!(engine.fuel_rate_kg_per_s(radps_from_rpm(2000.0), 150.0), 0.0042, max_relative = 1e-12);
         assert_eq!(engine.fuel_rate_kg_per_s(radps_from_rpm(2000.0), -200.0), 0.0, "motored: fuel cut");

@@ -15,8 +15,6 @@
 //! Signs: T_p is the torque the pump absorbs from the engine and T_t the
 //! torque the turbine delivers to the gearbox, both positive driving.
 
-use crate::config::vehicle::TorqueConverterSpec;
-
 /// Validated torque-converter parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorqueConverterParams {
@@ -40,28 +38,7 @@ fn polynomial(coefficients: &[f64; 5], x: f64) -> f64 {
     coefficients.iter().rev().fold(0.0, |sum, c| sum * x + c)
 }
 
-fn five(values: &[f64]) -> [f64; 5] {
-    let mut out = [0.0; 5];
-    for (slot, value) in out.iter_mut().zip(values) {
-        *slot = *value;
-    }
-    out
-}
-
 impl TorqueConverterParams {
-    /// From a spec that `VehicleSpec` validation has accepted (five
-    /// coefficients each).
-    pub fn from_spec(spec: &TorqueConverterSpec) -> Self {
-        TorqueConverterParams {
-            capacity_factor_coefficients: five(&spec.capacity_factor_coefficients),
-            torque_ratio_coefficients: five(&spec.torque_ratio_coefficients),
-            coupling_speed_ratio: spec.coupling_speed_ratio,
-            impeller_inertia_kgm2: spec.impeller_inertia_kgm2,
-            turbine_inertia_kgm2: spec.turbine_inertia_kgm2,
-            lockup_min_gear: spec.lockup_min_gear,
-        }
-    }
-
     /// K(SR), (rad/s)/√(N·m), SR clamped to [0, 1].
     pub fn capacity_factor(&self, speed_ratio: f64) -> f64 {
         polynomial(&self.capacity_factor_coefficients, speed_ratio.clamp(0.0, 1.0))
@@ -134,11 +111,12 @@ mod tests {
     use super::*;
     use crate::config::vehicle::VehicleSpec;
     use crate::units::radps_from_rpm;
+    use crate::vehicle::build;
     use approx::assert_relative_eq;
 
     fn converter() -> TorqueConverterParams {
         let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        TorqueConverterParams::from_spec(&spec.torque_converter)
+        build::torque_converter(&spec.torque_converter)
     }
 
     #[test]

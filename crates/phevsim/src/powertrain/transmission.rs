@@ -6,8 +6,6 @@
 //!
 //! Signs: torques positive driving the vehicle forward.
 
-use crate::config::vehicle::TransmissionSpec;
-
 /// Validated transmission parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TransmissionParams {
@@ -19,15 +17,6 @@ pub struct TransmissionParams {
 }
 
 impl TransmissionParams {
-    pub fn from_spec(spec: &TransmissionSpec) -> Self {
-        TransmissionParams {
-            gear_ratios: spec.gear_ratios.clone(),
-            final_drive_ratio: spec.final_drive_ratio,
-            efficiency: spec.efficiency,
-            shift_time_s: spec.shift_time_s,
-        }
-    }
-
     pub fn gear_count(&self) -> usize {
         self.gear_ratios.len()
     }
@@ -57,14 +46,14 @@ impl TransmissionParams {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::config::vehicle::VehicleSpec;
+    use crate::vehicle::build;
     use approx::assert_relative_eq;
 
     #[test]
     fn ratios_speeds_and_torques_follow_the_41te_and_lose_8_percent_either_way() {
         let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        let transmission = TransmissionParams::from_spec(&spec.transmission);
+        let transmission = build::transmission(&spec.transmission);
         assert_relative_eq!(transmission.overall_ratio(1), 2.84 * 4.27, max_relative = 1e-12);
         assert_relative_eq!(transmission.overall_ratio(9), 0.69 * 4.27, max_relative = 1e-12);
         assert_relative_eq!(transmission.input_speed_radps(3, 50.0), 213.5, max_relative = 1e-12);

@@ -13,6 +13,7 @@ use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
 use crate::sim::RangeEnd;
 use crate::units;
+use crate::vehicle::build;
 use crate::vehicle::{Powertrain, Vehicle};
 
 const TRACE_SIGNALS: [&str; 5] = ["time_s", "speed_mps", "distance_m", "acceleration_mps2", "wheel_power_w"];
@@ -20,7 +21,7 @@ const TRACE_SIGNALS: [&str; 5] = ["time_s", "speed_mps", "distance_m", "accelera
 /// Records the cycle's kinematics and road-load power at its own samples,
 /// decimated to the output interval.
 fn trace(drive_cycle: &DriveCycle, vehicle: &VehicleSpec, output_interval_s: f64) -> Result<History> {
-    let road_load = vehicle.road_load();
+    let road_load = build::road_load(vehicle);
     let mut history = History::new(&TRACE_SIGNALS, drive_cycle.duration_s(), output_interval_s)?;
     let mut distance_m = 0.0;
     for interval in cycle::intervals(drive_cycle, &road_load) {
@@ -43,7 +44,7 @@ pub(super) fn statistics(
     out_dir: &Path,
 ) -> Result<(Metrics, Option<History>, Vec<Figure>)> {
     let drive_cycle = scenario.cycle()?;
-    let report = CycleReport::new(&cycle::statistics(&drive_cycle, &vehicle.road_load()), convention);
+    let report = CycleReport::new(&cycle::statistics(&drive_cycle, &build::road_load(vehicle)), convention);
     let metrics = report.rows().into_iter().map(|(key, _, value)| (key.to_string(), value)).collect();
     let history = trace(&drive_cycle, vehicle, scenario.spec.outputs.output_interval_s)?;
     let mut figures = Vec::new();
@@ -76,7 +77,7 @@ pub(super) fn kinematics(
     out_dir: &Path,
 ) -> Result<(Metrics, Option<History>, Vec<Figure>)> {
     let drive_cycle = scenario.cycle()?;
-    let stats = cycle::statistics(&drive_cycle, &vehicle.road_load());
+    let stats = cycle::statistics(&drive_cycle, &build::road_load(vehicle));
     let report = CycleReport::new(&stats, ReportConvention::Standard);
     let metrics: Metrics = report
         .rows()

@@ -19,13 +19,14 @@ use crate::results::{History, Metrics};
 use crate::sim::{run_dynamic, DynamicOptions, DynamicRun};
 use crate::tire::{first_peak, longitudinal_set};
 use crate::units::GRAVITY_MPS2;
+use crate::vehicle::build;
 use crate::vehicle::DrivenWheels;
 
 pub(super) type Outcome = (Metrics, Option<History>, Vec<Figure>);
 
 /// The plant of a scenario's vehicle.
 pub(super) fn plant(vehicle: &VehicleSpec, model: VehicleModel) -> Result<VehiclePlant> {
-    Ok(VehiclePlant::new(vehicle.chassis_params(), vehicle.tire_params()?, model))
+    Ok(VehiclePlant::new(build::chassis(vehicle), build::tire(vehicle)?, model))
 }
 
 pub(super) fn options(scenario: &Scenario, vehicle: &VehicleSpec, duration_s: f64) -> DynamicOptions {
@@ -247,7 +248,7 @@ fn tire_curves(
     coefficients: Option<&str>,
     out_dir: &Path,
 ) -> Result<Outcome> {
-    let mut tire = vehicle.tire_params()?;
+    let mut tire = build::tire(vehicle)?;
     if let Some(name) = coefficients {
         tire.longitudinal = longitudinal_set(name)
             .ok_or_else(|| Error::invalid("analysis.longitudinal_coefficients", name, "unknown coefficient set"))?;

@@ -8,11 +8,11 @@ use super::{write_figure, FigureKind};
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
 use crate::plot::{Grid, MapLabels};
-use crate::powertrain::EngineParams;
 use crate::results::{History, Metrics};
 use crate::units::{g_per_kwh_from_kg_per_j, l_per_h_from_kg_per_s, radps_from_rpm, rpm_from_radps};
 
 use super::Figure;
+use crate::vehicle::build;
 
 /// BSFC contour levels, g/kWh.
 const LEVELS_G_PER_KWH: [f64; 9] = [250.0, 260.0, 275.0, 300.0, 350.0, 400.0, 500.0, 700.0, 1000.0];
@@ -22,7 +22,7 @@ pub(super) fn run(
     vehicle: &VehicleSpec,
     out_dir: &Path,
 ) -> crate::error::Result<(Metrics, Option<History>, Vec<Figure>)> {
-    let engine = EngineParams::from_spec(&vehicle.engine);
+    let engine = build::engine(&vehicle.engine);
     let (best_speed, best_torque, best_bsfc) = engine.best_efficiency_point();
     let speeds_rpm: Vec<f64> = (0..)
         .map(|i| vehicle.engine.idle_speed_rpm + 25.0 * f64::from(i))
@@ -80,7 +80,7 @@ pub(super) fn bsfc_map_figure(
     vehicle: &VehicleSpec,
     points: (&[(f64, f64)], &str),
 ) -> crate::error::Result<Figure> {
-    let engine = EngineParams::from_spec(&vehicle.engine);
+    let engine = build::engine(&vehicle.engine);
     let spec = &vehicle.engine;
     let map_speeds: Vec<f64> =
         (0..).map(|i| spec.idle_speed_rpm + 100.0 * f64::from(i)).take_while(|n| *n <= spec.redline_rpm).collect();

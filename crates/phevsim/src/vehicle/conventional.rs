@@ -169,11 +169,12 @@ impl ConventionalDriveline {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vehicle::build;
     use approx::assert_relative_eq;
 
     fn driveline() -> ConventionalDriveline {
         let spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        ConventionalDriveline::new(&crate::vehicle::build::engine_drive(&spec))
+        ConventionalDriveline::new(&build::engine_drive(&spec))
     }
 
     #[test]

@@ -143,9 +143,9 @@ impl Vehicle {
     pub fn from_spec(spec: &VehicleSpec) -> Result<Self> {
         Ok(Vehicle {
             name: spec.name.clone(),
-            chassis: spec.chassis_params(),
-            tire: spec.tire_params()?,
-            road_load: spec.road_load(),
+            chassis: crate::vehicle::build::chassis(spec),
+            tire: crate::vehicle::build::tire(spec)?,
+            road_load: crate::vehicle::build::road_load(spec),
             brakes: build::brakes(spec),
             abs: build::abs(spec),
             driver: build::driver(spec),

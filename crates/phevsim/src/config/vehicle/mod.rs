@@ -24,10 +24,7 @@ pub use powertrain::{
     TorqueConverterSpec, TransmissionSpec,
 };
 
-use crate::chassis::ChassisParams;
-use crate::cycle::RoadLoad;
 use crate::error::{Error, Result};
-use crate::tire::{lateral_set, longitudinal_set, TireParams};
 use crate::validate::Section;
 
 /// A whole vehicle.
@@ -176,76 +173,6 @@ impl VehicleSpec {
             ));
         }
         Ok(())
-    }
-
-    /// The quasi-static road load of this vehicle.
-    pub fn road_load(&self) -> RoadLoad {
-        RoadLoad {
-            mass_kg: self.chassis.mass_kg,
-            rotating_mass_factor: self.chassis.rotating_mass_factor,
-            drag_area_m2: self.aero.drag_coefficient * self.aero.frontal_area_m2,
-            air_density_kgpm3: self.aero.air_density_kgpm3,
-            rolling_resistance_coefficient: self.tires.rolling_resistance_coefficient,
-        }
-    }
-
-    /// From a validated spec. The load-transfer lag (0.05 s) and the
-    /// rolling-resistance fade speed (0.05 m/s) are phevsim's choices,
-    /// documented in docs/DECISIONS.md.
-    pub fn chassis_params(&self) -> ChassisParams {
-        let spec = self;
-        let chassis = &spec.chassis;
-        ChassisParams {
-            mass_kg: chassis.mass_kg,
-            sprung_mass_kg: chassis.mass_kg - chassis.unsprung_mass_front_kg - chassis.unsprung_mass_rear_kg,
-            unsprung_mass_front_kg: chassis.unsprung_mass_front_kg,
-            unsprung_mass_rear_kg: chassis.unsprung_mass_rear_kg,
-            yaw_inertia_kgm2: chassis.yaw_inertia_kgm2,
-            roll_inertia_kgm2: chassis.roll_inertia_kgm2,
-            roll_yaw_product_of_inertia_kgm2: chassis.roll_yaw_product_of_inertia_kgm2,
-            cg_to_front_axle_m: chassis.cg_to_front_axle_m,
-            cg_to_rear_axle_m: chassis.cg_to_rear_axle_m,
-            cg_height_m: chassis.cg_height_m,
-            roll_axis_to_cg_m: chassis.roll_axis_to_cg_m,
-            track_width_front_m: chassis.track_width_front_m,
-            track_width_rear_m: chassis.track_width_rear_m,
-            roll_stiffness_front_nm_per_rad: chassis.roll_stiffness_front_nm_per_rad(),
-            roll_stiffness_rear_nm_per_rad: chassis.roll_stiffness_rear_nm_per_rad(),
-            roll_damping_front_nms_per_rad: chassis
-                .front_suspension
-                .roll_damping_nms_per_rad(chassis.track_width_front_m),
-            roll_damping_rear_nms_per_rad: chassis.rear_suspension.roll_damping_nms_per_rad(chassis.track_width_rear_m),
-            wheel_inertia_kgm2: spec.tires.wheel_inertia_kgm2,
-            rolling_radius_m: spec.tires.rolling_radius_m,
-            drag_area_m2: spec.aero.drag_coefficient * spec.aero.frontal_area_m2,
-            air_density_kgpm3: spec.aero.air_density_kgpm3,
-            load_transfer_time_constant_s: 0.05,
-            rolling_resistance_fade_speed_mps: 0.05,
-        }
-    }
-
-    /// The tire model of this spec.
-    pub fn tire_params(&self) -> Result<TireParams> {
-        let spec = &self.tires;
-        let longitudinal = longitudinal_set(&spec.longitudinal_coefficients).ok_or_else(|| {
-            Error::invalid(
-                "tires.longitudinal_coefficients",
-                &spec.longitudinal_coefficients,
-                "unknown coefficient set",
-            )
-        })?;
-        let lateral = lateral_set(&spec.lateral_coefficients).ok_or_else(|| {
-            Error::invalid("tires.lateral_coefficients", &spec.lateral_coefficients, "unknown coefficient set")
-        })?;
-        Ok(TireParams {
-            longitudinal,
-            lateral,
-            longitudinal_relaxation_length_m: spec.longitudinal_relaxation_length_m,
-            lateral_relaxation_length_m: spec.lateral_relaxation_length_m,
-            low_speed_damping_ratio: spec.low_speed_damping_ratio,
-            low_speed_damping_speed_mps: spec.low_speed_damping_speed_mps,
-            rolling_resistance_coefficient: spec.rolling_resistance_coefficient,
-        })
     }
 
     /// Derived quantities worth showing a user, as (name, value) pairs.

@@ -1,0 +1,167 @@
+//! Every Spec→Params builder, in one place: the spec's sections go in,
+//! validated component parameters come out (the per-section builders are
+//! in [`components`]; this module assembles them). A spec has been
+//! validated when it was loaded, so the builders only assemble, except for
+//! the names of coefficient sets, which only the tire module knows.
+
+mod components;
+
+pub use components::*;
+
+use crate::brakes::BrakeParams;
+use crate::chassis::ChassisParams;
+use crate::config::vehicle::{DrivelineLayout, HybridMode, RegenStrategy, VehicleSpec};
+use crate::control::abs::Abs;
+use crate::control::driver::SpeedTracker;
+use crate::cycle::RoadLoad;
+use crate::electric::{BusParams, PeakingSource};
+use crate::error::{Error, Result};
+use crate::tire::{lateral_set, longitudinal_set, TireParams};
+
+use super::{DrivenWheels, EngineDrive, MotorDrive, Powertrain};
+
+/// The quasi-static road load of this vehicle.
+pub fn road_load(spec: &VehicleSpec) -> RoadLoad {
+    RoadLoad {
+        mass_kg: spec.chassis.mass_kg,
+        rotating_mass_factor: spec.chassis.rotating_mass_factor,
+        drag_area_m2: spec.aero.drag_coefficient * spec.aero.frontal_area_m2,
+        air_density_kgpm3: spec.aero.air_density_kgpm3,
+        rolling_resistance_coefficient: spec.tires.rolling_resistance_coefficient,
+    }
+}
+
+/// From a validated spec. The load-transfer lag (0.05 s) and the
+/// rolling-resistance fade speed (0.05 m/s) are phevsim's choices,
+/// documented in docs/DECISIONS.md.
+pub fn chassis(spec: &VehicleSpec) -> ChassisParams {
+    let chassis = &spec.chassis;
+    ChassisParams {
+        mass_kg: chassis.mass_kg,
+        sprung_mass_kg: chassis.mass_kg - chassis.unsprung_mass_front_kg - chassis.unsprung_mass_rear_kg,
+        unsprung_mass_front_kg: chassis.unsprung_mass_front_kg,
+        unsprung_mass_rear_kg: chassis.unsprung_mass_rear_kg,
+        yaw_inertia_kgm2: chassis.yaw_inertia_kgm2,
+        roll_inertia_kgm2: chassis.roll_inertia_kgm2,
+        roll_yaw_product_of_inertia_kgm2: chassis.roll_yaw_product_of_inertia_kgm2,
+        cg_to_front_axle_m: chassis.cg_to_front_axle_m,
+        cg_to_rear_axle_m: chassis.cg_to_rear_axle_m,
+        cg_height_m: chassis.cg_height_m,
+        roll_axis_to_cg_m: chassis.roll_axis_to_cg_m,
+        track_width_front_m: chassis.track_width_front_m,
+        track_width_rear_m: chassis.track_width_rear_m,
+        roll_stiffness_front_nm_per_rad: chassis.roll_stiffness_front_nm_per_rad(),
+        roll_stiffness_rear_nm_per_rad: chassis.roll_stiffness_rear_nm_per_rad(),
+        roll_damping_front_nms_per_rad: chassis.front_suspension.roll_damping_nms_per_rad(chassis.track_width_front_m),
+        roll_damping_rear_nms_per_rad: chassis.rear_suspension.roll_damping_nms_per_rad(chassis.track_width_rear_m),
+        wheel_inertia_kgm2: spec.tires.wheel_inertia_kgm2,
+        rolling_radius_m: spec.tires.rolling_radius_m,
+        drag_area_m2: spec.aero.drag_coefficient * spec.aero.frontal_area_m2,
+        air_density_kgpm3: spec.aero.air_density_kgpm3,
+        load_transfer_time_constant_s: 0.05,
+        rolling_resistance_fade_speed_mps: 0.05,
+    }
+}
+
+/// The tire model of this spec.
+pub fn tire(vehicle: &VehicleSpec) -> Result<TireParams> {
+    let spec = &vehicle.tires;
+    let longitudinal = longitudinal_set(&spec.longitudinal_coefficients).ok_or_else(|| {
+        Error::invalid("tires.longitudinal_coefficients", &spec.longitudinal_coefficients, "unknown coefficient set")
+    })?;
+    let lateral = lateral_set(&spec.lateral_coefficients).ok_or_else(|| {
+        Error::invalid("tires.lateral_coefficients", &spec.lateral_coefficients, "unknown coefficient set")
+    })?;
+    Ok(TireParams {
+        longitudinal,
+        lateral,
+        longitudinal_relaxation_length_m: spec.longitudinal_relaxation_length_m,
+        lateral_relaxation_length_m: spec.lateral_relaxation_length_m,
+        low_speed_damping_ratio: spec.low_speed_damping_ratio,
+        low_speed_damping_speed_mps: spec.low_speed_damping_speed_mps,
+        rolling_resistance_coefficient: spec.rolling_resistance_coefficient,
+    })
+}
+
+pub fn brakes(spec: &VehicleSpec) -> BrakeParams {
+    brake_params(&spec.brakes)
+}
+
+pub fn abs(spec: &VehicleSpec) -> Abs {
+    abs_params(&spec.brakes.abs)
+}
+
+pub fn driver(spec: &VehicleSpec) -> SpeedTracker {
+    speed_tracker(&spec.control.driver)
+}
+
+/// The engine, converter, gearbox and shift logic, on the wheels the
+/// layout gives the engine.
+pub fn engine_drive(spec: &VehicleSpec) -> EngineDrive {
+    EngineDrive {
+        engine: engine(&spec.engine),
+        converter: torque_converter(&spec.torque_converter),
+        transmission: transmission(&spec.transmission),
+        schedule: shift_schedule(&spec.transmission.shift_schedule, spec.transmission.shift_time_s),
+        rolling_radius_m: spec.tires.rolling_radius_m,
+        wheels: DrivenWheels::of_engine(spec),
+    }
+}
+
+/// The battery, and the ultracapacitor behind its converter where the spec
+/// has one; `None` without a battery.
+pub fn bus(spec: &VehicleSpec) -> Result<Option<BusParams>> {
+    let Some(battery) = &spec.battery else {
+        return Ok(None);
+    };
+    let peaking = match (&spec.ultracapacitor, &spec.dcdc) {
+        (Some(ultracapacitor), Some(dcdc)) => Some(PeakingSource {
+            converter: components::dcdc(dcdc),
+            ultracapacitor: components::ultracapacitor(ultracapacitor),
+        }),
+        (None, None) => None,
+        _ => {
+            return Err(Error::invalid(
+                "dcdc",
+                if spec.dcdc.is_some() { "present" } else { "absent" },
+                "an ultracapacitor and a DC/DC converter go together",
+            ))
+        }
+    };
+    Ok(Some(BusParams { battery: components::battery(battery), peaking }))
+}
+
+/// The rear motor's driveline; regeneration stops below the regen
+/// controller's minimum speed, and `[control.regen] strategy = "off"`
+/// turns it off.
+pub fn motor_drive(spec: &VehicleSpec) -> Option<MotorDrive> {
+    let motor = spec.motor.as_ref()?;
+    let regen = spec.control.regen.as_ref();
+    Some(MotorDrive {
+        motor: components::motor(motor),
+        wheels: DrivenWheels::REAR,
+        rolling_radius_m: spec.tires.rolling_radius_m,
+        regeneration_enabled: regen.is_none_or(|regen| regen.strategy != RegenStrategy::Off),
+        regeneration_min_speed_mps: regen.map_or(0.0, |regen| regen.min_speed_mps),
+    })
+}
+
+/// The powertrain of the spec's layout.
+pub fn powertrain(spec: &VehicleSpec) -> Result<Powertrain> {
+    let engine = engine_drive(spec);
+    if spec.driveline.layout != DrivelineLayout::ThroughTheRoad {
+        return Ok(Powertrain::Conventional { engine });
+    }
+    // Validation guarantees these for a through-the-road spec.
+    let missing = |section: &str| {
+        Error::invalid(
+            "driveline.layout",
+            "\"through-the-road\"",
+            format!("a through-the-road hybrid needs [{section}]"),
+        )
+    };
+    let motor = motor_drive(spec).ok_or_else(|| missing("motor"))?;
+    let bus = bus(spec)?.ok_or_else(|| missing("battery"))?;
+    let mode = spec.control.hybrid.as_ref().map_or(HybridMode::Ev, |hybrid| hybrid.mode);
+    Ok(Powertrain::ThroughTheRoad { engine, motor, bus, mode })
+}
