@@ -1,55 +1,67 @@
 //! The forward dynamic run: the sampled-data loop over the vehicle plant,
-//! recording into preallocated history columns.
+//! recording typed rows into storage sized before the run.
 
 use crate::chassis::{StateIndex as S, VehiclePlant, WheelCommand, STATE_DIMENSION};
 use crate::error::Result;
-use crate::results::History;
+use crate::results::Recorder;
 use crate::solver::{run_sampled, Integrator, Method, SolverStatistics};
 
-/// The recorded signals, in column order.
-pub const SIGNALS: [&str; 41] = [
-    "time_s",
-    "position_x_m",
-    "position_y_m",
-    "heading_rad",
-    "speed_x_mps",
-    "speed_y_mps",
-    "yaw_rate_radps",
-    "roll_rad",
-    "roll_rate_radps",
-    "acceleration_x_mps2",
-    "acceleration_y_mps2",
-    "steer_angle_rad",
-    "front_left_wheel_speed_radps",
-    "front_right_wheel_speed_radps",
-    "rear_left_wheel_speed_radps",
-    "rear_right_wheel_speed_radps",
-    "front_left_slip_ratio",
-    "front_right_slip_ratio",
-    "rear_left_slip_ratio",
-    "rear_right_slip_ratio",
-    "front_left_slip_angle_rad",
-    "front_right_slip_angle_rad",
-    "rear_left_slip_angle_rad",
-    "rear_right_slip_angle_rad",
-    "front_left_load_n",
-    "front_right_load_n",
-    "rear_left_load_n",
-    "rear_right_load_n",
-    "front_left_longitudinal_force_n",
-    "front_right_longitudinal_force_n",
-    "rear_left_longitudinal_force_n",
-    "rear_right_longitudinal_force_n",
-    "front_left_lateral_force_n",
-    "front_right_lateral_force_n",
-    "rear_left_lateral_force_n",
-    "rear_right_lateral_force_n",
-    "front_drive_torque_nm",
-    "brake_torque_front_left_nm",
-    "tire_slip_energy_j",
-    "dissipated_energy_j",
-    "mechanical_energy_j",
-];
+crate::record! {
+    /// The plant's recorded signals: body motion in the earth frame (x, y,
+    /// heading) and the body frame (speeds, rates, accelerations), each
+    /// corner's spin, slip, load and tire forces (FL, FR, RL, RR), and the
+    /// energy bookkeeping.
+    pub struct ChassisRecord {
+        pub position_x_m: f64,
+        pub position_y_m: f64,
+        pub heading_rad: f64,
+        pub speed_x_mps: f64,
+        pub speed_y_mps: f64,
+        pub yaw_rate_radps: f64,
+        pub roll_rad: f64,
+        pub roll_rate_radps: f64,
+        pub acceleration_x_mps2: f64,
+        pub acceleration_y_mps2: f64,
+        pub steer_angle_rad: f64,
+        pub front_left_wheel_speed_radps: f64,
+        pub front_right_wheel_speed_radps: f64,
+        pub rear_left_wheel_speed_radps: f64,
+        pub rear_right_wheel_speed_radps: f64,
+        pub front_left_slip_ratio: f64,
+        pub front_right_slip_ratio: f64,
+        pub rear_left_slip_ratio: f64,
+        pub rear_right_slip_ratio: f64,
+        pub front_left_slip_angle_rad: f64,
+        pub front_right_slip_angle_rad: f64,
+        pub rear_left_slip_angle_rad: f64,
+        pub rear_right_slip_angle_rad: f64,
+        pub front_left_load_n: f64,
+        pub front_right_load_n: f64,
+        pub rear_left_load_n: f64,
+        pub rear_right_load_n: f64,
+        pub front_left_longitudinal_force_n: f64,
+        pub front_right_longitudinal_force_n: f64,
+        pub rear_left_longitudinal_force_n: f64,
+        pub rear_right_longitudinal_force_n: f64,
+        pub front_left_lateral_force_n: f64,
+        pub front_right_lateral_force_n: f64,
+        pub rear_left_lateral_force_n: f64,
+        pub rear_right_lateral_force_n: f64,
+        /// Drive torque on the two front wheels together.
+        pub front_drive_torque_nm: f64,
+        pub brake_torque_front_left_nm: f64,
+        pub tire_slip_energy_j: f64,
+        pub dissipated_energy_j: f64,
+        pub mechanical_energy_j: f64,
+    }
+}
+
+impl ChassisRecord {
+    /// The four slip ratios, FL, FR, RL, RR.
+    pub fn slip_ratios(&self) -> [f64; 4] {
+        [self.front_left_slip_ratio, self.front_right_slip_ratio, self.rear_left_slip_ratio, self.rear_right_slip_ratio]
+    }
+}
 
 /// How to run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,46 +75,62 @@ pub struct DynamicOptions {
 /// What a run leaves.
 #[derive(Debug, Clone)]
 pub struct DynamicRun {
-    pub history: History,
+    pub history: Recorder<ChassisRecord>,
     pub final_state: [f64; STATE_DIMENSION],
     pub statistics: SolverStatistics,
 }
 
-fn record(history: &mut History, plant: &VehiclePlant, time_s: f64, state: &[f64]) {
+fn record(records: &mut Recorder<ChassisRecord>, plant: &VehiclePlant, time_s: f64, state: &[f64]) {
     // The outputs cost a full evaluation: skip it for ticks between rows.
-    if !history.is_due(time_s) {
+    if !records.is_due(time_s) {
         return;
     }
     let mut rates = [0.0; STATE_DIMENSION];
     let evaluation = plant.evaluate(state, &mut rates);
     let command = &plant.command;
-    let mut values = [0.0; SIGNALS.len() - 1];
-    let head = [
-        state[S::POSITION_X],
-        state[S::POSITION_Y],
-        state[S::HEADING],
-        state[S::SPEED_X],
-        state[S::SPEED_Y],
-        state[S::YAW_RATE],
-        state[S::ROLL],
-        state[S::ROLL_RATE],
-        evaluation.acceleration_x_mps2,
-        evaluation.acceleration_y_mps2,
-        command.steer_angle_rad,
-    ];
-    values[..11].copy_from_slice(&head);
-    values[11..15].copy_from_slice(&state[S::WHEEL_SPEED..S::WHEEL_SPEED + 4]);
-    values[15..19].copy_from_slice(&state[S::SLIP_RATIO..S::SLIP_RATIO + 4]);
-    values[19..23].copy_from_slice(&evaluation.slip_angle_rad);
-    values[23..27].copy_from_slice(&evaluation.load_n);
-    values[27..31].copy_from_slice(&evaluation.longitudinal_force_n);
-    values[31..35].copy_from_slice(&evaluation.lateral_force_n);
-    values[35] = command.drive_torque_nm[0] + command.drive_torque_nm[1];
-    values[36] = command.brake_torque_nm[0];
-    values[37] = state[S::TIRE_SLIP_ENERGY];
-    values[38] = plant.dissipated_energy_j(state);
-    values[39] = plant.mechanical_energy_j(state);
-    history.record(time_s, &values);
+    let row = ChassisRecord {
+        position_x_m: state[S::POSITION_X],
+        position_y_m: state[S::POSITION_Y],
+        heading_rad: state[S::HEADING],
+        speed_x_mps: state[S::SPEED_X],
+        speed_y_mps: state[S::SPEED_Y],
+        yaw_rate_radps: state[S::YAW_RATE],
+        roll_rad: state[S::ROLL],
+        roll_rate_radps: state[S::ROLL_RATE],
+        acceleration_x_mps2: evaluation.acceleration_x_mps2,
+        acceleration_y_mps2: evaluation.acceleration_y_mps2,
+        steer_angle_rad: command.steer_angle_rad,
+        front_left_wheel_speed_radps: state[S::WHEEL_SPEED + 0],
+        front_right_wheel_speed_radps: state[S::WHEEL_SPEED + 1],
+        rear_left_wheel_speed_radps: state[S::WHEEL_SPEED + 2],
+        rear_right_wheel_speed_radps: state[S::WHEEL_SPEED + 3],
+        front_left_slip_ratio: state[S::SLIP_RATIO + 0],
+        front_right_slip_ratio: state[S::SLIP_RATIO + 1],
+        rear_left_slip_ratio: state[S::SLIP_RATIO + 2],
+        rear_right_slip_ratio: state[S::SLIP_RATIO + 3],
+        front_left_slip_angle_rad: evaluation.slip_angle_rad[0],
+        front_right_slip_angle_rad: evaluation.slip_angle_rad[1],
+        rear_left_slip_angle_rad: evaluation.slip_angle_rad[2],
+        rear_right_slip_angle_rad: evaluation.slip_angle_rad[3],
+        front_left_load_n: evaluation.load_n[0],
+        front_right_load_n: evaluation.load_n[1],
+        rear_left_load_n: evaluation.load_n[2],
+        rear_right_load_n: evaluation.load_n[3],
+        front_left_longitudinal_force_n: evaluation.longitudinal_force_n[0],
+        front_right_longitudinal_force_n: evaluation.longitudinal_force_n[1],
+        rear_left_longitudinal_force_n: evaluation.longitudinal_force_n[2],
+        rear_right_longitudinal_force_n: evaluation.longitudinal_force_n[3],
+        front_left_lateral_force_n: evaluation.lateral_force_n[0],
+        front_right_lateral_force_n: evaluation.lateral_force_n[1],
+        rear_left_lateral_force_n: evaluation.lateral_force_n[2],
+        rear_right_lateral_force_n: evaluation.lateral_force_n[3],
+        front_drive_torque_nm: command.drive_torque_nm[0] + command.drive_torque_nm[1],
+        brake_torque_front_left_nm: command.brake_torque_nm[0],
+        tire_slip_energy_j: state[S::TIRE_SLIP_ENERGY],
+        dissipated_energy_j: plant.dissipated_energy_j(state),
+        mechanical_energy_j: plant.mechanical_energy_j(state),
+    };
+    records.record(time_s, row);
 }
 
 /// Runs `plant` from `initial_state` for the options' duration. At each
@@ -115,7 +143,7 @@ pub fn run_dynamic(
     mut driver: impl FnMut(f64, &[f64], &mut VehiclePlant) -> WheelCommand,
 ) -> Result<DynamicRun> {
     let mut integrator = Integrator::new(options.method, STATE_DIMENSION)?;
-    let mut history = History::new(&SIGNALS, options.duration_s, options.output_interval_s)?;
+    let mut history = Recorder::new(options.duration_s, options.output_interval_s, "outputs.output_interval_s")?;
     let mut state = initial_state;
     run_sampled(
         plant,

@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use super::dynamics::{common_metrics, options, Outcome};
-use super::{column, write_figure, FigureKind};
+use super::{write_figure, FigureKind};
 use crate::chassis::VehicleModel;
 use crate::config::scenario::{acceleration_metric, Scenario};
 use crate::config::vehicle::VehicleSpec;
@@ -28,8 +28,8 @@ pub(super) fn run(
     let mut driver = HeldPedal { pedal_fraction: 1.0, neutral: false };
     let forward = run_forward(&vehicle, &mut driver, model, &options(scenario, spec, duration_s), 0.0, None)?;
     let run = forward.run;
-    let time = column(&run.history, "time_s");
-    let speed = column(&run.history, "speed_x_mps");
+    let time = run.history.time_s();
+    let speed = &run.history.series(|row| row.speed_x_mps);
     let mut metrics = common_metrics(&run);
     metrics.extend(speeds_mph.iter().map(|mph| {
         let target = mps_from_mph(*mph);
@@ -51,18 +51,15 @@ pub(super) fn run(
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
         let speed_mph: Vec<f64> = speed.iter().map(|v| mph_from_mps(*v)).collect();
+        let acceleration = run.history.series(|row| row.acceleration_x_mps2);
         let panels = [
             Panel { y_label: "speed (mph)", series: vec![Series { label: "vehicle speed", x: time, y: &speed_mph }] },
             Panel {
                 y_label: "acceleration (m/s²)",
-                series: vec![Series {
-                    label: "longitudinal acceleration",
-                    x: time,
-                    y: column(&run.history, "acceleration_x_mps2"),
-                }],
+                series: vec![Series { label: "longitudinal acceleration", x: time, y: &acceleration }],
             },
         ];
         figures.push(write_figure(scenario, out_dir, "", &scenario.spec.title, FigureKind::TimeSeries(&panels))?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.history.to_history()?), figures))
 }

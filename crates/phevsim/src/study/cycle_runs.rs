@@ -4,35 +4,50 @@
 
 use std::path::Path;
 
-use super::{column, write_figure, Figure, FigureKind};
+use super::{write_figure, Figure, FigureKind};
 use crate::config::scenario::{KinematicSignal, Scenario};
 use crate::config::vehicle::VehicleSpec;
 use crate::cycle::{self, CycleReport, DriveCycle, ReportConvention};
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
-use crate::results::{History, Metrics};
+use crate::results::{History, Metrics, Recorder};
 use crate::sim::RangeEnd;
 use crate::units;
 use crate::vehicle::build;
 use crate::vehicle::{Powertrain, Vehicle};
 
-const TRACE_SIGNALS: [&str; 5] = ["time_s", "speed_mps", "distance_m", "acceleration_mps2", "wheel_power_w"];
+crate::record! {
+    /// The cycle's kinematics and road-load power at one sample.
+    pub struct TraceRecord {
+        pub speed_mps: f64,
+        pub distance_m: f64,
+        pub acceleration_mps2: f64,
+        /// Positive propelling, negative braking.
+        pub wheel_power_w: f64,
+    }
+}
 
 /// Records the cycle's kinematics and road-load power at its own samples,
 /// decimated to the output interval.
-fn trace(drive_cycle: &DriveCycle, vehicle: &VehicleSpec, output_interval_s: f64) -> Result<History> {
+fn trace(drive_cycle: &DriveCycle, vehicle: &VehicleSpec, output_interval_s: f64) -> Result<Recorder<TraceRecord>> {
     let road_load = build::road_load(vehicle);
-    let mut history = History::new(&TRACE_SIGNALS, drive_cycle.duration_s(), output_interval_s)?;
+    let mut history = Recorder::new(drive_cycle.duration_s(), output_interval_s, "outputs.output_interval_s")?;
     let mut distance_m = 0.0;
     for interval in cycle::intervals(drive_cycle, &road_load) {
         history.record(
             interval.start_time_s,
-            &[interval.start_speed_mps, distance_m, interval.acceleration_mps2, interval.wheel_power_w],
+            TraceRecord {
+                speed_mps: interval.start_speed_mps,
+                distance_m,
+                acceleration_mps2: interval.acceleration_mps2,
+                wheel_power_w: interval.wheel_power_w,
+            },
         );
         distance_m += interval.mean_speed_mps * interval.step_s;
     }
     let last = drive_cycle.len() - 1;
-    history.record(drive_cycle.time_s()[last], &[drive_cycle.speed_mps()[last], distance_m, 0.0, 0.0]);
+    let end = TraceRecord { speed_mps: drive_cycle.speed_mps()[last], distance_m, ..TraceRecord::default() };
+    history.record(drive_cycle.time_s()[last], end);
     Ok(history)
 }
 
@@ -49,9 +64,9 @@ pub(super) fn statistics(
     let history = trace(&drive_cycle, vehicle, scenario.spec.outputs.output_interval_s)?;
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        let time = column(&history, "time_s");
-        let speed_kmph: Vec<f64> = column(&history, "speed_mps").iter().map(|v| units::kmph_from_mps(*v)).collect();
-        let power_kw: Vec<f64> = column(&history, "wheel_power_w").iter().map(|p| p / 1000.0).collect();
+        let time = history.time_s();
+        let speed_kmph = history.series(|row| units::kmph_from_mps(row.speed_mps));
+        let power_kw = history.series(|row| row.wheel_power_w / 1000.0);
         let title = format!(
             "{}: speed and road-load power at the wheels ({})",
             drive_cycle.name().to_uppercase(),
@@ -66,7 +81,7 @@ pub(super) fn statistics(
         ];
         figures.push(write_figure(scenario, out_dir, "speed-and-power", &title, FigureKind::TimeSeries(&panels))?);
     }
-    Ok((metrics, Some(history), figures))
+    Ok((metrics, Some(history.to_history()?), figures))
 }
 
 /// Appendix B: one of displacement, velocity or acceleration against time.
@@ -88,27 +103,23 @@ pub(super) fn kinematics(
     let history = trace(&drive_cycle, vehicle, scenario.spec.outputs.output_interval_s)?;
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        let time = column(&history, "time_s");
+        let time = history.time_s();
         let (what, y_label, values): (&str, &str, Vec<f64>) = match signal {
-            KinematicSignal::Displacement => (
-                "displacement",
-                "displacement (km)",
-                column(&history, "distance_m").iter().map(|d| units::km_from_m(*d)).collect(),
-            ),
-            KinematicSignal::Velocity => (
-                "velocity",
-                "velocity (km/h)",
-                column(&history, "speed_mps").iter().map(|v| units::kmph_from_mps(*v)).collect(),
-            ),
+            KinematicSignal::Displacement => {
+                ("displacement", "displacement (km)", history.series(|row| units::km_from_m(row.distance_m)))
+            }
+            KinematicSignal::Velocity => {
+                ("velocity", "velocity (km/h)", history.series(|row| units::kmph_from_mps(row.speed_mps)))
+            }
             KinematicSignal::Acceleration => {
-                ("acceleration", "acceleration (m/s²)", column(&history, "acceleration_mps2").to_vec())
+                ("acceleration", "acceleration (m/s²)", history.series(|row| row.acceleration_mps2))
             }
         };
         let title = format!("{}: {} {what}", scenario.spec.experiment, drive_cycle.name().to_uppercase());
         let panels = [Panel { y_label, series: vec![Series { label: what, x: time, y: &values }] }];
         figures.push(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
     }
-    Ok((metrics, Some(history), figures))
+    Ok((metrics, Some(history.to_history()?), figures))
 }
 
 /// Fuel over the cycle, backward quasi-static: fuel and economy, the

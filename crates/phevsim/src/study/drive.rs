@@ -105,11 +105,8 @@ pub fn drive(spec: &VehicleSpec, drive_cycle: &DriveCycle, mode: RunMode) -> Res
             };
             let run = run_forward_cycle(&vehicle, drive_cycle, model, &options, None)?;
             let history = &run.run.history;
-            let (time, speed, position) = (
-                history.column("time_s").unwrap_or(&[]),
-                history.column("speed_x_mps").unwrap_or(&[]),
-                history.column("position_x_m").unwrap_or(&[]),
-            );
+            let (time, speed, position) =
+                (history.time_s(), &history.series(|row| row.speed_x_mps), &history.series(|row| row.position_x_m));
             target_speed_mps = time.iter().map(|t| drive_cycle.sample_at(*t).0).collect();
             let errors: Vec<f64> = speed.iter().zip(&target_speed_mps).map(|(v, goal)| (v - goal).abs()).collect();
             let distance = position.last().copied().unwrap_or(0.0) - position.first().copied().unwrap_or(0.0);
@@ -184,9 +181,9 @@ pub fn write_drive_outputs(outcome: &DriveOutcome, out_dir: &Path) -> Result<Vec
             write_atomic(&out_dir.join("powertrain.csv"), |writer| run.powertrain.write_csv(writer))?;
             files.push("powertrain.csv".into());
             let history = &run.run.history;
-            let time = history.column("time_s").unwrap_or(&[]);
+            let time = history.time_s();
             let to_kmph = |values: &[f64]| -> Vec<f64> { values.iter().map(|v| units::kmph_from_mps(*v)).collect() };
-            let speed = to_kmph(history.column("speed_x_mps").unwrap_or(&[]));
+            let speed = to_kmph(&history.series(|row| row.speed_x_mps));
             let target = to_kmph(&outcome.target_speed_mps);
             let powertrain_time = run.powertrain.time_s();
             let soc = run.powertrain.series(|row| row.battery_soc);

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use super::lane_change::{double_lane_change, PathChoice};
-use super::{column, write_figure, Figure, FigureKind};
+use super::{write_figure, Figure, FigureKind};
 use crate::chassis::{StateIndex as S, VehicleModel, VehiclePlant, WheelCommand};
 use crate::config::scenario::{load_label, AnalysisSpec, ReferencePathSpec, Scenario};
 use crate::config::vehicle::VehicleSpec;
@@ -15,8 +15,9 @@ use crate::control::speed_hold::SpeedHold;
 use crate::control::steer::{SteerInput, SteerShape};
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
+use crate::results::Recorder;
 use crate::results::{History, Metrics};
-use crate::sim::{run_dynamic, DynamicOptions, DynamicRun};
+use crate::sim::{run_dynamic, ChassisRecord, DynamicOptions, DynamicRun};
 use crate::tire::{first_peak, longitudinal_set};
 use crate::units::GRAVITY_MPS2;
 use crate::vehicle::build;
@@ -45,58 +46,72 @@ pub(super) fn max_abs(values: &[f64]) -> f64 {
 /// Metrics every dynamic run reports (`DYNAMIC_METRICS`).
 pub(super) fn common_metrics(run: &DynamicRun) -> Metrics {
     let history = &run.history;
-    let speed_x = column(history, "speed_x_mps");
-    let speed_y = column(history, "speed_y_mps");
+    let speed_x = &history.series(|row| row.speed_x_mps);
+    let speed_y = &history.series(|row| row.speed_y_mps);
     let sideslip = speed_x
         .iter()
         .zip(speed_y)
         .filter(|(vx, _)| vx.abs() > 1.0)
         .map(|(vx, vy)| (vy / vx).atan().to_degrees())
         .fold(0.0, |max: f64, value| max.max(value.abs()));
-    let min_slip = ["front_left", "front_right", "rear_left", "rear_right"]
-        .iter()
-        .flat_map(|corner| column(history, &format!("{corner}_slip_ratio")).iter().copied())
-        .fold(f64::INFINITY, f64::min);
+    let min_slip = history.rows().iter().flat_map(ChassisRecord::slip_ratios).fold(f64::INFINITY, f64::min);
     vec![
         ("final_speed_mps".into(), run.final_state[S::SPEED_X]),
-        ("max_yaw_rate_degps".into(), max_abs(column(history, "yaw_rate_radps")).to_degrees()),
-        ("max_lateral_acceleration_mps2".into(), max_abs(column(history, "acceleration_y_mps2"))),
-        ("max_roll_angle_deg".into(), max_abs(column(history, "roll_rad")).to_degrees()),
+        ("max_yaw_rate_degps".into(), max_abs(&history.series(|row| row.yaw_rate_radps)).to_degrees()),
+        ("max_lateral_acceleration_mps2".into(), max_abs(&history.series(|row| row.acceleration_y_mps2))),
+        ("max_roll_angle_deg".into(), max_abs(&history.series(|row| row.roll_rad)).to_degrees()),
         ("max_sideslip_deg".into(), sideslip),
         ("min_slip_ratio".into(), min_slip),
         ("solver_steps_count".into(), run.statistics.accepted_steps as f64),
     ]
 }
 
-/// Speed, yaw rate and lateral acceleration against time.
-/// The front-left and rear-left slip ratios against time, for braking
-/// figures.
-pub(super) fn slip_panel(history: &History) -> Panel<'_> {
-    let time = column(history, "time_s");
-    Panel {
-        y_label: "slip ratio (-)",
-        series: vec![
-            Series { label: "front left", x: time, y: column(history, "front_left_slip_ratio") },
-            Series { label: "rear left", x: time, y: column(history, "rear_left_slip_ratio") },
-        ],
+/// The front-left and rear-left slip ratios, for braking figures.
+pub(super) struct SlipSeries {
+    front_left: Vec<f64>,
+    rear_left: Vec<f64>,
+}
+
+impl SlipSeries {
+    pub(super) fn of(history: &Recorder<ChassisRecord>) -> Self {
+        SlipSeries {
+            front_left: history.series(|row| row.front_left_slip_ratio),
+            rear_left: history.series(|row| row.rear_left_slip_ratio),
+        }
+    }
+
+    /// Their panel against `time`.
+    pub(super) fn panel<'a>(&'a self, time: &'a [f64]) -> Panel<'a> {
+        Panel {
+            y_label: "slip ratio (-)",
+            series: vec![
+                Series { label: "front left", x: time, y: &self.front_left },
+                Series { label: "rear left", x: time, y: &self.rear_left },
+            ],
+        }
     }
 }
 
-pub(super) fn motion_figure(scenario: &Scenario, out_dir: &Path, history: &History, title: &str) -> Result<Figure> {
-    let time = column(history, "time_s");
-    let yaw_degps: Vec<f64> = column(history, "yaw_rate_radps").iter().map(|r| r.to_degrees()).collect();
-    let steer_deg: Vec<f64> = column(history, "steer_angle_rad").iter().map(|d| d.to_degrees()).collect();
-    let roll_deg: Vec<f64> = column(history, "roll_rad").iter().map(|d| d.to_degrees()).collect();
+pub(super) fn motion_figure(
+    scenario: &Scenario,
+    out_dir: &Path,
+    history: &Recorder<ChassisRecord>,
+    title: &str,
+) -> Result<Figure> {
+    let time = history.time_s();
+    let yaw_degps = history.series(|row| row.yaw_rate_radps.to_degrees());
+    let steer_deg = history.series(|row| row.steer_angle_rad.to_degrees());
+    let roll_deg = history.series(|row| row.roll_rad.to_degrees());
+    let speed = history.series(|row| row.speed_x_mps);
+    let (longitudinal, lateral) =
+        (history.series(|row| row.acceleration_x_mps2), history.series(|row| row.acceleration_y_mps2));
     write_figure(
         scenario,
         out_dir,
         "motion",
         title,
         FigureKind::TimeSeries(&[
-            Panel {
-                y_label: "speed (m/s)",
-                series: vec![Series { label: "forward speed", x: time, y: column(history, "speed_x_mps") }],
-            },
+            Panel { y_label: "speed (m/s)", series: vec![Series { label: "forward speed", x: time, y: &speed }] },
             Panel {
                 y_label: "angle (deg), rate (deg/s)",
                 series: vec![
@@ -108,8 +123,8 @@ pub(super) fn motion_figure(scenario: &Scenario, out_dir: &Path, history: &Histo
             Panel {
                 y_label: "acceleration (m/s²)",
                 series: vec![
-                    Series { label: "longitudinal", x: time, y: column(history, "acceleration_x_mps2") },
-                    Series { label: "lateral", x: time, y: column(history, "acceleration_y_mps2") },
+                    Series { label: "longitudinal", x: time, y: &longitudinal },
+                    Series { label: "lateral", x: time, y: &lateral },
                 ],
             },
         ]),
@@ -228,7 +243,7 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
             if scenario.spec.outputs.figures {
                 figures.push(motion_figure(scenario, out_dir, &run.history, &scenario.spec.title)?);
             }
-            Ok((common_metrics(&run), Some(run.history), figures))
+            Ok((common_metrics(&run), Some(run.history.to_history()?), figures))
         }
         AnalysisSpec::CycleStatistics { .. }
         | AnalysisSpec::CycleKinematics { .. }
@@ -325,8 +340,8 @@ fn coast_down(
             * ((initial_speed_mps * (drag / rolling).sqrt()).atan() - time * (rolling * drag).sqrt() / effective_mass)
                 .tan()
     };
-    let time = column(&run.history, "time_s");
-    let speed = column(&run.history, "speed_x_mps");
+    let time = run.history.time_s();
+    let speed = &run.history.series(|row| row.speed_x_mps);
     let expected: Vec<f64> = time.iter().map(|t| analytic(*t)).collect();
     let error = speed.iter().zip(&expected).map(|(v, e)| (v - e).abs() / e).fold(0.0, f64::max);
     let mut metrics = common_metrics(&run);
@@ -348,7 +363,7 @@ fn coast_down(
             }]),
         )?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.history.to_history()?), figures))
 }
 
 /// The linear bicycle model's understeer gradient, rad per m/s²:
@@ -387,20 +402,20 @@ fn steady_cornering(
     let chassis = &plant.chassis;
     let wheelbase = chassis.wheelbase_m();
     let history = &run.history;
-    let lateral = column(history, "acceleration_y_mps2");
+    let lateral = &history.series(|row| row.acceleration_y_mps2);
     let low = 0.1 * fit_limit_mps2;
     let in_fit = |ay: f64| (low..=fit_limit_mps2).contains(&ay);
     // δ − L·r/v_x against a_y: the slope is the understeer gradient.
     let understeer_points: Vec<(f64, f64)> = lateral
         .iter()
-        .zip(column(history, "steer_angle_rad"))
-        .zip(column(history, "yaw_rate_radps").iter().zip(column(history, "speed_x_mps")))
+        .zip(&history.series(|row| row.steer_angle_rad))
+        .zip(history.series(|row| row.yaw_rate_radps).iter().zip(&history.series(|row| row.speed_x_mps)))
         .filter(|((ay, _), _)| in_fit(**ay))
         .map(|((ay, steer), (yaw, vx))| (*ay, steer - wheelbase * yaw / vx))
         .collect();
     let roll_points: Vec<(f64, f64)> = lateral
         .iter()
-        .zip(column(history, "roll_rad"))
+        .zip(&history.series(|row| row.roll_rad))
         .filter(|(ay, _)| in_fit(**ay))
         .map(|(ay, roll)| (*ay, *roll))
         .collect();
@@ -430,13 +445,9 @@ fn steady_cornering(
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
         let ay_g: Vec<f64> = lateral.iter().map(|ay| ay / GRAVITY_MPS2).collect();
-        let steer_deg: Vec<f64> = column(history, "steer_angle_rad").iter().map(|d| d.to_degrees()).collect();
-        let roll_deg: Vec<f64> = column(history, "roll_rad").iter().map(|d| d.to_degrees()).collect();
-        let kinematic_deg: Vec<f64> = column(history, "yaw_rate_radps")
-            .iter()
-            .zip(column(history, "speed_x_mps"))
-            .map(|(r, v)| (wheelbase * r / v).to_degrees())
-            .collect();
+        let steer_deg: Vec<f64> = history.series(|row| row.steer_angle_rad).iter().map(|d| d.to_degrees()).collect();
+        let roll_deg: Vec<f64> = history.series(|row| row.roll_rad).iter().map(|d| d.to_degrees()).collect();
+        let kinematic_deg = history.series(|row| (wheelbase * row.yaw_rate_radps / row.speed_x_mps).to_degrees());
         figures.push(write_figure(
             scenario,
             out_dir,
@@ -453,7 +464,7 @@ fn steady_cornering(
             },
         )?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.history.to_history()?), figures))
 }
 
 fn energy_balance(
@@ -477,8 +488,8 @@ fn energy_balance(
         ..WheelCommand::default()
     })?;
     let history = &run.history;
-    let energy = column(history, "mechanical_energy_j");
-    let dissipated = column(history, "dissipated_energy_j");
+    let energy = &history.series(|row| row.mechanical_energy_j);
+    let dissipated = &history.series(|row| row.dissipated_energy_j);
     let drift = energy.iter().zip(dissipated).map(|(e, d)| (e + d - start).abs() / start).fold(0.0, f64::max);
     let end = plant.mechanical_energy_j(&run.final_state);
     let lost = start - end;
@@ -495,7 +506,7 @@ fn energy_balance(
     ]);
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        let time = column(history, "time_s");
+        let time = history.time_s();
         let lost_kj: Vec<f64> = energy.iter().map(|e| (start - e) / 1000.0).collect();
         let removed_kj: Vec<f64> = dissipated.iter().map(|d| d / 1000.0).collect();
         figures.push(write_figure(
@@ -512,7 +523,7 @@ fn energy_balance(
             }]),
         )?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.history.to_history()?), figures))
 }
 
 fn braking(
@@ -532,9 +543,9 @@ fn braking(
         ..WheelCommand::default()
     })?;
     let history = &run.history;
-    let time = column(history, "time_s");
-    let speed = column(history, "speed_x_mps");
-    let position = column(history, "position_x_m");
+    let time = history.time_s();
+    let speed = &history.series(|row| row.speed_x_mps);
+    let position = &history.series(|row| row.position_x_m);
     const AT_REST_MPS: f64 = 0.01;
     let stop = speed.iter().position(|v| v.abs() < AT_REST_MPS);
     let (stopping_time, stopping_distance) = stop.map_or((f64::NAN, f64::NAN), |index| {
@@ -557,9 +568,9 @@ fn braking(
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
         let radius = plant.chassis.rolling_radius_m;
-        let wheel_front: Vec<f64> =
-            column(history, "front_left_wheel_speed_radps").iter().map(|w| w * radius).collect();
-        let wheel_rear: Vec<f64> = column(history, "rear_left_wheel_speed_radps").iter().map(|w| w * radius).collect();
+        let wheel_front = history.series(|row| row.front_left_wheel_speed_radps * radius);
+        let wheel_rear = history.series(|row| row.rear_left_wheel_speed_radps * radius);
+        let slips = SlipSeries::of(history);
         figures.push(write_figure(
             scenario,
             out_dir,
@@ -574,9 +585,9 @@ fn braking(
                         Series { label: "rear-left wheel ω·r", x: time, y: &wheel_rear },
                     ],
                 },
-                slip_panel(history),
+                slips.panel(time),
             ]),
         )?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.history.to_history()?), figures))
 }

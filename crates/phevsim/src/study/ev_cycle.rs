@@ -13,7 +13,7 @@
 use std::path::Path;
 
 use super::dynamics::{options, Outcome};
-use super::{column, write_figure, FigureKind};
+use super::{write_figure, FigureKind};
 use crate::chassis::VehicleModel;
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::{RegenStrategy, VehicleSpec};
@@ -82,7 +82,7 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, model: VehicleModel, 
     })?;
     let history = &forward.run.history;
     let (time, speed, position) =
-        (column(history, "time_s"), column(history, "speed_x_mps"), column(history, "position_x_m"));
+        (history.time_s(), &history.series(|row| row.speed_x_mps), &history.series(|row| row.position_x_m));
     let target: Vec<f64> = time.iter().map(|t| drive_cycle.sample_at(*t).0).collect();
     let variation: Vec<f64> = target.iter().zip(speed).map(|(goal, v)| goal - v).collect();
     let step = scenario.spec.outputs.output_interval_s;
@@ -127,7 +127,7 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, model: VehicleModel, 
         figures.push(state_of_charge_figure(scenario, out_dir, &drive_cycle, spec, &forward, &without)?);
         figures.push(speed_figure(scenario, out_dir, &drive_cycle, spec, time, speed, &target)?);
     }
-    Ok((metrics, Some(history.clone()), figures))
+    Ok((metrics, Some(history.to_history()?), figures))
 }
 
 /// Figs. 7.1, 7.3, …: both SOCs and both currents, regeneration against

@@ -8,7 +8,7 @@
 use std::path::Path;
 
 use super::dynamics::{common_metrics, options, Outcome};
-use super::{column, write_figure, FigureKind};
+use super::{write_figure, FigureKind};
 use crate::chassis::VehicleModel;
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
@@ -30,7 +30,7 @@ pub(super) fn run(
     let run = forward.run;
     let history = &run.history;
     let (time, speed, position) =
-        (column(history, "time_s"), column(history, "speed_x_mps"), column(history, "position_x_m"));
+        (history.time_s(), &history.series(|row| row.speed_x_mps), &history.series(|row| row.position_x_m));
     let target: Vec<f64> = time.iter().map(|t| drive_cycle.sample_at(*t).0).collect();
     let errors: Vec<f64> = speed.iter().zip(&target).map(|(v, goal)| (v - goal).abs()).collect();
     let distance = position.last().copied().unwrap_or(0.0) - position.first().copied().unwrap_or(0.0);
@@ -64,5 +64,5 @@ pub(super) fn run(
         ];
         figures.push(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.history.to_history()?), figures))
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 use super::dynamics::{
     bicycle_understeer_gradient, common_metrics, max_abs, motion_figure, options, plant, speed_holding_driver, Outcome,
 };
-use super::{column, write_figure, FigureKind};
+use super::{write_figure, FigureKind};
 use crate::chassis::{StateIndex as S, VehicleModel, STATE_DIMENSION};
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
@@ -67,8 +67,11 @@ pub(super) fn double_lane_change(
     });
     let run = run_dynamic(&mut plant, initial, &options(scenario, vehicle, duration), driver)?;
     let history = &run.history;
-    let (xs, ys, headings) =
-        (column(history, "position_x_m"), column(history, "position_y_m"), column(history, "heading_rad"));
+    let (xs, ys, headings) = (
+        &history.series(|row| row.position_x_m),
+        &history.series(|row| row.position_y_m),
+        &history.series(|row| row.heading_rad),
+    );
     let mut deviations = Vec::new();
     let mut violation: f64 = 0.0;
     for ((x, y), heading) in xs.iter().zip(ys).zip(headings) {
@@ -110,5 +113,5 @@ pub(super) fn double_lane_change(
         )?);
         figures.push(motion_figure(scenario, out_dir, history, &scenario.spec.title)?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.history.to_history()?), figures))
 }

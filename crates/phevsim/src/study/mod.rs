@@ -126,11 +126,6 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
     Ok(RunOutcome { metrics, figures, history, rows })
 }
 
-/// A recorded column by name; empty if the run did not record it.
-pub(crate) fn column<'a>(history: &'a History, name: &str) -> &'a [f64] {
-    history.column(name).unwrap_or(&[])
-}
-
 /// A JSON number, or null for a non-finite value (JSON has no NaN).
 fn json_number(value: f64) -> serde_json::Value {
     serde_json::Number::from_f64(value).map_or(serde_json::Value::Null, serde_json::Value::Number)

@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use super::dynamics::{common_metrics, options, slip_panel, Outcome};
-use super::{column, write_figure, FigureKind};
+use super::dynamics::{common_metrics, options, Outcome, SlipSeries};
+use super::{write_figure, FigureKind};
 use crate::chassis::VehicleModel;
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
@@ -37,7 +37,7 @@ pub(super) fn run(
     let run = forward.run;
     let history = &run.history;
     let (time, speed, position) =
-        (column(history, "time_s"), column(history, "speed_x_mps"), column(history, "position_x_m"));
+        (history.time_s(), &history.series(|row| row.speed_x_mps), &history.series(|row| row.position_x_m));
     let stop = speed.iter().position(|v| *v < AT_REST_MPS);
     let (stopping_time, stopping_distance) =
         stop.map_or((f64::NAN, f64::NAN), |index| (time[index] - time[0], position[index] - position[0]));
@@ -50,15 +50,17 @@ pub(super) fn run(
     ]);
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
+        let slips = SlipSeries::of(history);
+        let acceleration = history.series(|row| row.acceleration_x_mps2);
         let panels = [
             Panel { y_label: "distance (m)", series: vec![Series { label: "position", x: time, y: position }] },
             Panel {
                 y_label: "acceleration (m/s²)",
-                series: vec![Series { label: "longitudinal", x: time, y: column(history, "acceleration_x_mps2") }],
+                series: vec![Series { label: "longitudinal", x: time, y: &acceleration }],
             },
-            slip_panel(history),
+            slips.panel(time),
         ];
         figures.push(write_figure(scenario, out_dir, "", &scenario.spec.title, FigureKind::TimeSeries(&panels))?);
     }
-    Ok((metrics, Some(run.history), figures))
+    Ok((metrics, Some(run.history.to_history()?), figures))
 }

@@ -27,7 +27,7 @@ fn a_graded_cycle_is_driven_uphill() {
     let climb_j = 2299.0 * 9.81 * 0.05_f64.atan().sin() * 15.0 * 60.0;
     let efficiency = climb_j / (extra_kg * 44.3e6);
     assert!((0.15..=0.40).contains(&efficiency), "marginal efficiency {efficiency}");
-    let speed = hill.run.history.column("speed_x_mps").expect("speed");
+    let speed = &hill.run.history.series(|row| row.speed_x_mps);
     assert!((speed[speed.len() - 1] - 15.0).abs() < 0.5, "holds the speed uphill");
 }
 
@@ -38,10 +38,10 @@ fn ev_mode_burns_no_fuel_and_drives_the_rear_wheels_only() {
     let run = run_forward(&vehicle, &mut driver, VehicleModel::Longitudinal, &options(10.0), 0.0, None).expect("runs");
     assert_eq!(run.fuel_kg, 0.0);
     let history = &run.run.history;
-    let speed = history.column("speed_x_mps").expect("speed");
+    let speed = &history.series(|row| row.speed_x_mps);
     assert!(speed[speed.len() - 1] > 15.0, "{} m/s after 10 s", speed[speed.len() - 1]);
-    let front = history.column("front_left_longitudinal_force_n").expect("front force");
-    let rear = history.column("rear_left_longitudinal_force_n").expect("rear force");
+    let front = &history.series(|row| row.front_left_longitudinal_force_n);
+    let rear = &history.series(|row| row.rear_left_longitudinal_force_n);
     assert!(front[5] < 0.0 && rear[5] > 1000.0, "front {} N rolling, rear {} N driving", front[5], rear[5]);
     let soc = run.powertrain.series(|row| row.battery_soc);
     assert!(soc[soc.len() - 1] < soc[0]);
