@@ -33,7 +33,7 @@ use super::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
 use crate::chassis::VehicleModel;
 use crate::control::prescribed::TorqueSchedule;
 use crate::control::steer::SteerInput;
-use crate::cycle::{self, CycleReport, DriveCycle};
+use crate::cycle::{self, DriveCycle};
 use crate::error::{Error, Result};
 use crate::solver::{Method, Tolerances};
 use crate::validate::Section;
@@ -109,17 +109,6 @@ pub enum KinematicSignal {
     Displacement,
     Velocity,
     Acceleration,
-}
-
-impl KinematicSignal {
-    /// The metrics reported with this signal's figure.
-    pub fn metric_names(self) -> &'static [&'static str] {
-        match self {
-            KinematicSignal::Displacement => &["duration_s", "distance_km"],
-            KinematicSignal::Velocity => &["max_speed_kmph", "mean_speed_kmph"],
-            KinematicSignal::Acceleration => &["max_acceleration_mps2", "max_deceleration_mps2"],
-        }
-    }
 }
 
 /// The path the double-lane-change follower steers along.
@@ -311,64 +300,6 @@ pub enum AnalysisSpec {
     },
 }
 
-/// The metrics of the engine-map analysis.
-pub const ENGINE_MAP_METRICS: [&str; 7] = [
-    "best_bsfc_g_per_kwh",
-    "best_bsfc_speed_rpm",
-    "best_bsfc_torque_nm",
-    "peak_torque_nm",
-    "peak_power_w",
-    "peak_power_speed_rpm",
-    "idle_fuel_rate_l_per_h",
-];
-
-/// The metrics of the cycle-fuel analysis.
-pub const CYCLE_FUEL_METRICS: [&str; 8] = [
-    "fuel_used_kg",
-    "fuel_l_per_100km",
-    "fuel_mpg",
-    "distance_km",
-    "engine_efficiency_fraction",
-    "idle_fuel_fraction",
-    "unmet_demand_time_s",
-    "mean_engine_speed_rpm",
-];
-
-/// The metrics of the ev-cycle analysis.
-pub const EV_CYCLE_METRICS: [&str; 20] = [
-    "max_speed_error_mps",
-    "mean_speed_variation_mps",
-    "trace_lost_duration_s",
-    "distance_km",
-    "fuel_used_kg",
-    "final_battery_soc",
-    "final_ultracapacitor_soc",
-    "min_ultracapacitor_soc",
-    "ultracapacitor_first_empty_time_s",
-    "ultracapacitor_empty_duration_s",
-    "battery_soc_used",
-    "regeneration_soc_gain",
-    "aer_estimate_km",
-    "electricity_wh_per_km",
-    "energy_balance_error_fraction",
-    "regenerated_energy_kwh",
-    "friction_brake_energy_kwh",
-    "resistor_energy_kwh",
-    "backward_final_battery_soc",
-    "backward_soc_drop_difference_fraction",
-];
-
-/// Metrics every dynamic run reports.
-pub const DYNAMIC_METRICS: [&str; 7] = [
-    "final_speed_mps",
-    "max_yaw_rate_degps",
-    "max_lateral_acceleration_mps2",
-    "max_roll_angle_deg",
-    "max_sideslip_deg",
-    "min_slip_ratio",
-    "solver_steps_count",
-];
-
 impl AnalysisSpec {
     /// The analysis's name in scenario files.
     pub fn kind(&self) -> &'static str {
@@ -405,120 +336,6 @@ impl AnalysisSpec {
                 | AnalysisSpec::EvCycle { .. }
         )
     }
-
-    /// Every metric the analysis reports.
-    pub fn metric_names(&self) -> Vec<String> {
-        let own: Vec<String> = match self {
-            AnalysisSpec::CycleStatistics { .. } => {
-                return CycleReport::KEYS.iter().map(|key| key.to_string()).collect()
-            }
-            AnalysisSpec::CycleKinematics { signal } => {
-                return signal.metric_names().iter().map(|key| key.to_string()).collect()
-            }
-            AnalysisSpec::TireCurves { loads_n, .. } => {
-                return loads_n
-                    .iter()
-                    .flat_map(|load| {
-                        let label = load_label(*load);
-                        [
-                            format!("peak_longitudinal_force_{label}_n"),
-                            format!("slip_at_peak_{label}_percent"),
-                            format!("peak_lateral_force_{label}_n"),
-                            format!("cornering_stiffness_{label}_n_per_deg"),
-                        ]
-                    })
-                    .collect()
-            }
-            AnalysisSpec::CoastDown { .. } => {
-                vec!["analytic_final_speed_mps".into(), "max_speed_error_fraction".into()]
-            }
-            AnalysisSpec::SteadyCornering { .. } => vec![
-                "understeer_gradient_deg_per_g".into(),
-                "bicycle_understeer_gradient_deg_per_g".into(),
-                "understeer_gradient_ratio".into(),
-                "roll_gradient_deg_per_g".into(),
-                "roll_statics_gradient_deg_per_g".into(),
-                "roll_gradient_ratio".into(),
-            ],
-            AnalysisSpec::EnergyBalance { .. } => vec![
-                "mechanical_energy_lost_j".into(),
-                "dissipated_energy_j".into(),
-                "max_energy_drift_fraction".into(),
-                "energy_balance_error_fraction".into(),
-            ],
-            AnalysisSpec::BrakeLock { .. } => vec!["stopping_distance_m".into(), "stopping_time_s".into()],
-            AnalysisSpec::StopAndHold { .. } => {
-                vec!["stopping_time_s".into(), "max_speed_at_rest_mps".into(), "drift_at_rest_m".into()]
-            }
-            AnalysisSpec::DoubleLaneChange { .. } => {
-                vec![
-                    "max_path_deviation_m".into(),
-                    "rms_path_deviation_m".into(),
-                    "cone_violation_m".into(),
-                    "path_peak_lateral_acceleration_mps2".into(),
-                    "course_least_peak_lateral_acceleration_mps2".into(),
-                ]
-            }
-            AnalysisSpec::EngineMap {} => {
-                return ENGINE_MAP_METRICS.iter().map(|key| key.to_string()).collect();
-            }
-            AnalysisSpec::CycleFuel {} => {
-                return CYCLE_FUEL_METRICS.iter().map(|key| key.to_string()).collect();
-            }
-            AnalysisSpec::ElectricRange { .. } => {
-                return [
-                    "electric_range_km",
-                    "battery_energy_kwh",
-                    "battery_energy_kwh_per_km",
-                    "regenerated_energy_kwh",
-                    "reached_min_soc_flag",
-                    "trace_missed_flag",
-                    "cycle_repeats_count",
-                ]
-                .iter()
-                .map(|key| key.to_string())
-                .collect();
-            }
-            AnalysisSpec::EvCycle { .. } => {
-                return EV_CYCLE_METRICS.iter().map(|key| key.to_string()).collect();
-            }
-            AnalysisSpec::CycleForward { .. } => vec![
-                "max_speed_error_mps".into(),
-                "mean_speed_error_mps".into(),
-                "fuel_used_kg".into(),
-                "fuel_l_per_100km".into(),
-                "distance_km".into(),
-                "abs_releases_count".into(),
-            ],
-            AnalysisSpec::StoppingDistance { .. } => vec![
-                "stopping_distance_m".into(),
-                "stopping_time_s".into(),
-                "mean_deceleration_mps2".into(),
-                "abs_releases_count".into(),
-            ],
-            AnalysisSpec::Acceleration { speeds_mph, .. } => speeds_mph
-                .iter()
-                .map(|mph| acceleration_metric(*mph))
-                .chain([
-                    "first_upshift_time_s".to_string(),
-                    "second_upshift_time_s".to_string(),
-                    "fuel_used_kg".to_string(),
-                ])
-                .collect(),
-            AnalysisSpec::VehicleDynamics { .. } => Vec::new(),
-        };
-        DYNAMIC_METRICS.iter().map(|key| key.to_string()).chain(own).collect()
-    }
-}
-
-/// A load as a metric-name label: 2000 N is `2kn`.
-pub fn load_label(load_n: f64) -> String {
-    let kilonewtons = load_n / 1000.0;
-    if kilonewtons.fract() == 0.0 {
-        format!("{kilonewtons:.0}kn")
-    } else {
-        format!("{}kn", kilonewtons.to_string().replace('.', "p"))
-    }
 }
 
 /// Initial conditions of a dynamic run.
@@ -553,11 +370,6 @@ fn default_stopping_model() -> ModelSpec {
 
 fn default_acceleration_model() -> ModelSpec {
     ModelSpec::Longitudinal
-}
-
-/// The metric for the time to reach `speed_mph`.
-pub fn acceleration_metric(speed_mph: f64) -> String {
-    format!("time_to_{speed_mph}_mph_s")
 }
 
 fn default_path_margin_m() -> f64 {
@@ -647,8 +459,9 @@ impl Scenario {
 }
 
 impl ScenarioSpec {
-    /// Checks the labels, the numbers and that every reference names a
-    /// metric the analysis reports.
+    /// Checks the labels and the numbers. That every reference names a
+    /// metric the analysis reports is checked where the metrics are
+    /// declared, beside the analyses (`study::check_references`).
     pub fn validate(&self) -> Result<()> {
         let top = Section::new("");
         let label_ok = !self.experiment.is_empty()
@@ -685,13 +498,8 @@ impl ScenarioSpec {
             return Err(top.fail("input", if self.input.is_some() { "present" } else { "absent" }, rule));
         }
         self.validate_analysis()?;
-        let known = self.analysis.metric_names();
-        let unknown_rule = || format!("is not a metric of {} (known: {})", self.analysis.kind(), known.join(", "));
         for (name, reference) in &self.thesis {
             let section = Section::new("thesis");
-            if !known.contains(name) {
-                return Err(section.fail(name, reference.value, &unknown_rule()));
-            }
             section.finite(&format!("{name}.value"), reference.value)?;
             if let Some(tolerance) = reference.tolerance {
                 section.within(&format!("{name}.tolerance"), tolerance, 0.0, 10.0)?;
@@ -706,9 +514,6 @@ impl ScenarioSpec {
         for (table, references) in [("empirical", &self.empirical), ("analytic", &self.analytic)] {
             let section = Section::new(table);
             for (name, reference) in references {
-                if !known.contains(name) {
-                    return Err(section.fail(name, reference.value, &unknown_rule()));
-                }
                 section.finite(&format!("{name}.value"), reference.value)?;
                 if let Some(tolerance) = reference.tolerance {
                     section.within(&format!("{name}.tolerance"), tolerance, 0.0, 10.0)?;
@@ -862,9 +667,7 @@ distance_km = { value = 11.99, tolerance = 0.005 }
     }
 
     #[test]
-    fn references_must_name_known_metrics_and_one_tolerance() {
-        let message = parse(&VALID.replace("distance_km = {", "distance_miles = {")).unwrap_err().to_string();
-        assert!(message.starts_with("thesis.distance_miles = 11.99: is not a metric of cycle-statistics"), "{message}");
+    fn references_carry_one_tolerance_and_a_source() {
         let both = format!("{VALID}[empirical]\ndistance_km = {{ value = 12.0, tolerance = 0.1, source = \"x\" }}\n");
         assert!(parse(&both).unwrap_err().to_string().contains("only one reference may"));
         let no_source = format!("{VALID}[empirical]\ndistance_km = {{ value = 12.0, source = \" \" }}\n");

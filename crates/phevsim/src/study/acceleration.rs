@@ -6,15 +6,28 @@
 
 use std::path::Path;
 
-use super::dynamics::{common_metrics, options, Outcome};
-use super::{write_figure, FigureKind};
+use super::common::{common_metrics, options, Outcome};
+use super::common::{write_figure, FigureKind};
 use crate::chassis::VehicleModel;
-use crate::config::scenario::{acceleration_metric, Scenario};
+use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
 use crate::plot::{Panel, Series};
 use crate::sim::{run_forward, HeldPedal};
 use crate::units::{mph_from_mps, mps_from_mph};
 use crate::vehicle::Vehicle;
+
+/// The metric for the time to reach `speed_mph`.
+pub(super) fn time_to_speed_metric(speed_mph: f64) -> String {
+    format!("time_to_{speed_mph}_mph_s")
+}
+
+/// The analysis's metrics: the dynamic ones, a time per speed, the
+/// up-shifts and the fuel.
+pub(super) fn metrics(speeds_mph: &[f64]) -> Vec<String> {
+    let times = speeds_mph.iter().map(|mph| time_to_speed_metric(*mph));
+    let rest = ["first_upshift_time_s", "second_upshift_time_s", "fuel_used_kg"].map(String::from);
+    super::common::dynamic_metrics_and(&[]).into_iter().chain(times).chain(rest).collect()
+}
 
 pub(super) fn run(
     scenario: &Scenario,
@@ -42,7 +55,7 @@ pub(super) fn run(
                 time[index - 1] + (time[index] - time[index - 1]) * (target - v0) / (v1 - v0)
             }
         });
-        (acceleration_metric(*mph), reached)
+        (time_to_speed_metric(*mph), reached)
     }));
     let upshifts = &forward.upshift_times_s;
     metrics.push(("first_upshift_time_s".into(), upshifts.first().copied().unwrap_or(f64::NAN)));

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::{write_figure, FigureKind};
+use super::common::{write_figure, FigureKind};
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
 use crate::plot::{Grid, MapLabels};
@@ -13,6 +13,17 @@ use crate::units::{g_per_kwh_from_kg_per_j, l_per_h_from_kg_per_s, radps_from_rp
 
 use super::Figure;
 use crate::vehicle::build;
+
+/// The metrics of the engine-map analysis.
+pub(super) const METRICS: [&str; 7] = [
+    "best_bsfc_g_per_kwh",
+    "best_bsfc_speed_rpm",
+    "best_bsfc_torque_nm",
+    "peak_torque_nm",
+    "peak_power_w",
+    "peak_power_speed_rpm",
+    "idle_fuel_rate_l_per_h",
+];
 
 /// BSFC contour levels, g/kWh.
 const LEVELS_G_PER_KWH: [f64; 9] = [250.0, 260.0, 275.0, 300.0, 350.0, 400.0, 500.0, 700.0, 1000.0];

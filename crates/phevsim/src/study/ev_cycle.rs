@@ -12,8 +12,8 @@
 
 use std::path::Path;
 
-use super::dynamics::{options, Outcome};
-use super::{write_figure, FigureKind};
+use super::common::{options, Outcome};
+use super::common::{write_figure, FigureKind};
 use crate::chassis::VehicleModel;
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::{RegenStrategy, VehicleSpec};
@@ -24,6 +24,30 @@ use crate::results::Metrics;
 use crate::sim::{run_backward, run_forward_cycle, ElectricalRun, ForwardRun};
 use crate::units;
 use crate::vehicle::{Powertrain, Vehicle};
+
+/// The metrics of the ev-cycle analysis.
+pub(super) const METRICS: [&str; 20] = [
+    "max_speed_error_mps",
+    "mean_speed_variation_mps",
+    "trace_lost_duration_s",
+    "distance_km",
+    "fuel_used_kg",
+    "final_battery_soc",
+    "final_ultracapacitor_soc",
+    "min_ultracapacitor_soc",
+    "ultracapacitor_first_empty_time_s",
+    "ultracapacitor_empty_duration_s",
+    "battery_soc_used",
+    "regeneration_soc_gain",
+    "aer_estimate_km",
+    "electricity_wh_per_km",
+    "energy_balance_error_fraction",
+    "regenerated_energy_kwh",
+    "friction_brake_energy_kwh",
+    "resistor_energy_kwh",
+    "backward_final_battery_soc",
+    "backward_soc_drop_difference_fraction",
+];
 
 /// A lag behind the cycle beyond this counts as a lost trace, m/s (SAE
 /// J1711's ±2 mph band, rounded).

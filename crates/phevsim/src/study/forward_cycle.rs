@@ -7,8 +7,8 @@
 
 use std::path::Path;
 
-use super::dynamics::{common_metrics, options, Outcome};
-use super::{write_figure, FigureKind};
+use super::common::{common_metrics, options, Outcome};
+use super::common::{write_figure, FigureKind};
 use crate::chassis::VehicleModel;
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
@@ -16,6 +16,16 @@ use crate::plot::{Panel, Series};
 use crate::sim::run_forward_cycle;
 use crate::units;
 use crate::vehicle::Vehicle;
+
+/// The analysis's own metrics, after the dynamic ones.
+pub(super) const METRICS: [&str; 6] = [
+    "max_speed_error_mps",
+    "mean_speed_error_mps",
+    "fuel_used_kg",
+    "fuel_l_per_100km",
+    "distance_km",
+    "abs_releases_count",
+];
 
 pub(super) fn run(
     scenario: &Scenario,

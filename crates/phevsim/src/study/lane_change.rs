@@ -4,12 +4,11 @@
 
 use std::path::Path;
 
-use super::dynamics::{
-    bicycle_understeer_gradient, common_metrics, max_abs, motion_figure, options, plant, speed_holding_driver, Outcome,
-};
-use super::{write_figure, FigureKind};
+use super::common::{common_metrics, max_abs, motion_figure, options, plant, speed_holding_driver, Outcome};
+use super::common::{write_figure, FigureKind};
+use super::steady_cornering::bicycle_understeer_gradient;
 use crate::chassis::{StateIndex as S, VehicleModel, STATE_DIMENSION};
-use crate::config::scenario::Scenario;
+use crate::config::scenario::{AnalysisSpec, ReferencePathSpec, Scenario};
 use crate::config::vehicle::VehicleSpec;
 use crate::control::course::{BodyOutline, DoubleLaneChange};
 use crate::control::path::PathFollower;
@@ -18,6 +17,15 @@ use crate::control::reference_path::ReferencePath;
 use crate::error::Result;
 use crate::plot::Series;
 use crate::sim::run_dynamic;
+
+/// The analysis's own metrics, after the dynamic ones.
+pub(super) const METRICS: [&str; 5] = [
+    "max_path_deviation_m",
+    "rms_path_deviation_m",
+    "cone_violation_m",
+    "path_peak_lateral_acceleration_mps2",
+    "course_least_peak_lateral_acceleration_mps2",
+];
 
 /// Which reference path the follower steers along.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,7 +40,34 @@ const APPROACH_M: f64 = 30.0;
 const RUN_END_M: f64 = 130.0;
 const PATH_STEP_M: f64 = 0.5;
 
-pub(super) fn double_lane_change(
+/// The analysis's options, read from the scenario.
+pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> Result<super::common::Outcome> {
+    let AnalysisSpec::DoubleLaneChange {
+        speed_mps,
+        min_lookahead_m,
+        lookahead_time_s,
+        feed_forward_preview_s,
+        reference_path,
+        path_margin_m,
+    } = &scenario.spec.analysis
+    else {
+        unreachable!("dispatched on the analysis kind")
+    };
+    let follower = PathFollower {
+        min_lookahead_m: *min_lookahead_m,
+        lookahead_time_s: *lookahead_time_s,
+        max_steer_rad: 0.6,
+        understeer_gradient_rad_per_mps2: 0.0,
+        feed_forward_preview_s: *feed_forward_preview_s,
+    };
+    let path = match reference_path {
+        ReferencePathSpec::Planned => PathChoice::Planned { margin_m: *path_margin_m },
+        ReferencePathSpec::LaneCentres => PathChoice::LaneCentres,
+    };
+    double_lane_change(scenario, vehicle, *speed_mps, follower, path, out_dir)
+}
+
+fn double_lane_change(
     scenario: &Scenario,
     vehicle: &VehicleSpec,
     speed_mps: f64,

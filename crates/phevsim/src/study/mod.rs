@@ -4,74 +4,42 @@
 //! whole.
 
 mod acceleration;
-mod cycle_runs;
+mod brake_checks;
+mod coast_down;
+mod common;
+mod cycle_fuel;
+mod cycle_kinematics;
+mod cycle_statistics;
 mod drive;
-mod dynamics;
+mod electric_range;
+mod energy_balance;
 mod engine_map;
 mod ev_cycle;
 mod forward_cycle;
 mod lane_change;
 mod report;
 mod reproduce;
+mod steady_cornering;
 mod stopping;
+mod tire_curves;
 mod validation;
+mod vehicle_dynamics;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Serialize;
 
+pub use common::Figure;
 pub use drive::{drive, write_drive_outputs, DriveOutcome, DriveRun, RunMode};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceOutcome, ScenarioFailure};
 pub use validation::{Tolerance, ValidationRow};
 
+use common::Outcome;
+
 use crate::config::scenario::{AnalysisSpec, Scenario};
-use crate::error::Result;
-use crate::plot::{self, Panel, Series};
+use crate::config::vehicle::VehicleSpec;
+use crate::error::{Error, Result};
 use crate::results::{write_json, History, Metrics};
-
-/// A figure a run wrote.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Figure {
-    /// The thesis's label where the figure reproduces one, else a name.
-    pub label: String,
-    pub title: String,
-    /// The file, relative to the run's output folder.
-    pub file: PathBuf,
-}
-
-/// What a figure shows.
-pub(crate) enum FigureKind<'a> {
-    /// Stacked time-series panels.
-    TimeSeries(&'a [Panel<'a>]),
-    /// Curves on one set of x–y axes.
-    Curves { x_label: &'a str, y_label: &'a str, curves: &'a [Series<'a>] },
-    /// Contours of z over an x–y grid, with points marked on it.
-    Map { labels: plot::MapLabels<'a>, grid: plot::Grid<'a>, levels: &'a [f64], points: &'a [(f64, f64)] },
-}
-
-/// Writes one of a run's figures, named after its experiment (plus
-/// `-suffix` unless empty), into `out_dir`, and describes it.
-pub(crate) fn write_figure(
-    scenario: &Scenario,
-    out_dir: &Path,
-    suffix: &str,
-    title: &str,
-    kind: FigureKind<'_>,
-) -> Result<Figure> {
-    let experiment = &scenario.spec.experiment;
-    let label = if suffix.is_empty() { experiment.clone() } else { format!("{experiment}-{suffix}") };
-    let file = format!("{label}.svg");
-    match kind {
-        FigureKind::TimeSeries(panels) => plot::time_series(&out_dir.join(&file), title, "time (s)", panels)?,
-        FigureKind::Curves { x_label, y_label, curves } => {
-            plot::xy_curves(&out_dir.join(&file), title, x_label, y_label, curves)?
-        }
-        FigureKind::Map { labels, grid, levels, points } => {
-            plot::contour_map(&out_dir.join(&file), &plot::MapLabels { title, ..labels }, &grid, levels, points)?
-        }
-    }
-    Ok(Figure { label, title: title.to_string(), file: file.into() })
-}
 
 /// What a run produced.
 #[derive(Debug, Clone)]
@@ -81,6 +49,119 @@ pub struct RunOutcome {
     pub history: Option<History>,
     /// One row per metric, with the scenario's references beside it.
     pub rows: Vec<ValidationRow>,
+}
+
+/// The metrics an analysis declares, from the module that produces them.
+pub fn declared_metrics(analysis: &AnalysisSpec) -> Vec<String> {
+    let dynamic = common::dynamic_metrics_and;
+    match analysis {
+        AnalysisSpec::CycleStatistics { .. } => cycle_statistics::metrics(),
+        AnalysisSpec::CycleKinematics { signal } => {
+            cycle_kinematics::metric_names(*signal).iter().map(|name| name.to_string()).collect()
+        }
+        AnalysisSpec::EngineMap {} => engine_map::METRICS.map(String::from).to_vec(),
+        AnalysisSpec::CycleFuel {} => cycle_fuel::METRICS.map(String::from).to_vec(),
+        AnalysisSpec::ElectricRange { .. } => electric_range::METRICS.map(String::from).to_vec(),
+        AnalysisSpec::EvCycle { .. } => ev_cycle::METRICS.map(String::from).to_vec(),
+        AnalysisSpec::TireCurves { loads_n, .. } => tire_curves::metrics(loads_n),
+        AnalysisSpec::CoastDown { .. } => dynamic(&coast_down::METRICS),
+        AnalysisSpec::SteadyCornering { .. } => dynamic(&steady_cornering::METRICS),
+        AnalysisSpec::EnergyBalance { .. } => dynamic(&energy_balance::METRICS),
+        AnalysisSpec::BrakeLock { .. } => dynamic(&brake_checks::LOCK_METRICS),
+        AnalysisSpec::StopAndHold { .. } => dynamic(&brake_checks::HOLD_METRICS),
+        AnalysisSpec::DoubleLaneChange { .. } => dynamic(&lane_change::METRICS),
+        AnalysisSpec::CycleForward { .. } => dynamic(&forward_cycle::METRICS),
+        AnalysisSpec::StoppingDistance { .. } => dynamic(&stopping::METRICS),
+        AnalysisSpec::Acceleration { speeds_mph, .. } => acceleration::metrics(speeds_mph),
+        AnalysisSpec::VehicleDynamics { .. } => dynamic(&[]),
+    }
+}
+
+/// Every `[thesis]`, `[empirical]` and `[analytic]` reference must name a
+/// metric the analysis declares.
+pub fn check_references(scenario: &Scenario) -> Result<()> {
+    let spec = &scenario.spec;
+    let known = declared_metrics(&spec.analysis);
+    let tables = [
+        ("thesis", spec.thesis.iter().map(|(name, reference)| (name, reference.value)).collect::<Vec<_>>()),
+        ("empirical", spec.empirical.iter().map(|(name, reference)| (name, reference.value)).collect()),
+        ("analytic", spec.analytic.iter().map(|(name, reference)| (name, reference.value)).collect()),
+    ];
+    for (table, references) in tables {
+        if let Some((name, value)) = references.into_iter().find(|(name, _)| !known.contains(name)) {
+            let rule = format!("is not a metric of {} (known: {})", spec.analysis.kind(), known.join(", "));
+            return Err(Error::invalid(format!("{table}.{name}"), value, rule).in_file(&scenario.path));
+        }
+    }
+    Ok(())
+}
+
+/// A produced metric set must be the declared one, name for name.
+fn check_produced(scenario: &Scenario, declared: &[String], produced: &Metrics) -> Result<()> {
+    let undeclared: Vec<&str> = produced
+        .iter()
+        .map(|(name, _)| name.as_str())
+        .filter(|name| !declared.iter().any(|known| known == name))
+        .collect();
+    let missing: Vec<&str> =
+        declared.iter().map(String::as_str).filter(|name| !produced.iter().any(|(made, _)| made == name)).collect();
+    if undeclared.is_empty() && missing.is_empty() {
+        return Ok(());
+    }
+    Err(Error::Scenario {
+        scenario: scenario.spec.experiment.clone(),
+        message: format!(
+            "the {} analysis produced undeclared metrics [{}] and left declared ones unproduced [{}]",
+            scenario.spec.analysis.kind(),
+            undeclared.join(", "),
+            missing.join(", ")
+        ),
+    })
+}
+
+/// The one dispatcher: each analysis kind to the module that runs it.
+fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> Result<Outcome> {
+    match &scenario.spec.analysis {
+        AnalysisSpec::CycleStatistics { convention } => {
+            cycle_statistics::run(scenario, vehicle, (*convention).into(), out_dir)
+        }
+        AnalysisSpec::CycleKinematics { signal } => cycle_kinematics::run(scenario, vehicle, *signal, out_dir),
+        AnalysisSpec::EngineMap {} => engine_map::run(scenario, vehicle, out_dir),
+        AnalysisSpec::CycleFuel {} => cycle_fuel::run(scenario, vehicle, out_dir),
+        AnalysisSpec::ElectricRange { max_repeats } => electric_range::run(scenario, vehicle, *max_repeats, out_dir),
+        AnalysisSpec::TireCurves { loads_n, longitudinal_coefficients } => {
+            tire_curves::tire_curves(scenario, vehicle, loads_n, longitudinal_coefficients.as_deref(), out_dir)
+        }
+        AnalysisSpec::CoastDown { model, initial_speed_mps, duration_s } => {
+            coast_down::coast_down(scenario, vehicle, (*model).into(), *initial_speed_mps, *duration_s, out_dir)
+        }
+        AnalysisSpec::SteadyCornering { speed_mps, steer_rate_radps, duration_s, fit_limit_mps2 } => {
+            let (speed, rate, duration, limit) = (*speed_mps, *steer_rate_radps, *duration_s, *fit_limit_mps2);
+            steady_cornering::steady_cornering(scenario, vehicle, speed, rate, duration, limit, out_dir)
+        }
+        AnalysisSpec::EnergyBalance { initial_speed_mps, duration_s, steer } => {
+            energy_balance::energy_balance(scenario, vehicle, *initial_speed_mps, *duration_s, steer, out_dir)
+        }
+        AnalysisSpec::BrakeLock { initial_speed_mps, brake_torque_nm, duration_s } => {
+            brake_checks::braking(scenario, vehicle, *initial_speed_mps, *brake_torque_nm, *duration_s, false, out_dir)
+        }
+        AnalysisSpec::StopAndHold { initial_speed_mps, brake_torque_nm, duration_s } => {
+            brake_checks::braking(scenario, vehicle, *initial_speed_mps, *brake_torque_nm, *duration_s, true, out_dir)
+        }
+        AnalysisSpec::DoubleLaneChange { .. } => lane_change::run(scenario, vehicle, out_dir),
+        AnalysisSpec::CycleForward { model } => forward_cycle::run(scenario, vehicle, (*model).into(), out_dir),
+        AnalysisSpec::EvCycle { model } => ev_cycle::run(scenario, vehicle, (*model).into(), out_dir),
+        AnalysisSpec::StoppingDistance { model, initial_speed_mps, duration_s, abs } => {
+            stopping::run(scenario, vehicle, (*model).into(), *initial_speed_mps, *duration_s, *abs, out_dir)
+        }
+        AnalysisSpec::Acceleration { model, duration_s, speeds_mph } => {
+            acceleration::run(scenario, vehicle, (*model).into(), *duration_s, speeds_mph, out_dir)
+        }
+        AnalysisSpec::VehicleDynamics { model, initial_speed_mps, duration_s, steer, torque } => {
+            let conditions = (*initial_speed_mps, *duration_s);
+            vehicle_dynamics::run(scenario, vehicle, (*model).into(), conditions, steer, torque.as_deref(), out_dir)
+        }
+    }
 }
 
 /// The JSON summary of one run.
@@ -97,19 +178,10 @@ struct Summary<'a> {
 /// Runs one scenario and writes its outputs into `out_dir`, which must
 /// exist (see [`crate::results::prepare_output_dir`]).
 pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
+    check_references(scenario)?;
     let vehicle = scenario.vehicle()?;
-    let (metrics, history, figures) = match &scenario.spec.analysis {
-        AnalysisSpec::CycleStatistics { convention } => {
-            cycle_runs::statistics(scenario, &vehicle, (*convention).into(), out_dir)?
-        }
-        AnalysisSpec::CycleKinematics { signal } => cycle_runs::kinematics(scenario, &vehicle, *signal, out_dir)?,
-        AnalysisSpec::EngineMap {} => engine_map::run(scenario, &vehicle, out_dir)?,
-        AnalysisSpec::CycleFuel {} => cycle_runs::fuel(scenario, &vehicle, out_dir)?,
-        AnalysisSpec::ElectricRange { max_repeats } => {
-            cycle_runs::electric_range(scenario, &vehicle, *max_repeats, out_dir)?
-        }
-        _ => dynamics::run(scenario, &vehicle, out_dir)?,
-    };
+    let (metrics, history, figures) = run_analysis(scenario, &vehicle, out_dir)?;
+    check_produced(scenario, &declared_metrics(&scenario.spec.analysis), &metrics)?;
     if let (Some(history), true) = (&history, scenario.spec.outputs.time_series) {
         history.save_csv(&out_dir.join("timeseries.csv"))?;
     }
@@ -129,4 +201,56 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
 /// A JSON number, or null for a non-finite value (JSON has no NaN).
 fn json_number(value: f64) -> serde_json::Value {
     serde_json::Number::from_f64(value).map_or(serde_json::Value::Null, serde_json::Value::Number)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario(text: &str) -> Scenario {
+        let spec: crate::config::scenario::ScenarioSpec = crate::config::parse_toml("s.toml", text).expect("parses");
+        spec.validate().expect("valid");
+        Scenario { spec, path: "s.toml".into() }
+    }
+
+    const STATISTICS: &str = r#"
+experiment = "table-4.1"
+title = "UDDS"
+chapter = "4"
+[input]
+kind = "cycle"
+cycle = "udds"
+[analysis]
+kind = "cycle-statistics"
+convention = "thesis"
+[thesis]
+distance_km = { value = 11.99, tolerance = 0.005 }
+"#;
+
+    #[test]
+    fn a_reference_must_name_a_declared_metric() {
+        check_references(&scenario(STATISTICS)).expect("distance_km is declared");
+        let error = check_references(&scenario(&STATISTICS.replace("distance_km = {", "distance_miles = {")))
+            .expect_err("refused");
+        let message = error.to_string();
+        assert!(
+            message.starts_with("s.toml: thesis.distance_miles = 11.99: is not a metric of cycle-statistics"),
+            "{message}"
+        );
+        assert!(error.is_input_error());
+    }
+
+    #[test]
+    fn a_metric_declared_but_not_produced_or_produced_but_not_declared_fails() {
+        let scenario = scenario(STATISTICS);
+        let declared = vec!["distance_km".to_string(), "duration_s".to_string()];
+        let both: Metrics = vec![("distance_km".into(), 1.0), ("duration_s".into(), 2.0)];
+        check_produced(&scenario, &declared, &both).expect("the same set");
+        let short: Metrics = vec![("distance_km".into(), 1.0)];
+        let message = check_produced(&scenario, &declared, &short).expect_err("one missing").to_string();
+        assert!(message.contains("unproduced [duration_s]"), "{message}");
+        let extra: Metrics = vec![("distance_km".into(), 1.0), ("duration_s".into(), 2.0), ("speed_mps".into(), 3.0)];
+        let message = check_produced(&scenario, &declared, &extra).expect_err("one extra").to_string();
+        assert!(message.contains("undeclared metrics [speed_mps]"), "{message}");
+    }
 }

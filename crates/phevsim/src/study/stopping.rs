@@ -5,14 +5,18 @@
 
 use std::path::Path;
 
-use super::dynamics::{common_metrics, options, Outcome, SlipSeries};
-use super::{write_figure, FigureKind};
+use super::common::{common_metrics, options, Outcome, SlipSeries};
+use super::common::{write_figure, FigureKind};
 use crate::chassis::VehicleModel;
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
 use crate::plot::{Panel, Series};
 use crate::sim::{run_forward, HeldPedal};
 use crate::vehicle::Vehicle;
+
+/// The analysis's own metrics, after the dynamic ones.
+pub(super) const METRICS: [&str; 4] =
+    ["stopping_distance_m", "stopping_time_s", "mean_deceleration_mps2", "abs_releases_count"];
 
 /// Speed below which the car counts as stopped, m/s.
 const AT_REST_MPS: f64 = 0.05;
