@@ -72,7 +72,7 @@ pub(super) fn run(
                 series: vec![Series { label: "longitudinal acceleration", x: time, y: &acceleration }],
             },
         ];
-        figures.push(write_figure(scenario, out_dir, "", &scenario.spec.title, FigureKind::TimeSeries(&panels))?);
+        figures.extend(write_figure(scenario, out_dir, "", &scenario.spec.title, FigureKind::TimeSeries(&panels))?);
     }
     Ok((metrics, Some(run.history.to_history()?), figures))
 }

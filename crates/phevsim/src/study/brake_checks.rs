@@ -61,7 +61,7 @@ pub(super) fn braking(
         let wheel_front = history.series(|row| row.front_left_wheel_speed_radps * radius);
         let wheel_rear = history.series(|row| row.rear_left_wheel_speed_radps * radius);
         let slips = SlipSeries::of(history);
-        figures.push(write_figure(
+        figures.extend(write_figure(
             scenario,
             out_dir,
             "",

@@ -46,7 +46,7 @@ pub(super) fn coast_down(
     metrics.push(("max_speed_error_fraction".into(), error));
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        figures.push(write_figure(
+        figures.extend(write_figure(
             scenario,
             out_dir,
             "",

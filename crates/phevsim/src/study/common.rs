@@ -11,7 +11,9 @@ use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
 use crate::control::speed_hold::SpeedHold;
 use crate::error::Result;
-use crate::plot::{self, Panel, Series};
+#[cfg(feature = "plots")]
+use crate::plot;
+use crate::plot::{Grid, MapLabels, Panel, Series};
 use crate::results::Recorder;
 use crate::results::{History, Metrics};
 use crate::sim::{ChassisRecord, DynamicOptions, DynamicRun};
@@ -110,7 +112,7 @@ pub(super) fn motion_figure(
     out_dir: &Path,
     history: &Recorder<ChassisRecord>,
     title: &str,
-) -> Result<Figure> {
+) -> Result<Option<Figure>> {
     let time = history.time_s();
     let yaw_degps = history.series(|row| row.yaw_rate_radps.to_degrees());
     let steer_deg = history.series(|row| row.steer_angle_rad.to_degrees());
@@ -190,35 +192,45 @@ pub struct Figure {
 }
 
 /// What a figure shows.
+// Without the `plots` feature nothing reads the data.
+#[cfg_attr(not(feature = "plots"), allow(dead_code))]
 pub(crate) enum FigureKind<'a> {
     /// Stacked time-series panels.
     TimeSeries(&'a [Panel<'a>]),
     /// Curves on one set of x–y axes.
     Curves { x_label: &'a str, y_label: &'a str, curves: &'a [Series<'a>] },
     /// Contours of z over an x–y grid, with points marked on it.
-    Map { labels: plot::MapLabels<'a>, grid: plot::Grid<'a>, levels: &'a [f64], points: &'a [(f64, f64)] },
+    Map { labels: MapLabels<'a>, grid: Grid<'a>, levels: &'a [f64], points: &'a [(f64, f64)] },
 }
 
 /// Writes one of a run's figures, named after its experiment (plus
-/// `-suffix` unless empty), into `out_dir`, and describes it.
+/// `-suffix` unless empty), into `out_dir`, and describes it; `None` in a
+/// build without the `plots` feature, which draws nothing.
 pub(crate) fn write_figure(
     scenario: &Scenario,
     out_dir: &Path,
     suffix: &str,
     title: &str,
     kind: FigureKind<'_>,
-) -> Result<Figure> {
-    let experiment = &scenario.spec.experiment;
-    let label = if suffix.is_empty() { experiment.clone() } else { format!("{experiment}-{suffix}") };
-    let file = format!("{label}.svg");
-    match kind {
-        FigureKind::TimeSeries(panels) => plot::time_series(&out_dir.join(&file), title, "time (s)", panels)?,
-        FigureKind::Curves { x_label, y_label, curves } => {
-            plot::xy_curves(&out_dir.join(&file), title, x_label, y_label, curves)?
-        }
-        FigureKind::Map { labels, grid, levels, points } => {
-            plot::contour_map(&out_dir.join(&file), &plot::MapLabels { title, ..labels }, &grid, levels, points)?
-        }
+) -> Result<Option<Figure>> {
+    #[cfg(not(feature = "plots"))]
+    {
+        let _ = (scenario, out_dir, suffix, title, kind);
+        Ok(None)
     }
-    Ok(Figure { label, title: title.to_string(), file: file.into() })
+    #[cfg(feature = "plots")]
+    {
+        let experiment = &scenario.spec.experiment;
+        let label = if suffix.is_empty() { experiment.clone() } else { format!("{experiment}-{suffix}") };
+        let file = format!("{label}.svg");
+        let path = out_dir.join(&file);
+        match kind {
+            FigureKind::TimeSeries(panels) => plot::time_series(&path, title, "time (s)", panels)?,
+            FigureKind::Curves { x_label, y_label, curves } => plot::xy_curves(&path, title, x_label, y_label, curves)?,
+            FigureKind::Map { labels, grid, levels, points } => {
+                plot::contour_map(&path, &MapLabels { title, ..labels }, &grid, levels, points)?
+            }
+        }
+        Ok(Some(Figure { label, title: title.to_string(), file: file.into() }))
+    }
 }

@@ -85,7 +85,7 @@ pub(super) fn run(
             },
             Panel { y_label: "fuel used (g)", series: vec![Series { label: "fuel used", x: time, y: &fuel_g }] },
         ];
-        figures.push(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
+        figures.extend(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
         let points: Vec<(f64, f64)> = engine_rpm
             .iter()
             .zip(rows)
@@ -93,7 +93,7 @@ pub(super) fn run(
             .map(|(rpm, row)| (*rpm, row.engine_torque_nm))
             .collect();
         let map_title = format!("{}: engine operating points on the BSFC map", drive_cycle.name().to_uppercase());
-        figures.push(super::engine_map::bsfc_map_figure(
+        figures.extend(super::engine_map::bsfc_map_figure(
             scenario,
             out_dir,
             "engine",

@@ -57,7 +57,7 @@ pub(super) fn run(
         };
         let title = format!("{}: {} {what}", scenario.spec.experiment, drive_cycle.name().to_uppercase());
         let panels = [Panel { y_label, series: vec![Series { label: what, x: time, y: &values }] }];
-        figures.push(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
+        figures.extend(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
     }
     Ok((metrics, Some(history.to_history()?), figures))
 }

@@ -85,7 +85,7 @@ pub(super) fn run(
                 series: vec![Series { label: "road-load power (+ propulsion, - braking)", x: time, y: &power_kw }],
             },
         ];
-        figures.push(write_figure(scenario, out_dir, "speed-and-power", &title, FigureKind::TimeSeries(&panels))?);
+        figures.extend(write_figure(scenario, out_dir, "speed-and-power", &title, FigureKind::TimeSeries(&panels))?);
     }
     Ok((metrics, Some(history.to_history()?), figures))
 }

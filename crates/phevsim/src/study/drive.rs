@@ -12,7 +12,9 @@ use crate::config::scenario::SolverSpec;
 use crate::config::vehicle::VehicleSpec;
 use crate::cycle::DriveCycle;
 use crate::error::Result;
-use crate::plot::{self, Panel, Series};
+#[cfg(feature = "plots")]
+use crate::plot;
+use crate::plot::{Panel, Series};
 use crate::results::{write_atomic, write_json, Metrics};
 use crate::sim::{run_backward, run_forward_cycle, BackwardRun, DynamicOptions, ElectricalRun, ForwardRun};
 use crate::units;
@@ -153,7 +155,7 @@ pub fn write_drive_outputs(outcome: &DriveOutcome, out_dir: &Path) -> Result<Vec
     write_json(&out_dir.join("summary.json"), &summary)?;
     let mut files = vec!["summary.json".to_string()];
     let name = outcome.cycle.to_uppercase();
-    match &outcome.run {
+    let drawn = match &outcome.run {
         DriveRun::Backward(run) => {
             write_atomic(&out_dir.join("timeseries.csv"), |writer| run.records.write_csv(writer))?;
             let time = run.records.time_s();
@@ -174,7 +176,7 @@ pub fn write_drive_outputs(outcome: &DriveOutcome, out_dir: &Path) -> Result<Vec
                 });
             }
             let title = format!("{} on {name}, backward run", outcome.vehicle);
-            plot::time_series(&out_dir.join("drive.svg"), &title, "time (s)", &panels)?;
+            draw(&out_dir.join("drive.svg"), &title, &panels)?
         }
         DriveRun::Forward(run) => {
             write_atomic(&out_dir.join("timeseries.csv"), |writer| run.run.history.write_csv(writer))?;
@@ -211,12 +213,28 @@ pub fn write_drive_outputs(outcome: &DriveOutcome, out_dir: &Path) -> Result<Vec
                 });
             }
             let title = format!("{} on {name}, forward run", outcome.vehicle);
-            plot::time_series(&out_dir.join("drive.svg"), &title, "time (s)", &panels)?;
+            draw(&out_dir.join("drive.svg"), &title, &panels)?
         }
-    }
+    };
     files.push("timeseries.csv".into());
-    files.push("drive.svg".into());
+    if drawn {
+        files.push("drive.svg".into());
+    }
     Ok(files)
+}
+
+/// Draws the figure; false in a build without the `plots` feature.
+fn draw(path: &Path, title: &str, panels: &[Panel<'_>]) -> Result<bool> {
+    #[cfg(feature = "plots")]
+    {
+        plot::time_series(path, title, "time (s)", panels)?;
+        Ok(true)
+    }
+    #[cfg(not(feature = "plots"))]
+    {
+        let _ = (path, title, panels);
+        Ok(false)
+    }
 }
 
 #[cfg(test)]

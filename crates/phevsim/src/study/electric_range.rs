@@ -67,7 +67,7 @@ pub(super) fn run(
             drive_cycle.name().to_uppercase()
         );
         let curves = [Series { label: "battery SOC", x: &distance_km, y: &soc }];
-        figures.push(write_figure(
+        figures.extend(write_figure(
             scenario,
             out_dir,
             "",

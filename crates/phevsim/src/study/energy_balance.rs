@@ -59,7 +59,7 @@ pub(super) fn energy_balance(
         let time = history.time_s();
         let lost_kj: Vec<f64> = energy.iter().map(|e| (start - e) / 1000.0).collect();
         let removed_kj: Vec<f64> = dissipated.iter().map(|d| d / 1000.0).collect();
-        figures.push(write_figure(
+        figures.extend(write_figure(
             scenario,
             out_dir,
             "",

@@ -76,7 +76,7 @@ pub(super) fn run(
     if scenario.spec.outputs.figures {
         let curve: Vec<(f64, f64)> = speeds_rpm.iter().copied().zip(full_load.iter().copied()).step_by(4).collect();
         let title = format!("{}: brake-specific fuel consumption", scenario.spec.title);
-        figures.push(bsfc_map_figure(scenario, out_dir, "", &title, vehicle, (&curve, "full-load torque"))?);
+        figures.extend(bsfc_map_figure(scenario, out_dir, "", &title, vehicle, (&curve, "full-load torque"))?);
     }
     Ok((metrics, None, figures))
 }
@@ -90,7 +90,7 @@ pub(super) fn bsfc_map_figure(
     title: &str,
     vehicle: &VehicleSpec,
     points: (&[(f64, f64)], &str),
-) -> crate::error::Result<Figure> {
+) -> crate::error::Result<Option<Figure>> {
     let engine = build::engine(&vehicle.engine);
     let spec = &vehicle.engine;
     let map_speeds: Vec<f64> =

@@ -148,8 +148,8 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, model: VehicleModel, 
     ];
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        figures.push(state_of_charge_figure(scenario, out_dir, &drive_cycle, spec, &forward, &without)?);
-        figures.push(speed_figure(scenario, out_dir, &drive_cycle, spec, time, speed, &target)?);
+        figures.extend(state_of_charge_figure(scenario, out_dir, &drive_cycle, spec, &forward, &without)?);
+        figures.extend(speed_figure(scenario, out_dir, &drive_cycle, spec, time, speed, &target)?);
     }
     Ok((metrics, Some(history.to_history()?), figures))
 }
@@ -163,7 +163,7 @@ fn state_of_charge_figure(
     spec: &VehicleSpec,
     with: &ForwardRun,
     without: &ForwardRun,
-) -> Result<super::Figure> {
+) -> Result<Option<super::Figure>> {
     let (time, time_without) = (with.powertrain.time_s(), without.powertrain.time_s());
     let series = |run: &ForwardRun, field: fn(&crate::sim::PowertrainRecord) -> f64| run.powertrain.series(field);
     let (battery_soc, battery_soc_off) = (series(with, |r| r.battery_soc), series(without, |r| r.battery_soc));
@@ -206,7 +206,7 @@ fn speed_figure(
     time: &[f64],
     speed: &[f64],
     target: &[f64],
-) -> Result<super::Figure> {
+) -> Result<Option<super::Figure>> {
     let to_kmph = |values: &[f64]| -> Vec<f64> { values.iter().map(|v| units::kmph_from_mps(*v)).collect() };
     let (speed_kmph, target_kmph) = (to_kmph(speed), to_kmph(target));
     let panels = [Panel {

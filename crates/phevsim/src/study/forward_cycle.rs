@@ -72,7 +72,7 @@ pub(super) fn run(
                 series: vec![Series { label: "speed error", x: time, y: &errors }],
             },
         ];
-        figures.push(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
+        figures.extend(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
     }
     Ok((metrics, Some(run.history.to_history()?), figures))
 }

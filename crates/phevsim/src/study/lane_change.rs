@@ -139,14 +139,14 @@ fn double_lane_change(
         ];
         series.extend(boundaries.iter().map(|(label, x, y)| Series { label, x, y }));
         let title = format!("{}: path through the ISO 3888-1 course", scenario.spec.title);
-        figures.push(write_figure(
+        figures.extend(write_figure(
             scenario,
             out_dir,
             "path",
             &title,
             FigureKind::Curves { x_label: "x (m)", y_label: "y (m)", curves: &series },
         )?);
-        figures.push(motion_figure(scenario, out_dir, history, &scenario.spec.title)?);
+        figures.extend(motion_figure(scenario, out_dir, history, &scenario.spec.title)?);
     }
     Ok((metrics, Some(run.history.to_history()?), figures))
 }

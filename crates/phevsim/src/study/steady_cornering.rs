@@ -105,7 +105,7 @@ pub(super) fn steady_cornering(
         let steer_deg: Vec<f64> = history.series(|row| row.steer_angle_rad).iter().map(|d| d.to_degrees()).collect();
         let roll_deg: Vec<f64> = history.series(|row| row.roll_rad).iter().map(|d| d.to_degrees()).collect();
         let kinematic_deg = history.series(|row| (wheelbase * row.yaw_rate_radps / row.speed_x_mps).to_degrees());
-        figures.push(write_figure(
+        figures.extend(write_figure(
             scenario,
             out_dir,
             "",

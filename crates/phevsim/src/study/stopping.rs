@@ -64,7 +64,7 @@ pub(super) fn run(
             },
             slips.panel(time),
         ];
-        figures.push(write_figure(scenario, out_dir, "", &scenario.spec.title, FigureKind::TimeSeries(&panels))?);
+        figures.extend(write_figure(scenario, out_dir, "", &scenario.spec.title, FigureKind::TimeSeries(&panels))?);
     }
     Ok((metrics, Some(run.history.to_history()?), figures))
 }

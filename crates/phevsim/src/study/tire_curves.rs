@@ -79,7 +79,7 @@ pub(super) fn tire_curves(
     if scenario.spec.outputs.figures {
         let series: Vec<Series> = longitudinal_curves.iter().map(|(label, y)| Series { label, x: &slips, y }).collect();
         let title = "Longitudinal force against slip ratio (Magic Formula, Table A.2)";
-        figures.push(write_figure(
+        figures.extend(write_figure(
             scenario,
             out_dir,
             "",
@@ -88,7 +88,7 @@ pub(super) fn tire_curves(
         )?);
         let series: Vec<Series> = lateral_curves.iter().map(|(label, y)| Series { label, x: &angles, y }).collect();
         let title = "Lateral force against slip angle (Bakker, Nyborg & Pacejka 1987)";
-        figures.push(write_figure(
+        figures.extend(write_figure(
             scenario,
             out_dir,
             "lateral",

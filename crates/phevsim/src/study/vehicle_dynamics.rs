@@ -34,7 +34,7 @@ pub(super) fn run(
     })?;
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        figures.push(motion_figure(scenario, out_dir, &run.history, &scenario.spec.title)?);
+        figures.extend(motion_figure(scenario, out_dir, &run.history, &scenario.spec.title)?);
     }
     Ok((common_metrics(&run), Some(run.history.to_history()?), figures))
 }

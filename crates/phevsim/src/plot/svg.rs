@@ -1,0 +1,255 @@
+//! SVG rendering through `plotters` (the `plots` feature): time series on
+//! stacked axes, x–y curves and contour maps with a run's operating points
+//! overlaid. Every figure has a title, axis labels with units and a legend,
+//! and is written whole (atomically).
+
+use std::path::Path;
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+
+use super::{contour_segments, Grid, MapLabels, Panel, Series};
+use crate::error::{Error, Result};
+
+const WIDTH_PX: u32 = 960;
+const PANEL_HEIGHT_PX: u32 = 300;
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn color(index: usize) -> RGBColor {
+    PALETTE[index % PALETTE.len()]
+}
+
+fn plot_error(path: &Path, error: impl std::fmt::Display) -> Error {
+    Error::Plot { path: path.display().to_string(), message: error.to_string() }
+}
+
+/// The padded range of the finite values, never empty.
+fn range<'a>(values: impl Iterator<Item = &'a f64>) -> std::ops::Range<f64> {
+    let (low, high) = values
+        .filter(|value| value.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), value| (low.min(*value), high.max(*value)));
+    if !low.is_finite() {
+        return 0.0..1.0;
+    }
+    let span = high - low;
+    let pad = if span > 0.0 { 0.05 * span } else { 0.5 * low.abs().max(1.0) };
+    (low - pad)..(high + pad)
+}
+
+/// Finite (x, y) pairs of a series.
+fn points(series: &Series<'_>) -> Vec<(f64, f64)> {
+    series.x.iter().zip(series.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y)).collect()
+}
+
+fn save_svg(path: &Path, svg: &str) -> Result<()> {
+    crate::results::write_atomic(path, |writer| writer.write_all(svg.as_bytes()))
+}
+
+/// Draws lines on one set of axes and returns nothing but errors.
+fn draw_lines<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    caption: Option<&str>,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series<'_>],
+) -> std::result::Result<(), String> {
+    let x_range = range(series.iter().flat_map(|line| line.x.iter()));
+    let y_range = range(series.iter().flat_map(|line| line.y.iter()));
+    let mut builder = ChartBuilder::on(area);
+    builder.margin(12).x_label_area_size(40).y_label_area_size(64);
+    if let Some(caption) = caption {
+        builder.caption(caption, ("sans-serif", 22));
+    }
+    let mut chart = builder.build_cartesian_2d(x_range, y_range).map_err(|error| error.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .axis_desc_style(("sans-serif", 17))
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|error| error.to_string())?;
+    for (index, line) in series.iter().enumerate() {
+        let line_color = color(index);
+        chart
+            .draw_series(LineSeries::new(points(line), line_color.stroke_width(2)))
+            .map_err(|error| error.to_string())?
+            .label(line.label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], line_color.stroke_width(2)));
+    }
+    draw_legend(&mut chart)
+}
+
+/// The legend every figure carries, top right.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+) -> std::result::Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+        .map_err(|error| error.to_string())
+}
+
+/// A time-series figure: one panel per set of axes, stacked, sharing x.
+pub fn time_series(path: &Path, title: &str, x_label: &str, panels: &[Panel<'_>]) -> Result<()> {
+    let mut svg = String::new();
+    {
+        let height = PANEL_HEIGHT_PX * panels.len().max(1) as u32 + 40;
+        let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|error| plot_error(path, error))?;
+        let root = root.titled(title, ("sans-serif", 24)).map_err(|error| plot_error(path, error))?;
+        let areas = root.split_evenly((panels.len().max(1), 1));
+        for (area, panel) in areas.iter().zip(panels) {
+            draw_lines(area, None, x_label, panel.y_label, &panel.series).map_err(|error| plot_error(path, error))?;
+        }
+        root.present().map_err(|error| plot_error(path, error))?;
+    }
+    save_svg(path, &svg)
+}
+
+/// An x–y figure with several curves on one set of axes.
+pub fn xy_curves(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Series<'_>]) -> Result<()> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, 640)).into_drawing_area();
+        root.fill(&WHITE).map_err(|error| plot_error(path, error))?;
+        draw_lines(&root, Some(title), x_label, y_label, curves).map_err(|error| plot_error(path, error))?;
+        root.present().map_err(|error| plot_error(path, error))?;
+    }
+    save_svg(path, &svg)
+}
+
+/// A map: contour lines of `grid` at `levels`, with operating points.
+pub fn contour_map(
+    path: &Path,
+    labels: &MapLabels<'_>,
+    grid: &Grid<'_>,
+    levels: &[f64],
+    operating_points: &[(f64, f64)],
+) -> Result<()> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, 720)).into_drawing_area();
+        root.fill(&WHITE).map_err(|error| plot_error(path, error))?;
+        let fail = |error: &dyn std::fmt::Display| plot_error(path, error);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(labels.title, ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(range(grid.x.iter()), range(grid.y.iter()))
+            .map_err(|error| fail(&error))?;
+        chart
+            .configure_mesh()
+            .x_desc(labels.x_label)
+            .y_desc(labels.y_label)
+            .axis_desc_style(("sans-serif", 17))
+            .label_style(("sans-serif", 14))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(|error| fail(&error))?;
+        for (index, level) in levels.iter().enumerate() {
+            let level_color = color(index);
+            let segments = contour_segments(grid, *level);
+            chart
+                .draw_series(
+                    segments
+                        .iter()
+                        .map(|segment| PathElement::new(vec![segment.start, segment.end], level_color.stroke_width(2))),
+                )
+                .map_err(|error| fail(&error))?
+                .label(format!("{} = {level}", labels.z_label))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], level_color.stroke_width(2)));
+        }
+        chart
+            .draw_series(operating_points.iter().map(|point| Circle::new(*point, 2, BLACK.filled())))
+            .map_err(|error| fail(&error))?
+            .label(labels.points_label)
+            .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
+        draw_legend(&mut chart).map_err(|error| fail(&error))?;
+        root.present().map_err(|error| fail(&error))?;
+    }
+    save_svg(path, &svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn polyline_point_counts(svg: &str) -> Vec<usize> {
+        svg.match_indices("<polyline")
+            .filter_map(|(start, _)| {
+                let rest = &svg[start..];
+                let points = rest.find("points=\"")? + 8;
+                let end = rest[points..].find('"')?;
+                Some(rest[points..points + end].split_whitespace().count())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn figures_have_titles_labels_legends_and_long_lines() {
+        let directory = tempfile::tempdir().unwrap();
+        let x: Vec<f64> = (0..50).map(f64::from).collect();
+        let y: Vec<f64> = x.iter().map(|value| value.sin()).collect();
+        let path = directory.path().join("series.svg");
+        time_series(
+            &path,
+            "A title",
+            "time (s)",
+            &[
+                Panel { y_label: "speed (m/s)", series: vec![Series { label: "speed", x: &x, y: &y }] },
+                Panel { y_label: "force (N)", series: vec![Series { label: "force", x: &x, y: &x }] },
+            ],
+        )
+        .unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        // plotters writes each text on a line of its own inside <text>.
+        for text in ["A title", "time (s)", "speed (m/s)", "force (N)", "\nspeed\n", "\nforce\n"] {
+            assert!(svg.contains(text), "missing {text}");
+        }
+        assert!(polyline_point_counts(&svg).iter().any(|count| *count > 10));
+        let path = directory.path().join("xy.svg");
+        xy_curves(&path, "Curves", "slip (-)", "force (N)", &[Series { label: "Fz = 4 kN", x: &x, y: &y }]).unwrap();
+        assert!(std::fs::read_to_string(&path).unwrap().contains("Fz = 4 kN"));
+    }
+
+    #[test]
+    fn contour_map_draws_levels_and_points() {
+        let directory = tempfile::tempdir().unwrap();
+        let x: Vec<f64> = (0..21).map(|i| f64::from(i) / 10.0 - 1.0).collect();
+        let y = x.clone();
+        let z: Vec<Vec<f64>> = x.iter().map(|a| y.iter().map(|b| a * a + b * b).collect()).collect();
+        let path = directory.path().join("map.svg");
+        let labels =
+            MapLabels { title: "Bowl", x_label: "x (m)", y_label: "y (m)", z_label: "r2 (m2)", points_label: "points" };
+        contour_map(&path, &labels, &Grid { x: &x, y: &y, z: &z }, &[0.25, 0.5], &[(0.0, 0.0), (0.5, 0.5)]).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.contains("r2 (m2) = 0.25"));
+        assert!(svg.contains("<circle"));
+    }
+
+    #[test]
+    fn ranges_ignore_non_finite_values_and_never_collapse() {
+        let values = [1.0, f64::NAN, 3.0];
+        let padded = range(values.iter());
+        assert!(padded.start < 1.0 && padded.end > 3.0);
+        let flat = range([2.0, 2.0].iter());
+        assert!(flat.end > flat.start);
+        assert_eq!(range([f64::NAN].iter()), 0.0..1.0);
+    }
+}
