@@ -1,7 +1,7 @@
 //! phevsim: a simulator for plug-in hybrid electric vehicles with more than one
 //! peaking power source (a Li-ion battery and an ultracapacitor).
 //!
-//! The library follows the architecture of `GUIDE.md`: the component
+//! The library follows `docs/ARCHITECTURE.md`: the component
 //! modules ([`tire`], [`chassis`], [`powertrain`], [`brakes`], [`electric`])
 //! depend only on [`units`], [`error`], [`table`], their specs in [`config`]
 //! and the solver's trait; [`cycle`] holds the drive cycles; [`config`] loads and

@@ -206,7 +206,7 @@ mod tests {
         assert_relative_eq!(fraction_from_percent(6.0), 0.06);
         assert_relative_eq!(percent_from_fraction(0.06), 6.0);
         assert_relative_eq!(km_from_m(1500.0), 1.5);
-        // 250 hp is 186.4 kW; 250 lb-ft is 339 N·m (GUIDE, Pacifica engine).
+        // 250 hp is 186.4 kW; 250 lb-ft is 339 N·m (docs/DECISIONS.md D34 F1).
         assert!((250.0 * HORSEPOWER_W - 186_425.0).abs() < 1.0);
         assert!((250.0 * POUND_FOOT_NM - 338.95).abs() < 0.01);
     }

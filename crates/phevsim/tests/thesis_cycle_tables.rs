@@ -1,6 +1,6 @@
 //! The thesis's drive-cycle tables 4.1, 4.3, 4.5, 4.7 and 4.9, reproduced
 //! from the cycles. SC03 and NYCC are read in EPA's own format from
-//! `../shared/cycles/epa/` (they may not be shipped; see GUIDE section 4).
+//! `../shared/cycles/epa/` (they may not be shipped; see data/cycles/README.md).
 
 use std::path::{Path, PathBuf};
 

@@ -92,7 +92,7 @@ mod tests {
 
     #[test]
     fn the_pack_holds_the_thesis_s_9_5_kwh_at_about_271_v() {
-        // Table A.1: 35 Ah, 9.5 kWh; GUIDE: about 271 V nominal.
+        // Table A.1: 35 Ah, 9.5 kWh, so about 271 V nominal (D34 F12).
         let battery = battery();
         let kwh = battery.energy_j(0.0, 1.0) / 3.6e6;
         assert!((kwh - 9.5).abs() < 0.2, "{kwh} kWh");

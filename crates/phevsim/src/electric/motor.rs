@@ -174,7 +174,7 @@ mod tests {
 
     #[test]
     fn the_envelope_is_190_nm_to_about_3370_rpm_then_67_kw() {
-        // GUIDE section 3: base speed about 3370 rpm.
+        // P/T = 67 kW / 190 N·m: base speed about 3370 rpm (D34 F15).
         let motor = motor();
         assert!((rpm_from_radps(motor.base_speed_radps()) - 3367.0).abs() < 5.0);
         assert_eq!(motor.max_torque_nm(100.0), 190.0);
@@ -187,7 +187,7 @@ mod tests {
 
     #[test]
     fn peak_efficiency_is_that_of_an_induction_motor_and_inverter() {
-        // GUIDE section 3: about 0.91–0.92 for motor and inverter together.
+        // About 0.91–0.92 for motor and inverter together (D34 F16).
         let (efficiency, speed, torque) = motor().peak_efficiency();
         assert!((0.90..=0.93).contains(&efficiency), "{efficiency} at {} rpm, {torque} N·m", rpm_from_radps(speed));
     }

@@ -237,7 +237,7 @@ mod tests {
 
     #[test]
     fn best_bsfc_is_that_of_a_modern_port_injected_v6() {
-        // GUIDE section 3: a minimum BSFC of about 235–250 g/kWh, at full
+        // A minimum BSFC of about 235–250 g/kWh (Heywood 1988, D34 F10), at full
         // load and middle speed, where SI engine maps put their best island.
         let (speed, torque, bsfc) = engine().best_efficiency_point();
         let grams_per_kwh = bsfc * 3.6e9;

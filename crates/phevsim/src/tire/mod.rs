@@ -224,7 +224,7 @@ mod tests {
 
     #[test]
     fn thesis_curves_match_the_guide_table() {
-        // GUIDE section 3: peak Fx and slip at the peak for Table A.2.
+        // Table A.2 evaluated by hand (docs/DECISIONS.md D34 F6).
         let tire = thesis_tire();
         for (load_kn, peak_n, slip_percent) in
             [(2.0, 2510.0, 17.7), (4.0, 4640.0, 14.5), (6.0, 6390.0, 11.7), (8.0, 7750.0, 9.3)]
@@ -257,7 +257,7 @@ mod tests {
 
     #[test]
     fn lateral_set_matches_bakker_cornering_stiffness() {
-        // GUIDE: about 1030 N/deg at 4 kN and a peak μ near 0.92.
+        // Bakker, Nyborg & Pacejka (1987): about 1030 N/deg at 4 kN and a peak μ near 0.92 (D34 F7).
         let tire = thesis_tire();
         let per_degree = tire.cornering_stiffness_n_per_rad(4000.0) * std::f64::consts::PI / 180.0;
         assert_relative_eq!(per_degree, 1030.0, max_relative = 0.01);
