@@ -143,6 +143,7 @@ pub fn unit_of_name(name: &str) -> &'static str {
         ("_km", "km"),
         ("_kn", "kN"),
         ("_nm", "N·m"),
+        ("_ohm", "Ω"),
         ("_kw", "kW"),
         ("_w", "W"),
         ("_j", "J"),

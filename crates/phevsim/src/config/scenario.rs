@@ -251,6 +251,11 @@ pub enum AnalysisSpec {
     /// The engine's full-load curve and fuel map: best BSFC, peak torque
     /// and power, idle fuel.
     EngineMap {},
+    /// The battery's OCV and resistance tables over SOC and temperature
+    /// (Figs. 5.4–5.6).
+    BatteryTables {},
+    /// The motor and inverter's efficiency over its envelope (Fig. 5.7).
+    MotorMap {},
     /// Fuel over the input cycle by the backward quasi-static run of the
     /// conventional powertrain (sim::run_quasi_static).
     CycleFuel {},
@@ -314,6 +319,8 @@ impl AnalysisSpec {
             AnalysisSpec::StopAndHold { .. } => "stop-and-hold",
             AnalysisSpec::DoubleLaneChange { .. } => "double-lane-change",
             AnalysisSpec::EngineMap {} => "engine-map",
+            AnalysisSpec::BatteryTables {} => "battery-tables",
+            AnalysisSpec::MotorMap {} => "motor-map",
             AnalysisSpec::CycleFuel {} => "cycle-fuel",
             AnalysisSpec::Acceleration { .. } => "acceleration",
             AnalysisSpec::StoppingDistance { .. } => "stopping-distance",
@@ -480,12 +487,26 @@ impl ScenarioSpec {
             return Err(top.fail("chapter", "\"\"", "must not be empty"));
         }
         let initial = Section::new("initial");
-        initial.non_negative("speed_mps", self.initial.speed_mps)?;
+        if self.initial.speed_mps != 0.0 {
+            // No analysis reads it: the maneuvers carry their own initial speed.
+            return Err(initial.fail(
+                "speed_mps",
+                self.initial.speed_mps,
+                "no analysis reads it; a maneuver sets analysis.initial_speed_mps",
+            ));
+        }
         for (key, soc) in
             [("battery_soc", self.initial.battery_soc), ("ultracapacitor_soc", self.initial.ultracapacitor_soc)]
         {
             if let Some(soc) = soc {
                 initial.within(key, soc, 0.0, 1.0)?;
+                if !matches!(self.analysis, AnalysisSpec::EvCycle { .. }) {
+                    return Err(initial.fail(
+                        key,
+                        soc,
+                        &format!("only the ev-cycle analysis reads it, not {}", self.analysis.kind()),
+                    ));
+                }
             }
         }
         Section::new("outputs").positive("output_interval_s", self.outputs.output_interval_s)?;
@@ -582,6 +603,8 @@ impl ScenarioSpec {
                 section.within("lookahead_time_s", *lookahead_time_s, 0.0, 10.0)?;
             }
             AnalysisSpec::EngineMap {}
+            | AnalysisSpec::BatteryTables {}
+            | AnalysisSpec::MotorMap {}
             | AnalysisSpec::CycleFuel {}
             | AnalysisSpec::CycleForward { .. }
             | AnalysisSpec::EvCycle { .. } => {}
@@ -664,6 +687,18 @@ distance_km = { value = 11.99, tolerance = 0.005 }
         assert!(message.starts_with("s.toml:"), "{message}");
         let message = parse(&VALID.replace("kind = \"cycle-statistics\"", "kind = \"magic\"")).unwrap_err().to_string();
         assert!(message.contains("unknown variant `magic`"), "{message}");
+    }
+
+    /// Regression: `[initial]` was read by no analysis and silently ignored.
+    #[test]
+    fn initial_conditions_no_analysis_reads_are_refused() {
+        let message = parse(&format!("{VALID}[initial]\nspeed_mps = 10.0\n")).unwrap_err().to_string();
+        assert!(message.starts_with("initial.speed_mps = 10: no analysis reads it"), "{message}");
+        let message = parse(&format!("{VALID}[initial]\nbattery_soc = 0.7\n")).unwrap_err().to_string();
+        assert!(message.contains("only the ev-cycle analysis reads it, not cycle-statistics"), "{message}");
+        let ev = VALID.replace("kind = \"cycle-statistics\"\nconvention = \"thesis\"", "kind = \"ev-cycle\"");
+        let ev = ev.replace("[thesis]\ndistance_km = { value = 11.99, tolerance = 0.005 }\n", "");
+        parse(&format!("{ev}[initial]\nbattery_soc = 0.7\n")).expect("ev-cycle reads the SOC");
     }
 
     #[test]

@@ -1,7 +1,9 @@
 //! The hybrid driven as an electric vehicle over a cycle (thesis section
 //! 7.1, Table 7.1, Figs. 7.1–7.11): the PID driver chases the cycle on the
-//! rear motor alone, from both sources full, once with regeneration and
-//! once without; the backward run of the same vehicle is the cross-check.
+//! rear motor alone, from both sources full (or from `[initial]`
+//! `battery_soc` and `ultracapacitor_soc`, V/V_max), once with regeneration
+//! and once without; the backward run of the same vehicle is the
+//! cross-check.
 //!
 //! Reported: the speed variation (the largest |v_cycle − v| and the signed
 //! mean of v_cycle − v, the thesis's sign), the final SOCs, the SOC that
@@ -21,7 +23,7 @@ use crate::cycle::DriveCycle;
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::Metrics;
-use crate::sim::{run_backward, run_forward_cycle, ElectricalRun, ForwardRun};
+use crate::sim::{run_backward, run_forward_cycle, ElectricalRun, ForwardRun, InitialCharge};
 use crate::units;
 use crate::vehicle::{Powertrain, Vehicle};
 
@@ -91,14 +93,21 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, model: VehicleModel, 
     };
     let drive_cycle = scenario.cycle()?;
     let options = options(scenario, spec, drive_cycle.duration_s());
-    let forward = run_forward_cycle(&vehicle, &drive_cycle, model, &options, None)?;
+    // Both sources full unless [initial] says otherwise.
+    let full = InitialCharge::full(bus);
+    let initial = &scenario.spec.initial;
+    let charge = Some(InitialCharge {
+        battery_soc: initial.battery_soc.unwrap_or(full.battery_soc),
+        ultracapacitor_soc: initial.ultracapacitor_soc.unwrap_or(full.ultracapacitor_soc),
+    });
+    let forward = run_forward_cycle(&vehicle, &drive_cycle, model, &options, charge)?;
     let mut friction_only = spec.clone();
     if let Some(regen) = friction_only.control.regen.as_mut() {
         regen.strategy = RegenStrategy::Off;
     }
     let friction_vehicle = Vehicle::from_spec(&friction_only)?;
-    let without = run_forward_cycle(&friction_vehicle, &drive_cycle, model, &options, None)?;
-    let backward = run_backward(&vehicle, &drive_cycle, None)?;
+    let without = run_forward_cycle(&friction_vehicle, &drive_cycle, model, &options, charge)?;
+    let backward = run_backward(&vehicle, &drive_cycle, charge)?;
     let with_regen = electrical(&forward, spec)?;
     let without_regen = electrical(&without, spec)?;
     let backward_electrical = backward.electrical.as_ref().ok_or_else(|| {

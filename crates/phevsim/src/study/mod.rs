@@ -4,6 +4,7 @@
 //! whole.
 
 mod acceleration;
+mod battery_tables;
 mod brake_checks;
 mod coast_down;
 mod common;
@@ -17,6 +18,7 @@ mod engine_map;
 mod ev_cycle;
 mod forward_cycle;
 mod lane_change;
+mod motor_map;
 mod report;
 mod reproduce;
 mod steady_cornering;
@@ -60,6 +62,8 @@ pub fn declared_metrics(analysis: &AnalysisSpec) -> Vec<String> {
             cycle_kinematics::metric_names(*signal).iter().map(|name| name.to_string()).collect()
         }
         AnalysisSpec::EngineMap {} => engine_map::METRICS.map(String::from).to_vec(),
+        AnalysisSpec::BatteryTables {} => battery_tables::METRICS.map(String::from).to_vec(),
+        AnalysisSpec::MotorMap {} => motor_map::METRICS.map(String::from).to_vec(),
         AnalysisSpec::CycleFuel {} => cycle_fuel::METRICS.map(String::from).to_vec(),
         AnalysisSpec::ElectricRange { .. } => electric_range::METRICS.map(String::from).to_vec(),
         AnalysisSpec::EvCycle { .. } => ev_cycle::METRICS.map(String::from).to_vec(),
@@ -127,6 +131,8 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
         }
         AnalysisSpec::CycleKinematics { signal } => cycle_kinematics::run(scenario, vehicle, *signal, out_dir),
         AnalysisSpec::EngineMap {} => engine_map::run(scenario, vehicle, out_dir),
+        AnalysisSpec::BatteryTables {} => battery_tables::run(scenario, vehicle, out_dir),
+        AnalysisSpec::MotorMap {} => motor_map::run(scenario, vehicle, out_dir),
         AnalysisSpec::CycleFuel {} => cycle_fuel::run(scenario, vehicle, out_dir),
         AnalysisSpec::ElectricRange { max_repeats } => electric_range::run(scenario, vehicle, *max_repeats, out_dir),
         AnalysisSpec::TireCurves { loads_n, longitudinal_coefficients } => {
