@@ -10,6 +10,10 @@ pub const GRAVITY_MPS2: f64 = 9.81;
 /// Density of isooctane, the thesis's fuel, kg/L (Table A.1).
 pub const ISOOCTANE_DENSITY_KG_PER_L: f64 = 0.688;
 
+/// Lower heating value of isooctane, J/kg (Heywood 1988, App. D), used only
+/// for a vehicle that has no engine section to name its fuel.
+pub const ISOOCTANE_LOWER_HEATING_VALUE_J_PER_KG: f64 = 44.3e6;
+
 /// One international mile, m.
 pub const MILE_M: f64 = 1609.344;
 

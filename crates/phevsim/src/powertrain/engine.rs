@@ -186,7 +186,7 @@ mod tests {
 
     fn engine() -> EngineParams {
         let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        build::engine(&spec.engine)
+        build::engine(spec.engine.as_ref().expect("an engine"))
     }
 
     #[test]
@@ -248,7 +248,8 @@ mod tests {
 
     #[test]
     fn a_measured_map_replaces_the_willans_line() {
-        let mut spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid").engine;
+        let mut spec =
+            VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid").engine.expect("an engine");
         spec.fuel_map = Some(crate::config::vehicle::FuelMapTable {
             speed_rpm: vec![1000.0, 3000.0],
             torque_nm: vec![0.0, 300.0],

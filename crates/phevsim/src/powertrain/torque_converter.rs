@@ -116,7 +116,7 @@ mod tests {
 
     fn converter() -> TorqueConverterParams {
         let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        build::torque_converter(&spec.torque_converter)
+        build::torque_converter(spec.torque_converter.as_ref().expect("a converter"))
     }
 
     #[test]

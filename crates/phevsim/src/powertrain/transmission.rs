@@ -53,7 +53,7 @@ mod tests {
     #[test]
     fn ratios_speeds_and_torques_follow_the_41te_and_lose_8_percent_either_way() {
         let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        let transmission = build::transmission(&spec.transmission);
+        let transmission = build::transmission(spec.transmission.as_ref().expect("a gearbox"));
         assert_relative_eq!(transmission.overall_ratio(1), 2.84 * 4.27, max_relative = 1e-12);
         assert_relative_eq!(transmission.overall_ratio(9), 0.69 * 4.27, max_relative = 1e-12);
         assert_relative_eq!(transmission.input_speed_radps(3, 50.0), 213.5, max_relative = 1e-12);

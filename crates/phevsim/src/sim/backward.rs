@@ -12,7 +12,8 @@
 //!   tick per interval; when the engine cannot make the torque, lower gears
 //!   are tried (kick-down); the engine's point and fuel follow
 //!   (vehicle::EngineDrive); braking, the friction brakes take the torque;
-//! - through the road, EV mode: the engine is off and declutched; the rear
+//! - electric, and through the road in EV mode: the engine (if any) is off
+//!   and declutched; the rear
 //!   motor gives T_w within its envelope and what the bus can give
 //!   (vehicle::MotorDrive, electric::bus), regenerates within what the bus
 //!   accepts above its minimum speed, and the friction brakes take the rest.
@@ -127,7 +128,7 @@ pub fn run_backward(vehicle: &Vehicle, drive_cycle: &DriveCycle, charge: Option<
     };
     match &vehicle.powertrain {
         Powertrain::Conventional { engine } => conventional(vehicle, engine, drive_cycle, &mut run),
-        Powertrain::ThroughTheRoad { motor, bus, .. } => {
+        Powertrain::Electric { motor, bus } | Powertrain::ThroughTheRoad { motor, bus, .. } => {
             let start = charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus);
             electric(vehicle, motor, bus, start, drive_cycle, &mut run);
         }

@@ -7,7 +7,8 @@
 //! By layout:
 //! - conventional: the accelerator is the throttle of the conventional
 //!   driveline (vehicle::ConventionalDriveline) on the engine's wheels;
-//! - through the road, EV mode: the engine is off and declutched, and the
+//! - electric, and through the road in EV mode: the engine (if any) is off
+//!   and declutched, and the
 //!   rear motor follows the pedal with its lag within the bus's limits; the
 //!   brake pedal goes to the motor first and to the friction brakes for the
 //!   rest (vehicle::MotorDrive::ev_command). The bus is advanced over the
@@ -133,7 +134,8 @@ pub struct ForwardRun {
 
 /// The powertrain's run-time state.
 struct Workspace {
-    driveline: ConventionalDriveline,
+    /// The engine's driveline, where there is one.
+    driveline: Option<ConventionalDriveline>,
     motor: MotorState,
     bus: Option<BusState>,
     electrical: Option<ElectricalRun>,
@@ -161,7 +163,7 @@ pub fn run_forward(
     let engine = vehicle.powertrain.engine();
     let bus_start = vehicle.powertrain.bus().map(|bus| charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus));
     let mut work = Workspace {
-        driveline: ConventionalDriveline::new(engine),
+        driveline: engine.map(ConventionalDriveline::new),
         motor: MotorState::default(),
         bus: bus_start,
         electrical: bus_start.map(|start| ElectricalRun {
@@ -172,7 +174,7 @@ pub fn run_forward(
             motor_loss_j: 0.0,
         }),
         brakes: BrakeSystem::new(&vehicle.brakes, vehicle.abs),
-        upshift_times_s: Vec::with_capacity(engine.transmission.gear_count()),
+        upshift_times_s: Vec::with_capacity(engine.map_or(0, |drive| drive.transmission.gear_count())),
         friction_brake_energy_j: 0.0,
         row: PowertrainRecord::default(),
     };
@@ -189,26 +191,25 @@ pub fn run_forward(
         let (drive_torque_nm, driveline_inertia_kgm2, friction_pedal) = match &vehicle.powertrain {
             Powertrain::Conventional { .. } if command.neutral => ([0.0; 4], [0.0; 4], (-pedal).max(0.0)),
             Powertrain::Conventional { engine } => {
-                let gear = work.driveline.state.shift.gear;
-                let output = work.driveline.tick(period, pedal.max(0.0), engine.wheels.speed_radps(state), speed_mps);
-                if work.driveline.state.shift.gear > gear
-                    && work.upshift_times_s.len() < work.upshift_times_s.capacity()
-                {
+                let driveline = work.driveline.as_mut().expect("a conventional vehicle has an engine");
+                let gear = driveline.state.shift.gear;
+                let output = driveline.tick(period, pedal.max(0.0), engine.wheels.speed_radps(state), speed_mps);
+                if driveline.state.shift.gear > gear && work.upshift_times_s.len() < work.upshift_times_s.capacity() {
                     work.upshift_times_s.push(time_s);
                 }
-                work.row.gear_index = work.driveline.state.shift.gear as f64;
-                work.row.engine_speed_radps = work.driveline.state.engine.speed_radps;
+                work.row.gear_index = driveline.state.shift.gear as f64;
+                work.row.engine_speed_radps = driveline.state.engine.speed_radps;
                 work.row.engine_torque_nm = output.engine_torque_nm;
-                work.row.fuel_used_kg = work.driveline.state.fuel_kg;
+                work.row.fuel_used_kg = driveline.state.fuel_kg;
                 (
                     engine.wheels.split(output.wheel_torque_nm),
                     engine.wheels.split(output.reflected_inertia_kgm2),
                     (-pedal).max(0.0),
                 )
             }
-            Powertrain::ThroughTheRoad { motor, bus, .. } => {
+            Powertrain::Electric { motor, bus } | Powertrain::ThroughTheRoad { motor, bus, .. } => {
                 let (Some(bus_state), Some(electrical)) = (&mut work.bus, &mut work.electrical) else {
-                    unreachable!("a through-the-road vehicle has a bus")
+                    unreachable!("a vehicle with a motor has a bus")
                 };
                 let speed_radps = motor.motor_speed_radps(motor.wheels.speed_radps(state));
                 let limits = bus.limits(bus_state, period);
@@ -264,7 +265,7 @@ pub fn run_forward(
     Ok(ForwardRun {
         run,
         powertrain: records,
-        fuel_kg: work.driveline.state.fuel_kg,
+        fuel_kg: work.driveline.as_ref().map_or(0.0, |driveline| driveline.state.fuel_kg),
         abs_releases_count: work.brakes.releases_count,
         upshift_times_s: work.upshift_times_s,
         friction_brake_energy_j: work.friction_brake_energy_j,

@@ -47,7 +47,7 @@ pub(super) fn run(
     }
     let run = crate::sim::run_backward(&built, &drive_cycle, None)?;
     let records = &run.records;
-    let fuel_l = run.fuel_kg / vehicle.engine.fuel_density_kg_per_l;
+    let fuel_l = run.fuel_kg / vehicle.fuel_density_kg_per_l();
     let per_100km = units::l_per_100km_from_volume(fuel_l, run.distance_m);
     let (time, rows) = (records.time_s(), records.rows());
     let steps: Vec<f64> = time.windows(2).map(|pair| pair[1] - pair[0]).chain([1.0]).collect();

@@ -76,7 +76,7 @@ fn electrical_metrics(vehicle: &Vehicle, electrical: &ElectricalRun, distance_m:
 /// Runs `spec` over `drive_cycle` in `mode`.
 pub fn drive(spec: &VehicleSpec, drive_cycle: &DriveCycle, mode: RunMode) -> Result<DriveOutcome> {
     let vehicle = Vehicle::from_spec(spec)?;
-    let fuel_l = |kg: f64| kg / spec.engine.fuel_density_kg_per_l;
+    let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();
     let mut metrics: Metrics = Vec::new();
     let mut target_speed_mps = Vec::new();
     let run = match mode {
@@ -87,10 +87,7 @@ pub fn drive(spec: &VehicleSpec, drive_cycle: &DriveCycle, mode: RunMode) -> Res
                 ("fuel_used_kg".into(), run.fuel_kg),
                 ("fuel_l_per_100km".into(), units::l_per_100km_from_volume(fuel_l(run.fuel_kg), run.distance_m)),
                 ("unmet_demand_time_s".into(), run.unmet_time_s),
-                (
-                    "fuel_energy_kwh".into(),
-                    units::kwh_from_j(run.fuel_kg * spec.engine.fuel_lower_heating_value_j_per_kg),
-                ),
+                ("fuel_energy_kwh".into(), units::kwh_from_j(run.fuel_kg * spec.fuel_lower_heating_value_j_per_kg())),
                 ("friction_brake_energy_kwh".into(), units::kwh_from_j(run.friction_brake_energy_j)),
             ]);
             if let Some(electrical) = &run.electrical {
@@ -118,10 +115,7 @@ pub fn drive(spec: &VehicleSpec, drive_cycle: &DriveCycle, mode: RunMode) -> Res
                 ("fuel_l_per_100km".into(), units::l_per_100km_from_volume(fuel_l(run.fuel_kg), distance)),
                 ("max_speed_error_mps".into(), errors.iter().fold(0.0_f64, |worst, e| worst.max(*e))),
                 ("mean_speed_error_mps".into(), errors.iter().sum::<f64>() / errors.len().max(1) as f64),
-                (
-                    "fuel_energy_kwh".into(),
-                    units::kwh_from_j(run.fuel_kg * spec.engine.fuel_lower_heating_value_j_per_kg),
-                ),
+                ("fuel_energy_kwh".into(), units::kwh_from_j(run.fuel_kg * spec.fuel_lower_heating_value_j_per_kg())),
                 ("friction_brake_energy_kwh".into(), units::kwh_from_j(run.friction_brake_energy_j)),
             ]);
             if let Some(electrical) = &run.electrical {
@@ -260,6 +254,40 @@ mod tests {
         for file in files {
             assert!(out.path().join(&file).is_file(), "{file}");
         }
+    }
+
+    /// The PHEV's chassis, motor and bus with the engine side taken out.
+    fn electric_pacifica() -> VehicleSpec {
+        let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        spec.driveline.layout = crate::config::vehicle::DrivelineLayout::Electric;
+        (spec.engine, spec.torque_converter, spec.transmission, spec.control.hybrid) = (None, None, None, None);
+        spec.validate().expect("an electric vehicle");
+        spec
+    }
+
+    #[test]
+    fn an_electric_vehicle_runs_backward_and_forward_on_its_motor_alone() {
+        let electric = electric_pacifica();
+        let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
+        let outcome = drive(&electric, &udds, RunMode::Backward).expect("runs");
+        assert_eq!(metric(&outcome, "fuel_used_kg"), 0.0);
+        assert_eq!(metric(&outcome, "unmet_demand_time_s"), 0.0);
+        assert!(metric(&outcome, "energy_balance_error_fraction") < 0.01);
+        // Same chassis, motor and bus as the PHEV in EV mode, whose engine
+        // side is declutched: the electricity per km must agree closely.
+        let phev = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        let phev_outcome = drive(&phev, &udds, RunMode::Backward).expect("runs");
+        let (electric_wh, phev_wh) =
+            (metric(&outcome, "electricity_wh_per_km"), metric(&phev_outcome, "electricity_wh_per_km"));
+        assert!((electric_wh / phev_wh - 1.0).abs() < 0.02, "{electric_wh} vs {phev_wh} Wh/km");
+
+        let time: Vec<f64> = (0..=60).map(f64::from).collect();
+        let speed: Vec<f64> = time.iter().map(|t| (t * 0.5).min(15.0)).collect();
+        let ramp = DriveCycle::new("ramp", time, speed, None).expect("valid");
+        let forward = drive(&electric, &ramp, RunMode::Forward(VehicleModel::Longitudinal)).expect("runs");
+        assert_eq!(metric(&forward, "fuel_used_kg"), 0.0);
+        assert!(metric(&forward, "max_speed_error_mps") < 2.0);
+        assert!(metric(&forward, "electricity_wh_per_km") > 50.0, "the motor alone drove it");
     }
 
     #[test]

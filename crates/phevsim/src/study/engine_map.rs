@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::common::{write_figure, FigureKind};
 use crate::config::scenario::Scenario;
-use crate::config::vehicle::VehicleSpec;
+use crate::config::vehicle::{EngineSpec, VehicleSpec};
 use crate::plot::{Grid, MapLabels};
 use crate::results::{History, Metrics};
 use crate::units::{g_per_kwh_from_kg_per_j, l_per_h_from_kg_per_s, radps_from_rpm, rpm_from_radps};
@@ -25,6 +25,13 @@ pub(super) const METRICS: [&str; 7] = [
     "idle_fuel_rate_l_per_h",
 ];
 
+/// The vehicle's engine, or an error naming the vehicle.
+fn engine_spec(vehicle: &VehicleSpec) -> crate::error::Result<&EngineSpec> {
+    vehicle.engine.as_ref().ok_or_else(|| {
+        crate::error::Error::invalid("engine", format!("vehicle {}", vehicle.name), "the engine map needs an [engine]")
+    })
+}
+
 /// BSFC contour levels, g/kWh.
 const LEVELS_G_PER_KWH: [f64; 9] = [250.0, 260.0, 275.0, 300.0, 350.0, 400.0, 500.0, 700.0, 1000.0];
 
@@ -33,12 +40,11 @@ pub(super) fn run(
     vehicle: &VehicleSpec,
     out_dir: &Path,
 ) -> crate::error::Result<(Metrics, Option<History>, Vec<Figure>)> {
-    let engine = build::engine(&vehicle.engine);
+    let spec = engine_spec(vehicle)?;
+    let engine = build::engine(spec);
     let (best_speed, best_torque, best_bsfc) = engine.best_efficiency_point();
-    let speeds_rpm: Vec<f64> = (0..)
-        .map(|i| vehicle.engine.idle_speed_rpm + 25.0 * f64::from(i))
-        .take_while(|n| *n <= vehicle.engine.redline_rpm)
-        .collect();
+    let speeds_rpm: Vec<f64> =
+        (0..).map(|i| spec.idle_speed_rpm + 25.0 * f64::from(i)).take_while(|n| *n <= spec.redline_rpm).collect();
     let full_load: Vec<f64> = speeds_rpm.iter().map(|n| engine.full_load_torque_nm(radps_from_rpm(*n))).collect();
     let (peak_torque, _) =
         full_load.iter().zip(&speeds_rpm).fold(
@@ -69,7 +75,7 @@ pub(super) fn run(
         ("peak_power_speed_rpm".into(), peak_power_speed),
         (
             "idle_fuel_rate_l_per_h".into(),
-            l_per_h_from_kg_per_s(engine.fuel_rate_kg_per_s(idle, 0.0), vehicle.engine.fuel_density_kg_per_l),
+            l_per_h_from_kg_per_s(engine.fuel_rate_kg_per_s(idle, 0.0), spec.fuel_density_kg_per_l),
         ),
     ];
     let mut figures = Vec::new();
@@ -91,8 +97,8 @@ pub(super) fn bsfc_map_figure(
     vehicle: &VehicleSpec,
     points: (&[(f64, f64)], &str),
 ) -> crate::error::Result<Option<Figure>> {
-    let engine = build::engine(&vehicle.engine);
-    let spec = &vehicle.engine;
+    let spec = engine_spec(vehicle)?;
+    let engine = build::engine(spec);
     let map_speeds: Vec<f64> =
         (0..).map(|i| spec.idle_speed_rpm + 100.0 * f64::from(i)).take_while(|n| *n <= spec.redline_rpm).collect();
     let top = (spec.peak_torque_nm / 10.0).ceil() * 10.0;

@@ -44,7 +44,7 @@ pub(super) fn run(
     let target: Vec<f64> = time.iter().map(|t| drive_cycle.sample_at(*t).0).collect();
     let errors: Vec<f64> = speed.iter().zip(&target).map(|(v, goal)| (v - goal).abs()).collect();
     let distance = position.last().copied().unwrap_or(0.0) - position.first().copied().unwrap_or(0.0);
-    let fuel_l = forward.fuel_kg / vehicle.engine.fuel_density_kg_per_l;
+    let fuel_l = forward.fuel_kg / vehicle.fuel_density_kg_per_l();
     let mut metrics = common_metrics(&run);
     metrics.extend([
         ("max_speed_error_mps".into(), errors.iter().fold(0.0_f64, |worst, e| worst.max(*e))),

@@ -174,7 +174,7 @@ mod tests {
 
     fn driveline() -> ConventionalDriveline {
         let spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
-        ConventionalDriveline::new(&build::engine_drive(&spec))
+        ConventionalDriveline::new(&build::engine_drive(&spec).expect("an engine"))
     }
 
     #[test]

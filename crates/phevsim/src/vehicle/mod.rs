@@ -44,11 +44,12 @@ impl DrivenWheels {
     pub const FRONT: DrivenWheels = DrivenWheels { share: [0.5, 0.5, 0.0, 0.0] };
     pub const REAR: DrivenWheels = DrivenWheels { share: [0.0, 0.0, 0.5, 0.5] };
 
-    /// The wheels the engine drives in this spec's layout.
+    /// The wheels the engine drives in this spec's layout (the motor's, in
+    /// an electric vehicle).
     pub fn of_engine(vehicle: &VehicleSpec) -> Self {
         match vehicle.driveline.layout {
             DrivelineLayout::Fwd | DrivelineLayout::ThroughTheRoad => Self::FRONT,
-            DrivelineLayout::Rwd => Self::REAR,
+            DrivelineLayout::Rwd | DrivelineLayout::Electric => Self::REAR,
             DrivelineLayout::Awd => {
                 let front = vehicle.driveline.awd_front_torque_fraction;
                 DrivenWheels { share: [0.5 * front, 0.5 * front, 0.5 * (1.0 - front), 0.5 * (1.0 - front)] }
@@ -78,6 +79,8 @@ const MAX_BACKWARD_SLIP: f64 = 0.15;
 pub enum Powertrain {
     /// Engine, torque converter and automatic gearbox.
     Conventional { engine: EngineDrive },
+    /// The traction motor alone on the rear axle, fed by the bus.
+    Electric { motor: MotorDrive, bus: BusParams },
     /// Through the road (Fig. 5.1): the conventional driveline on the front
     /// axle, the traction motor on the rear, the bus feeding the motor.
     ThroughTheRoad { engine: EngineDrive, motor: MotorDrive, bus: BusParams, mode: HybridMode },
@@ -88,6 +91,7 @@ impl Powertrain {
     pub fn name(&self) -> &'static str {
         match self {
             Powertrain::Conventional { .. } => "conventional",
+            Powertrain::Electric { .. } => "electric vehicle",
             Powertrain::ThroughTheRoad { .. } => "through-the-road hybrid",
         }
     }
@@ -96,14 +100,23 @@ impl Powertrain {
     pub fn bus(&self) -> Option<&BusParams> {
         match self {
             Powertrain::Conventional { .. } => None,
-            Powertrain::ThroughTheRoad { bus, .. } => Some(bus),
+            Powertrain::Electric { bus, .. } | Powertrain::ThroughTheRoad { bus, .. } => Some(bus),
         }
     }
 
-    /// The engine's driveline.
-    pub fn engine(&self) -> &EngineDrive {
+    /// The engine's driveline, where there is one.
+    pub fn engine(&self) -> Option<&EngineDrive> {
         match self {
-            Powertrain::Conventional { engine } | Powertrain::ThroughTheRoad { engine, .. } => engine,
+            Powertrain::Conventional { engine } | Powertrain::ThroughTheRoad { engine, .. } => Some(engine),
+            Powertrain::Electric { .. } => None,
+        }
+    }
+
+    /// The motor's driveline and its bus, where there are.
+    pub fn electric_drive(&self) -> Option<(&MotorDrive, &BusParams)> {
+        match self {
+            Powertrain::Conventional { .. } => None,
+            Powertrain::Electric { motor, bus } | Powertrain::ThroughTheRoad { motor, bus, .. } => Some((motor, bus)),
         }
     }
 
@@ -111,7 +124,9 @@ impl Powertrain {
     /// spec is never run silently as another vehicle.
     pub fn check_supported(&self, vehicle: &str, analysis: &str) -> Result<()> {
         match self {
-            Powertrain::ThroughTheRoad { mode: HybridMode::Ev, .. } | Powertrain::Conventional { .. } => Ok(()),
+            Powertrain::ThroughTheRoad { mode: HybridMode::Ev, .. }
+            | Powertrain::Conventional { .. }
+            | Powertrain::Electric { .. } => Ok(()),
             Powertrain::ThroughTheRoad { mode, .. } => Err(Error::invalid(
                 "control.hybrid.mode",
                 format!("\"{}\"", mode.name()),

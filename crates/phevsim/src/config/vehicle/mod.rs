@@ -36,9 +36,13 @@ pub struct VehicleSpec {
     pub chassis: ChassisSpec,
     pub aero: AeroSpec,
     pub tires: TireSpec,
-    pub engine: EngineSpec,
-    pub torque_converter: TorqueConverterSpec,
-    pub transmission: TransmissionSpec,
+    /// The engine, converter and gearbox: absent from an electric vehicle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<EngineSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_converter: Option<TorqueConverterSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transmission: Option<TransmissionSpec>,
     pub driveline: DrivelineSpec,
     pub brakes: BrakeSpec,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -119,9 +123,15 @@ impl VehicleSpec {
         self.chassis.validate(Section::new("chassis"))?;
         self.aero.validate(Section::new("aero"))?;
         self.tires.validate(Section::new("tires"))?;
-        self.engine.validate(Section::new("engine"))?;
-        self.torque_converter.validate(Section::new("torque_converter"))?;
-        self.transmission.validate(Section::new("transmission"))?;
+        if let Some(engine) = &self.engine {
+            engine.validate(Section::new("engine"))?;
+        }
+        if let Some(converter) = &self.torque_converter {
+            converter.validate(Section::new("torque_converter"))?;
+        }
+        if let Some(transmission) = &self.transmission {
+            transmission.validate(Section::new("transmission"))?;
+        }
         self.driveline.validate(Section::new("driveline"))?;
         self.brakes.validate(Section::new("brakes"))?;
         if let Some(motor) = &self.motor {
@@ -144,6 +154,41 @@ impl VehicleSpec {
     /// carry a hybrid controller.
     fn validate_hybrid_parts(&self) -> Result<()> {
         let layout = self.driveline.layout;
+        let layout_value = format!("\"{}\"", layout.name());
+        for (section, present) in [
+            ("engine", self.engine.is_some()),
+            ("torque_converter", self.torque_converter.is_some()),
+            ("transmission", self.transmission.is_some()),
+        ] {
+            match (layout == DrivelineLayout::Electric, present) {
+                (true, true) => {
+                    return Err(Error::invalid(
+                        "driveline.layout",
+                        &layout_value,
+                        format!("an electric vehicle has no engine driveline: remove [{section}]"),
+                    ))
+                }
+                (false, false) => {
+                    return Err(Error::invalid(
+                        "driveline.layout",
+                        &layout_value,
+                        format!("a vehicle with an engine needs a [{section}] section"),
+                    ))
+                }
+                _ => {}
+            }
+        }
+        if layout == DrivelineLayout::Electric {
+            for (section, present) in [("motor", self.motor.is_some()), ("battery", self.battery.is_some())] {
+                if !present {
+                    return Err(Error::invalid(
+                        "driveline.layout",
+                        &layout_value,
+                        format!("an electric vehicle needs a [{section}] section"),
+                    ));
+                }
+            }
+        }
         if layout == DrivelineLayout::ThroughTheRoad {
             for (section, present) in [
                 ("motor", self.motor.is_some()),
@@ -173,6 +218,19 @@ impl VehicleSpec {
             ));
         }
         Ok(())
+    }
+
+    /// The fuel's density, kg/L (isooctane's for a vehicle without an engine,
+    /// which burns none).
+    pub fn fuel_density_kg_per_l(&self) -> f64 {
+        self.engine.as_ref().map_or(crate::units::ISOOCTANE_DENSITY_KG_PER_L, |engine| engine.fuel_density_kg_per_l)
+    }
+
+    /// The fuel's lower heating value, J/kg (isooctane's without an engine).
+    pub fn fuel_lower_heating_value_j_per_kg(&self) -> f64 {
+        self.engine.as_ref().map_or(crate::units::ISOOCTANE_LOWER_HEATING_VALUE_J_PER_KG, |engine| {
+            engine.fuel_lower_heating_value_j_per_kg
+        })
     }
 
     /// Derived quantities worth showing a user, as (name, value) pairs.
@@ -230,7 +288,7 @@ mod tests {
         assert_eq!(spec.tires.rolling_radius_m, 0.432);
         assert_eq!(spec.aero.drag_coefficient, 0.355);
         assert_eq!(spec.aero.frontal_area_m2, 2.84);
-        assert_eq!(spec.transmission.gear_ratios, vec![2.84, 1.57, 1.0, 0.69]);
+        assert_eq!(spec.transmission.as_ref().unwrap().gear_ratios, vec![2.84, 1.57, 1.0, 0.69]);
         let motor = spec.motor.as_ref().unwrap();
         assert_eq!((motor.peak_torque_nm, motor.peak_power_w, motor.gear_ratio), (190.0, 67_000.0, 17.5));
         let battery = spec.battery.as_ref().unwrap();
@@ -266,6 +324,24 @@ mod tests {
         let text = stock_text().replace("layout = \"fwd\"", "layout = \"through-the-road\"");
         let message = VehicleSpec::from_toml("v.toml", &text).unwrap_err().to_string();
         assert!(message.contains("needs a [motor] section"), "{message}");
+    }
+
+    #[test]
+    fn an_electric_layout_has_a_motor_and_battery_and_no_engine() {
+        let mut spec = VehicleSpec::builtin("pacifica-phev").unwrap().unwrap();
+        spec.driveline.layout = DrivelineLayout::Electric;
+        spec.control.hybrid = None;
+        let message = spec.validate().unwrap_err().to_string();
+        assert!(message.contains("an electric vehicle has no engine driveline: remove [engine]"), "{message}");
+        spec.engine = None;
+        spec.torque_converter = None;
+        spec.transmission = None;
+        spec.validate().expect("an electric vehicle");
+        spec.battery = None;
+        assert!(spec.validate().unwrap_err().to_string().contains("needs a [battery] section"));
+        let mut stock = VehicleSpec::builtin("pacifica-stock").unwrap().unwrap();
+        stock.transmission = None;
+        assert!(stock.validate().unwrap_err().to_string().contains("needs a [transmission] section"));
     }
 
     #[test]

@@ -280,7 +280,8 @@ impl TransmissionSpec {
     }
 }
 
-/// Which axles the engine drives, and whether a motor drives the other.
+/// Which axles the engine drives, whether a motor drives the other, or
+/// whether a motor alone drives the car.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DrivelineLayout {
@@ -289,6 +290,8 @@ pub enum DrivelineLayout {
     Awd,
     /// Engine on the front axle, traction motor on the rear (section 5.1).
     ThroughTheRoad,
+    /// No engine: the traction motor drives the rear axle from the bus.
+    Electric,
 }
 
 impl DrivelineLayout {
@@ -299,6 +302,7 @@ impl DrivelineLayout {
             DrivelineLayout::Rwd => "rwd",
             DrivelineLayout::Awd => "awd",
             DrivelineLayout::ThroughTheRoad => "through-the-road",
+            DrivelineLayout::Electric => "electric",
         }
     }
 }

@@ -18,7 +18,7 @@ fn standing_still_the_engine_idles_at_stall_and_burns_its_idle_fuel() {
     let vehicle = vehicle("pacifica-stock");
     let still = DriveCycle::new("still", vec![0.0, 60.0], vec![0.0, 0.0], None).expect("valid cycle");
     let run = run_backward(&vehicle, &still, None).expect("runs");
-    let drive = vehicle.powertrain.engine();
+    let drive = vehicle.powertrain.engine().expect("an engine");
     let (engine, converter) = (&drive.engine, &drive.converter);
     let stall_nm = converter.torques(engine.idle_speed_radps, 0.0).pump_nm;
     // (73.3 rad/s / 12.5)² = 34.4 N·m of converter drag at idle.
@@ -35,7 +35,7 @@ fn a_steady_cruise_burns_what_the_road_load_over_the_engine_and_driveline_asks()
     let vehicle = vehicle("pacifica-stock");
     let run = run_backward(&vehicle, &cruise(25.0, 100), None).expect("runs");
     let force = vehicle.road_load.wheel_force_n(25.0, 0.0, 0.0);
-    let drive = vehicle.powertrain.engine();
+    let drive = vehicle.powertrain.engine().expect("an engine");
     let radius = drive.rolling_radius_m;
     let ratio = drive.transmission.overall_ratio(4);
     let torque = force * radius / (ratio * 0.92);

@@ -96,16 +96,21 @@ pub fn driver(spec: &VehicleSpec) -> SpeedTracker {
 }
 
 /// The engine, converter, gearbox and shift logic, on the wheels the
-/// layout gives the engine.
-pub fn engine_drive(spec: &VehicleSpec) -> EngineDrive {
-    EngineDrive {
-        engine: engine(&spec.engine),
-        converter: torque_converter(&spec.torque_converter),
-        transmission: transmission(&spec.transmission),
-        schedule: shift_schedule(&spec.transmission.shift_schedule, spec.transmission.shift_time_s),
+/// layout gives the engine; `None` without an engine.
+pub fn engine_drive(spec: &VehicleSpec) -> Option<EngineDrive> {
+    let (Some(engine_spec), Some(converter), Some(gearbox)) =
+        (&spec.engine, &spec.torque_converter, &spec.transmission)
+    else {
+        return None;
+    };
+    Some(EngineDrive {
+        engine: engine(engine_spec),
+        converter: torque_converter(converter),
+        transmission: transmission(gearbox),
+        schedule: shift_schedule(&gearbox.shift_schedule, gearbox.shift_time_s),
         rolling_radius_m: spec.tires.rolling_radius_m,
         wheels: DrivenWheels::of_engine(spec),
-    }
+    })
 }
 
 /// The battery, and the ultracapacitor behind its converter where the spec
@@ -148,20 +153,30 @@ pub fn motor_drive(spec: &VehicleSpec) -> Option<MotorDrive> {
 
 /// The powertrain of the spec's layout.
 pub fn powertrain(spec: &VehicleSpec) -> Result<Powertrain> {
-    let engine = engine_drive(spec);
-    if spec.driveline.layout != DrivelineLayout::ThroughTheRoad {
-        return Ok(Powertrain::Conventional { engine });
-    }
-    // Validation guarantees these for a through-the-road spec.
+    // Validation guarantees the sections each layout needs.
     let missing = |section: &str| {
         Error::invalid(
             "driveline.layout",
-            "\"through-the-road\"",
-            format!("a through-the-road hybrid needs [{section}]"),
+            format!("\"{}\"", spec.driveline.layout.name()),
+            format!("this layout needs [{section}]"),
         )
     };
-    let motor = motor_drive(spec).ok_or_else(|| missing("motor"))?;
-    let bus = bus(spec)?.ok_or_else(|| missing("battery"))?;
-    let mode = spec.control.hybrid.as_ref().map_or(HybridMode::Ev, |hybrid| hybrid.mode);
-    Ok(Powertrain::ThroughTheRoad { engine, motor, bus, mode })
+    let engine = || engine_drive(spec).ok_or_else(|| missing("engine"));
+    let electric = || -> Result<(MotorDrive, BusParams)> {
+        Ok((motor_drive(spec).ok_or_else(|| missing("motor"))?, bus(spec)?.ok_or_else(|| missing("battery"))?))
+    };
+    Ok(match spec.driveline.layout {
+        DrivelineLayout::Fwd | DrivelineLayout::Rwd | DrivelineLayout::Awd => {
+            Powertrain::Conventional { engine: engine()? }
+        }
+        DrivelineLayout::Electric => {
+            let (motor, bus) = electric()?;
+            Powertrain::Electric { motor, bus }
+        }
+        DrivelineLayout::ThroughTheRoad => {
+            let (motor, bus) = electric()?;
+            let mode = spec.control.hybrid.as_ref().map_or(HybridMode::Ev, |hybrid| hybrid.mode);
+            Powertrain::ThroughTheRoad { engine: engine()?, motor, bus, mode }
+        }
+    })
 }
