@@ -28,7 +28,7 @@ use crate::units;
 use crate::vehicle::{Powertrain, Vehicle};
 
 /// The metrics of the ev-cycle analysis.
-pub(super) const METRICS: [&str; 20] = [
+pub(super) const METRICS: [&str; 27] = [
     "max_speed_error_mps",
     "mean_speed_variation_mps",
     "trace_lost_duration_s",
@@ -49,6 +49,13 @@ pub(super) const METRICS: [&str; 20] = [
     "resistor_energy_kwh",
     "backward_final_battery_soc",
     "backward_soc_drop_difference_fraction",
+    "cycle_propulsion_energy_kwh",
+    "cycle_braking_energy_kwh",
+    "stored_energy_out_kwh",
+    "motor_air_gap_work_kwh",
+    "motor_loss_kwh",
+    "battery_loss_kwh",
+    "ultracapacitor_and_dcdc_loss_kwh",
 ];
 
 /// A lag behind the cycle beyond this counts as a lost trace, m/s (SAE
@@ -127,6 +134,10 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, model: VehicleModel, 
     let first_empty =
         empty.iter().position(|at_floor| *at_floor).map_or(f64::NAN, |index| forward.powertrain.time_s()[index]);
     let stored = stored_energy_out_j(&vehicle, with_regen);
+    // The cycle's own road-load work at the wheels, the term-by-term account
+    // of the SOC used (docs/DECISIONS.md D35).
+    let road = crate::cycle::statistics(&drive_cycle, &crate::vehicle::build::road_load(spec));
+    let accounts = &with_regen.accounts;
     let metrics: Metrics = vec![
         ("max_speed_error_mps".into(), variation.iter().fold(0.0_f64, |worst, e| worst.max(e.abs()))),
         ("mean_speed_variation_mps".into(), variation.iter().sum::<f64>() / variation.len().max(1) as f64),
@@ -153,6 +164,23 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, model: VehicleModel, 
         (
             "backward_soc_drop_difference_fraction".into(),
             (soc_drop(with_regen) - soc_drop(backward_electrical)).abs() / soc_drop(backward_electrical),
+        ),
+        ("cycle_propulsion_energy_kwh".into(), units::kwh_from_j(road.propulsion_energy_j)),
+        ("cycle_braking_energy_kwh".into(), units::kwh_from_j(road.braking_energy_j)),
+        ("stored_energy_out_kwh".into(), units::kwh_from_j(stored)),
+        ("motor_air_gap_work_kwh".into(), units::kwh_from_j(with_regen.motor_air_gap_work_j)),
+        ("motor_loss_kwh".into(), units::kwh_from_j(with_regen.motor_loss_j)),
+        (
+            "battery_loss_kwh".into(),
+            units::kwh_from_j(accounts.battery_resistance_loss_j + accounts.battery_coulombic_loss_j),
+        ),
+        (
+            "ultracapacitor_and_dcdc_loss_kwh".into(),
+            units::kwh_from_j(
+                accounts.ultracapacitor_resistance_loss_j
+                    + accounts.ultracapacitor_leakage_loss_j
+                    + accounts.converter_loss_j,
+            ),
         ),
     ];
     let mut figures = Vec::new();
