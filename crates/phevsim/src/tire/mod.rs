@@ -14,16 +14,20 @@
 //! BCD = a3·sin(a4·atan(a5·Fz)), E = a6·Fz² + a7·Fz + a8. In ISO axes
 //! (y to the left) F_y = −y(α) with α = atan(v_y / |v_x|).
 //!
-//! Combined slip: the pure forces are scaled back onto the friction ellipse
-//! (F_x/D_x)² + (F_y/D_y)² ≤ 1 when they lie outside it.
+//! Combined slip (`CombinedSlip`): Bakker, Nyborg & Pacejka's normalised
+//! slip (`combined`, the default), or the pure forces scaled back onto the
+//! friction ellipse (F_x/D_x)² + (F_y/D_y)² ≤ 1 when they lie outside it.
+//! Either way the result is held inside that ellipse.
 //!
 //! Sign conventions: slip ratio κ > 0 under traction; F_x > 0 drives the
 //! vehicle forward; F_y > 0 pushes it to the left.
 
 mod coefficients;
+mod combined;
 mod slip;
 
 pub use coefficients::{lateral_set, longitudinal_set, BAKKER_1987_LATERAL, BAKKER_1987_LONGITUDINAL, THESIS_TABLE_A2};
+pub use combined::normalised_slip_forces;
 pub use slip::{low_speed_damping_force_n, slip_angle_state_rate, slip_ratio_rate};
 
 /// Below this load (N) a tire carries no force: it has left the road.
@@ -48,6 +52,17 @@ impl Shape {
     }
 }
 
+/// How longitudinal and lateral slip share the tire's grip.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CombinedSlip {
+    /// Normalised slip (Bakker, Nyborg & Pacejka 1987): a locked or spinning
+    /// tire loses its cornering force.
+    NormalisedSlip,
+    /// Pure forces, scaled back only when outside the friction ellipse: a
+    /// locked tire keeps its full cornering force (for comparison only).
+    FrictionEllipse,
+}
+
 /// A tire's force model: coefficients, relaxation lengths and low-speed
 /// damping.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,6 +76,11 @@ pub struct TireParams {
     pub low_speed_damping_ratio: f64,
     pub low_speed_damping_speed_mps: f64,
     pub rolling_resistance_coefficient: f64,
+    pub combined_slip: CombinedSlip,
+    /// The road's friction over that of the surface the coefficients were
+    /// measured on (the Magic Formula's λ_μ): it scales the peaks and keeps
+    /// the slip stiffnesses.
+    pub road_friction_scale: f64,
 }
 
 /// Forces of one tire, N.
@@ -93,7 +113,7 @@ impl TireParams {
     pub fn longitudinal_shape(&self, load_n: f64) -> Shape {
         let b = &self.longitudinal;
         let fz = load_n / 1000.0;
-        let peak = (b[1] * fz + b[2]) * fz;
+        let peak = (b[1] * fz + b[2]) * fz * self.road_friction_scale;
         let bcd = (b[3] * fz * fz + b[4] * fz) * (-b[5] * fz).exp();
         let horizontal_shift = b[9] * fz + b[10];
         // b13 multiplies sgn(κ + S_h); Table A.2 omits it and phevsim takes
@@ -104,7 +124,7 @@ impl TireParams {
             peak,
             curvature: b[6] * fz * fz + b[7] * fz + b[8],
             horizontal_shift,
-            vertical_shift: b[11] * fz + b[12],
+            vertical_shift: (b[11] * fz + b[12]) * self.road_friction_scale,
         }
     }
 
@@ -112,7 +132,7 @@ impl TireParams {
     pub fn lateral_shape(&self, load_n: f64) -> Shape {
         let a = &self.lateral;
         let fz = load_n / 1000.0;
-        let peak = a[1] * fz * fz + a[2] * fz;
+        let peak = (a[1] * fz * fz + a[2] * fz) * self.road_friction_scale;
         let bcd = a[3] * (a[4] * (a[5] * fz).atan()).sin();
         Shape {
             stiffness: bcd / (a[0] * peak),
@@ -152,16 +172,22 @@ impl TireParams {
         shape.stiffness * shape.shape * shape.peak * 180.0 / std::f64::consts::PI
     }
 
-    /// Combined-slip forces: the pure forces, scaled back onto the friction
-    /// ellipse when outside it, with the load's slip stiffness.
+    /// Combined-slip forces by the tire's method, held inside the friction
+    /// ellipse, with the load's slip stiffness.
     pub fn forces(&self, load_n: f64, slip_ratio: f64, slip_angle_rad: f64) -> TireForces {
         if load_n < MIN_LOAD_N {
             return TireForces::default();
         }
         let longitudinal_shape = self.longitudinal_shape(load_n);
         let lateral_shape = self.lateral_shape(load_n);
-        let longitudinal_n = longitudinal_shape.evaluate(100.0 * slip_ratio);
-        let lateral_n = -lateral_shape.evaluate(slip_angle_rad.to_degrees());
+        let (longitudinal_n, lateral_n) = match self.combined_slip {
+            CombinedSlip::NormalisedSlip => {
+                combined::normalised_slip_forces(&longitudinal_shape, &lateral_shape, slip_ratio, slip_angle_rad)
+            }
+            CombinedSlip::FrictionEllipse => {
+                (longitudinal_shape.evaluate(100.0 * slip_ratio), -lateral_shape.evaluate(slip_angle_rad.to_degrees()))
+            }
+        };
         let usage = (longitudinal_n / longitudinal_shape.peak).powi(2) + (lateral_n / lateral_shape.peak).powi(2);
         // Computed here, from the shape already built, for the low-speed damping.
         let longitudinal_stiffness_n =
@@ -219,6 +245,8 @@ mod tests {
             low_speed_damping_ratio: 0.7,
             low_speed_damping_speed_mps: 1.0,
             rolling_resistance_coefficient: 0.009,
+            combined_slip: CombinedSlip::NormalisedSlip,
+            road_friction_scale: 1.0,
         }
     }
 
@@ -279,10 +307,96 @@ mod tests {
                 assert!(usage <= 1.0 + 1e-9, "{slip} {angle}: {usage}");
             }
         }
-        // Small combined slips are the pure forces.
-        let small = tire.forces(load, 0.01, 0.005);
+        // The friction ellipse leaves small combined slips as the pure forces.
+        let ellipse = TireParams { combined_slip: CombinedSlip::FrictionEllipse, ..thesis_tire() };
+        let small = ellipse.forces(load, 0.01, 0.005);
         assert_relative_eq!(small.longitudinal_n, tire.pure_longitudinal_force_n(load, 0.01));
         assert_eq!(tire.forces(0.0, 0.1, 0.1), TireForces::default());
+    }
+
+    #[test]
+    fn road_friction_scales_the_peaks_and_keeps_the_stiffness() {
+        let dry = thesis_tire();
+        let wet = TireParams { road_friction_scale: 0.5, ..thesis_tire() };
+        let load = 4000.0;
+        assert_relative_eq!(
+            wet.longitudinal_stiffness_n(load),
+            dry.longitudinal_stiffness_n(load),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            wet.cornering_stiffness_n_per_rad(load),
+            dry.cornering_stiffness_n_per_rad(load),
+            max_relative = 1e-12
+        );
+        let (_, dry_peak) = first_peak(|slip| dry.pure_longitudinal_force_n(load, slip), 1.0);
+        let (_, wet_peak) = first_peak(|slip| wet.pure_longitudinal_force_n(load, slip), 1.0);
+        assert_relative_eq!(wet_peak, 0.5 * dry_peak, max_relative = 0.01);
+    }
+
+    #[test]
+    fn peak_inputs_are_where_the_pure_curves_peak() {
+        for longitudinal in [THESIS_TABLE_A2, BAKKER_1987_LONGITUDINAL] {
+            let tire = TireParams { longitudinal, ..thesis_tire() };
+            for load in [1500.0, 4000.0, 6000.0, 9000.0] {
+                let (slip, _) = first_peak(|slip| tire.pure_longitudinal_force_n(load, slip), 1.0);
+                let peak_percent = tire.longitudinal_shape(load).peak_input(1.0);
+                assert_relative_eq!(peak_percent / 100.0, slip, max_relative = 1e-4);
+                let (angle, _) = first_peak(|angle| -tire.pure_lateral_force_n(load, angle), 1.2);
+                assert_relative_eq!(tire.lateral_shape(load).peak_input(1.0), angle.to_degrees(), max_relative = 1e-4);
+            }
+        }
+    }
+
+    #[test]
+    fn normalised_slip_reduces_to_the_pure_curves() {
+        let tire = TireParams { longitudinal: BAKKER_1987_LONGITUDINAL, ..thesis_tire() };
+        let load = 5000.0;
+        for slip in [-1.0, -0.3, -0.05, 0.02, 0.1, 0.6] {
+            assert_relative_eq!(
+                tire.forces(load, slip, 0.0).longitudinal_n,
+                tire.pure_longitudinal_force_n(load, slip),
+                max_relative = 1e-12
+            );
+            // Continuous into a small slip angle.
+            let nearly = tire.forces(load, slip, 1e-7).longitudinal_n;
+            assert_relative_eq!(nearly, tire.pure_longitudinal_force_n(load, slip), max_relative = 1e-4);
+        }
+        for angle in [-0.3, -0.02, 0.01, 0.15] {
+            assert_relative_eq!(
+                tire.forces(load, 0.0, angle).lateral_n,
+                tire.pure_lateral_force_n(load, angle),
+                max_relative = 1e-12
+            );
+            let nearly = tire.forces(load, 1e-9, angle).lateral_n;
+            assert_relative_eq!(nearly, tire.pure_lateral_force_n(load, angle), max_relative = 1e-4);
+        }
+    }
+
+    /// Regression (issue "Fidelity", finding 6): the friction ellipse let a
+    /// locked tire at 2° keep 2059 N of cornering force, so a rear lock
+    /// could never spin the car.
+    #[test]
+    fn a_locked_tire_loses_its_cornering_force() {
+        let angle = 2.0_f64.to_radians();
+        let load = 5000.0;
+        for longitudinal in [THESIS_TABLE_A2, BAKKER_1987_LONGITUDINAL] {
+            let tire = TireParams { longitudinal, ..thesis_tire() };
+            let free_rolling = tire.forces(load, 0.0, angle).lateral_n.abs();
+            let locked = tire.forces(load, -1.0, angle);
+            assert!(locked.lateral_n.abs() < 0.15 * free_rolling, "{} of {free_rolling} N", locked.lateral_n);
+            assert!(locked.lateral_n < 0.0, "still opposes the slip angle");
+            // Nearly all the sliding force is braking, the pure locked force.
+            assert_relative_eq!(locked.longitudinal_n, tire.pure_longitudinal_force_n(load, -1.0), max_relative = 0.01);
+            let ellipse = TireParams { combined_slip: CombinedSlip::FrictionEllipse, ..tire };
+            assert!(ellipse.forces(load, -1.0, angle).lateral_n.abs() > 0.8 * free_rolling);
+        }
+        // Braking at the peak slip costs cornering force; a little costs little.
+        let tire = thesis_tire();
+        let free_rolling = tire.forces(load, 0.0, angle).lateral_n.abs();
+        let at_peak = tire.forces(load, -0.15, angle).lateral_n.abs();
+        let light = tire.forces(load, -0.01, angle).lateral_n.abs();
+        assert!(at_peak < 0.6 * free_rolling && light > 0.9 * free_rolling, "{at_peak} {light} of {free_rolling}");
     }
 
     mod properties {

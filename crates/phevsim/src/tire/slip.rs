@@ -7,7 +7,9 @@
 //!   σ·dκ/dt = ω·r − v_x − |v_x|·κ
 //!
 //! Its steady state is eq. 3.3, κ = (ω·r − v_x)/|v_x|, and it stays finite
-//! through zero speed and in reverse. The slip angle relaxes likewise on a
+//! through zero speed and in reverse. The thesis prints the last term with
+//! the opposite sign, dSR/dt = −(1/B)(ẋ − ω·r − SR·|ẋ|), which makes every
+//! slip error grow as e^(|ẋ|·t/B) (docs/DECISIONS.md D37). The slip angle relaxes likewise on a
 //! state β = tan α:  σ_y·dβ/dt = v_y − |v_x|·β.
 //!
 //! Low-speed damping. Coupled to the wheel spin, the relaxation rings at
@@ -105,6 +107,24 @@ mod tests {
         // ...while at rest a slip beyond sliding relaxes back.
         assert!(slip_ratio_rate(0.3, 1.0, 0.0, 0.0, -1.0, 0.07) > 0.0);
         assert_relative_eq!(slip_angle_state_rate(0.6, 10.0, 1.0, 0.1), 0.0);
+    }
+
+    /// Eq. 3.4 as printed, dSR/dt = −(1/B)(ẋ − ω·r − SR·|ẋ|), against the
+    /// stable form used: from a slip error of 0.01 with the wheel rolling
+    /// freely at 20 m/s, phevsim's decays as e^(−|v|·t/σ), the printed one
+    /// grows as e^(+|v|·t/σ).
+    #[test]
+    fn eq_3_4_as_printed_diverges_and_the_form_used_decays() {
+        let (relaxation_m, speed, step) = (0.3, 20.0, 1e-5);
+        let printed = |slip: f64| -(speed - speed - slip * speed) / relaxation_m;
+        let (mut ours, mut theirs) = (0.01, 0.01);
+        for _ in 0..1000 {
+            ours += step * slip_ratio_rate(relaxation_m, 1.0, speed, speed, ours, 0.1);
+            theirs += step * printed(theirs);
+        }
+        // 10 ms is 0.67 time constants: e^(∓0.667).
+        assert_relative_eq!(ours, 0.01 * (-0.6667_f64).exp(), max_relative = 1e-3);
+        assert_relative_eq!(theirs, 0.01 * 0.6667_f64.exp(), max_relative = 1e-3);
     }
 
     #[test]

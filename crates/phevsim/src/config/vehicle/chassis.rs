@@ -150,7 +150,7 @@ pub const LONGITUDINAL_SETS: &[&str] = &["thesis-table-a2", "phevsim-default"];
 /// Names of the lateral Magic Formula coefficient sets.
 pub const LATERAL_SETS: &[&str] = &["bakker-1987"];
 /// Names of the combined-slip methods.
-pub const COMBINED_SLIP_METHODS: &[&str] = &["friction-ellipse"];
+pub const COMBINED_SLIP_METHODS: &[&str] = &["normalised-slip", "friction-ellipse"];
 
 /// Tires and wheels.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -167,6 +167,10 @@ pub struct TireSpec {
     pub lateral_coefficients: String,
     /// How longitudinal and lateral slip combine.
     pub combined_slip: String,
+    /// The road's friction over the coefficient set's test surface (MF
+    /// λ_μ): 1 is dry asphalt, about 0.8 a dry but worn road, 0.5 wet.
+    #[serde(default = "unit_scale")]
+    pub road_friction_scale: f64,
     /// Longitudinal relaxation length B of eq. 3.4, m.
     pub longitudinal_relaxation_length_m: f64,
     /// Lateral (slip-angle) relaxation length, m.
@@ -177,8 +181,13 @@ pub struct TireSpec {
     pub low_speed_damping_speed_mps: f64,
 }
 
+fn unit_scale() -> f64 {
+    1.0
+}
+
 impl TireSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
+        section.within("road_friction_scale", self.road_friction_scale, 0.05, 1.5)?;
         section.positive("rolling_radius_m", self.rolling_radius_m)?;
         section.positive("wheel_inertia_kgm2", self.wheel_inertia_kgm2)?;
         section.within("rolling_resistance_coefficient", self.rolling_resistance_coefficient, 0.0, 0.1)?;

@@ -16,7 +16,7 @@ use crate::control::driver::SpeedTracker;
 use crate::cycle::RoadLoad;
 use crate::electric::{BusParams, PeakingSource};
 use crate::error::{Error, Result};
-use crate::tire::{lateral_set, longitudinal_set, TireParams};
+use crate::tire::{lateral_set, longitudinal_set, CombinedSlip, TireParams};
 
 use super::{DrivenWheels, EngineDrive, MotorDrive, Powertrain};
 
@@ -80,6 +80,12 @@ pub fn tire(vehicle: &VehicleSpec) -> Result<TireParams> {
         low_speed_damping_ratio: spec.low_speed_damping_ratio,
         low_speed_damping_speed_mps: spec.low_speed_damping_speed_mps,
         rolling_resistance_coefficient: spec.rolling_resistance_coefficient,
+        combined_slip: match spec.combined_slip.as_str() {
+            "friction-ellipse" => CombinedSlip::FrictionEllipse,
+            "normalised-slip" => CombinedSlip::NormalisedSlip,
+            other => return Err(Error::invalid("tires.combined_slip", other, "unknown combined-slip method")),
+        },
+        road_friction_scale: spec.road_friction_scale,
     })
 }
 

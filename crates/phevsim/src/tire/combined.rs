@@ -1,0 +1,100 @@
+//! Combined slip: how one tire shares its grip between braking or driving
+//! and cornering (docs/DECISIONS.md D36).
+//!
+//! Normalised slip (Bakker, Nyborg & Pacejka 1987, SAE 870421; Pacejka,
+//! *Tire and Vehicle Dynamics*, 3rd ed., 2012, §4.3.2). The practical slips
+//! become theoretical slips σ_x = κ/(1 + κ) and σ_y = tan α/(1 + κ); each is
+//! divided by its value at the pure curve's peak (σ_x* = σ_x/σ_xm,
+//! σ_y* = σ_y/σ_ym), and both pure curves are read at the resultant
+//! σ* = √(σ_x*² + σ_y*²):
+//!
+//!   F_x = (|σ_x*|/σ*)·F_x0(κ_eq),   F_y = (|σ_y*|/σ*)·F_y0(α_eq),
+//!
+//! with κ_eq and α_eq the pure slips whose normalised slip is σ*. Pure slip
+//! gives the pure curves exactly; a locked wheel (κ = −1) has σ* → ∞, both
+//! curves read at full sliding, and its force points along the slip, almost
+//! all of it longitudinal.
+
+use super::Shape;
+
+/// The peak's slip is taken below this, so that a braking tire's σ_xm =
+/// κ_m/(1 − κ_m) stays finite.
+const MAX_PEAK_SLIP_RATIO: f64 = 0.95;
+/// The peak's slip angle is taken below this, rad (80°).
+const MAX_PEAK_SLIP_ANGLE_RAD: f64 = 1.396;
+/// κ_eq on the driving side when σ* asks for more than infinite slip.
+const MAX_EQUIVALENT_SLIP_RATIO: f64 = 1.0e3;
+
+impl Shape {
+    /// The input x > 0 (from the shift) of the curve's first maximum on the
+    /// side `side` (±1), as |x|. Where the curve has no maximum (C ≤ 1, or a
+    /// double-humped E > 1 set whose first hump falls short of D), the first
+    /// local maximum, or the knee at 0.45π of the arctangent's range.
+    pub fn peak_input(&self, side: f64) -> f64 {
+        let target = (std::f64::consts::FRAC_PI_2 / self.shape.max(1.0)).min(0.45 * std::f64::consts::PI).tan();
+        let curvature = self.curvature;
+        let residual = |u: f64| (1.0 - curvature) * u + curvature * u.atan() - target;
+        let slope = |u: f64| (1.0 - curvature) + curvature / (1.0 + u * u);
+        // With E > 1 the argument B·x − E·(B·x − atan B·x) peaks at
+        // u = 1/√(E − 1): the first hump lies at or before it.
+        let mut high = if curvature > 1.0 { (curvature - 1.0).recip().sqrt() } else { 1.0e3 };
+        let u = if residual(high) <= 0.0 {
+            high
+        } else {
+            let (mut low, mut u) = (0.0, target.min(high));
+            for _ in 0..40 {
+                let value = residual(u);
+                if value > 0.0 {
+                    high = u;
+                } else {
+                    low = u;
+                }
+                if value.abs() <= 1e-12 * target || high - low <= 1e-12 * high {
+                    break;
+                }
+                // Newton, kept inside the bracket.
+                let next = u - value / slope(u);
+                u = if next > low && next < high { next } else { 0.5 * (low + high) };
+            }
+            u
+        };
+        (side * u / self.stiffness - self.horizontal_shift).abs()
+    }
+}
+
+/// Normalised combined slip: (F_x, F_y) from the two pure curves at one load
+/// (x in percent and degrees, as `Shape` takes them). ISO signs as in
+/// `tire`: F_x has the sign of κ, F_y the opposite sign of α.
+pub fn normalised_slip_forces(
+    longitudinal: &Shape,
+    lateral: &Shape,
+    slip_ratio: f64,
+    slip_angle_rad: f64,
+) -> (f64, f64) {
+    let pure_longitudinal = |kappa: f64| longitudinal.evaluate(100.0 * kappa);
+    let pure_lateral = |alpha_rad: f64| -lateral.evaluate(alpha_rad.to_degrees());
+    if slip_angle_rad == 0.0 {
+        return (pure_longitudinal(slip_ratio), 0.0);
+    }
+    if slip_ratio == 0.0 {
+        return (longitudinal.vertical_shift, pure_lateral(slip_angle_rad));
+    }
+    let side = slip_ratio.signum();
+    let peak_slip = (longitudinal.peak_input(side) / 100.0).min(MAX_PEAK_SLIP_RATIO);
+    // σ at the pure peak on this side: κ_m/(1 + κ_m) driving, −κ_m/(1 − κ_m) braking.
+    let peak_sigma_x = peak_slip / (1.0 + side * peak_slip);
+    let peak_tan_alpha = lateral.peak_input(1.0).to_radians().min(MAX_PEAK_SLIP_ANGLE_RAD).tan();
+    // 1 + κ is the wheel's rolling speed over the travel speed; at lock both
+    // σ grow without bound and only their ratio is left.
+    let rolling = (1.0 + slip_ratio).max(1e-9);
+    let normalised_x = slip_ratio / (rolling * peak_sigma_x);
+    let normalised_y = slip_angle_rad.tan() / (rolling * peak_tan_alpha);
+    let resultant = normalised_x.hypot(normalised_y);
+    let sigma_x = (side * resultant * peak_sigma_x).min(1.0 - 1.0 / MAX_EQUIVALENT_SLIP_RATIO);
+    let equivalent_slip = sigma_x / (1.0 - sigma_x);
+    let equivalent_angle = (resultant * peak_tan_alpha).atan().copysign(slip_angle_rad);
+    let shift = longitudinal.vertical_shift;
+    let longitudinal_n = normalised_x.abs() / resultant * (pure_longitudinal(equivalent_slip) - shift) + shift;
+    let lateral_n = normalised_y.abs() / resultant * pure_lateral(equivalent_angle);
+    (longitudinal_n, lateral_n)
+}
