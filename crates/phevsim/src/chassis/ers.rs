@@ -152,8 +152,14 @@ impl VehiclePlant {
         let weight = c.mass_kg * GRAVITY_MPS2 * angle.cos();
         let front_axle = weight * c.cg_to_rear_axle_m / wheelbase;
         let rear_axle = weight * c.cg_to_front_axle_m / wheelbase;
+        // Pitch balance about the contact patches (Gillespie 1992, eq. 2-5,
+        // with the drag taken at the CG's height): the tires' net force
+        // m·a_x − F_aero − F_grade acts at the ground, the inertia, drag and
+        // grade at the CG, so h/L of it moves to the rear (D38).
         let ax = state[S::FILTERED_ACCELERATION_X];
-        let longitudinal_transfer = c.mass_kg * c.cg_height_m * ax / wheelbase;
+        let aero = aero_drag_force_n(c.air_density_kgpm3, c.drag_area_m2, state[S::SPEED_X]);
+        let grade = -c.mass_kg * GRAVITY_MPS2 * angle.sin();
+        let longitudinal_transfer = c.cg_height_m * (c.mass_kg * ax - aero - grade) / wheelbase;
         let (front_lateral, rear_lateral) = match self.model {
             VehicleModel::Longitudinal => (0.0, 0.0),
             VehicleModel::Ers => {
@@ -453,6 +459,31 @@ mod tests {
             assert!(force.abs() <= peak * (1.0 + 1e-9), "wheel {wheel}: {force} N on {load} N (peak {peak} N)");
         }
         assert!(evaluation.longitudinal_force_n[0] > 1000.0, "the spinning wheel still pushes");
+    }
+
+    /// Regression: the transfer was m·h·a_x/L, blind to drag and grade.
+    #[test]
+    fn load_transfer_follows_the_tire_forces_with_drag_and_grade() {
+        let spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        let mut plant = VehiclePlant::new(build::chassis(&spec), build::tire(&spec).expect("tire"), VehicleModel::Ers);
+        let c = plant.chassis.clone();
+        let (mass, height, wheelbase) = (c.mass_kg, c.cg_height_m, c.wheelbase_m());
+        let static_rear = mass * GRAVITY_MPS2 * c.cg_to_front_axle_m / wheelbase;
+        let rear = |loads: [f64; 4]| loads[2] + loads[3];
+        // At rest on a 6 % grade: m·g·sin θ·h/L more on the rear (295 N).
+        plant.grade_fraction = 0.06;
+        let angle = 0.06_f64.atan();
+        let loads = plant.loads(&plant.initial_state(0.0));
+        let expected = mass * GRAVITY_MPS2 * angle.sin() * height / wheelbase;
+        assert!((expected - 295.0).abs() < 2.0, "{expected}");
+        approx::assert_relative_eq!(loads.iter().sum::<f64>(), mass * GRAVITY_MPS2 * angle.cos(), max_relative = 1e-12);
+        approx::assert_relative_eq!(rear(loads) - static_rear * angle.cos(), expected, max_relative = 1e-9);
+        // At a steady 100 mph on the level: the drag's h/L.
+        plant.grade_fraction = 0.0;
+        let speed = 44.704;
+        let loads = plant.loads(&plant.initial_state(speed));
+        let drag = 0.5 * c.air_density_kgpm3 * c.drag_area_m2 * speed * speed;
+        approx::assert_relative_eq!(rear(loads) - static_rear, drag * height / wheelbase, max_relative = 1e-9);
     }
 
     #[test]
