@@ -436,23 +436,41 @@ fn reproduce(options: &ReproduceOptions, strict: bool, force: bool) -> Result<Ex
         let _ = writeln!(text, "wrote {}", options.validation_doc.display());
     }
     print_all(&text)?;
+    let reference = |value: Option<f64>| value.map_or_else(|| "—".to_string(), |value| format!("{value}"));
     for row in &misses {
         eprintln!(
-            "outside tolerance: {} {} = {} (thesis {:?}, empirical {:?})",
-            row.experiment, row.quantity, row.phevsim, row.thesis, row.empirical
+            "outside tolerance: {} {} = {} (thesis {}, empirical {}, analytic {})",
+            row.experiment,
+            row.quantity,
+            row.phevsim,
+            reference(row.thesis),
+            reference(row.empirical),
+            reference(row.analytic)
         );
     }
     for failure in &outcome.failures {
         eprintln!("failed: {}: {}", failure.scenario, failure.message);
     }
-    if !outcome.failures.is_empty() {
-        anyhow::bail!("{} scenario(s) failed to run", outcome.failures.len());
-    }
-    if outcome.validation_doc_stale {
-        anyhow::bail!(
-            "{} is not what the current code writes: run `phevsim reproduce` and commit it",
+    if outcome.validation_doc_withheld {
+        eprintln!(
+            "{} left as it was: a run with failed scenarios would drop their rows",
             options.validation_doc.display()
         );
+    }
+    if !outcome.failures.is_empty() {
+        let message = format!("{} scenario(s) failed to run", outcome.failures.len());
+        // Missing cycle files and bad scenarios are the user's input (exit 2).
+        if outcome.failures.iter().all(|failure| failure.input) {
+            return Err(UsageError(message).into());
+        }
+        anyhow::bail!(message);
+    }
+    if outcome.validation_doc_stale {
+        return Err(UsageError(format!(
+            "{} is not what the current code writes: run `phevsim reproduce` and commit it",
+            options.validation_doc.display()
+        ))
+        .into());
     }
     if strict && !misses.is_empty() {
         anyhow::bail!("{} quantities outside tolerance (--strict)", misses.len());

@@ -6,7 +6,7 @@ mod common;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use common::{phevsim, workspace_root};
+use common::{epa_cycles_present, phevsim, workspace_root};
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
@@ -54,6 +54,9 @@ print("ok")
 
 #[test]
 fn reproduce_writes_readable_outputs_and_the_committed_validation_is_current() {
+    if !epa_cycles_present("reproduce_writes_readable_outputs_and_the_committed_validation_is_current") {
+        return;
+    }
     let out = tempfile::tempdir().expect("temp dir");
     let out_arg = out.path().to_str().expect("utf-8 path");
     let output = phevsim(&["reproduce", "--out", out_arg, "--force", "--check"]);
@@ -93,8 +96,101 @@ fn a_stale_validation_document_fails_the_check() {
         "--validation-doc",
         stale.to_str().expect("utf-8"),
     ]);
-    assert_eq!(output.status.code(), Some(1));
+    // A stale document is the user's to regenerate: an input error.
+    assert_eq!(output.status.code(), Some(2));
     assert!(text(&output.stderr).contains("is not what the current code writes"), "{}", text(&output.stderr));
+}
+
+/// A folder of scenarios: table-4.3 (built-in cycle) and, optionally, a
+/// broken one whose cycle file does not exist.
+fn scenario_folder(broken: Option<&str>) -> tempfile::TempDir {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let good = std::fs::read_to_string(workspace_root().join("scenarios/thesis/table-4.3.toml")).expect("scenario");
+    std::fs::write(folder.path().join("table-4.3.toml"), &good).expect("write");
+    if let Some(name) = broken {
+        let bad = good.replace("cycle = \"hwfet\"", "cycle = \"no-such-cycle.txt\"").replace("table-4.3", name);
+        std::fs::write(folder.path().join(format!("{name}.toml")), bad).expect("write");
+    }
+    folder
+}
+
+fn reproduce_into(scenarios: &Path, doc: &Path, extra: &[&str]) -> (Output, tempfile::TempDir) {
+    let out = tempfile::tempdir().expect("temp dir");
+    let mut args = vec![
+        "reproduce",
+        "--out",
+        out.path().to_str().expect("utf-8"),
+        "--force",
+        "--scenarios",
+        scenarios.to_str().expect("utf-8"),
+        "--validation-doc",
+        doc.to_str().expect("utf-8"),
+    ];
+    args.extend_from_slice(extra);
+    (phevsim(&args), out)
+}
+
+/// Regression (issue "Reliability", item 1): a run with failed scenarios
+/// overwrote the committed document with fewer experiments.
+#[test]
+fn a_run_with_failed_scenarios_leaves_the_validation_document_alone() {
+    let scenarios = scenario_folder(Some("table-9.9"));
+    let doc_dir = tempfile::tempdir().expect("temp dir");
+    let doc = doc_dir.path().join("VALIDATION.md");
+    std::fs::write(&doc, "the committed document\n").expect("write");
+    let (output, _out) = reproduce_into(scenarios.path(), &doc, &[]);
+    assert_eq!(output.status.code(), Some(2), "a missing cycle file is an input error: {}", text(&output.stderr));
+    assert!(text(&output.stderr).contains("left as it was"), "{}", text(&output.stderr));
+    assert_eq!(std::fs::read_to_string(&doc).expect("read"), "the committed document\n");
+    // Without the broken scenario the same run writes it.
+    let (output, _out) = reproduce_into(scenario_folder(None).path(), &doc, &[]);
+    assert_eq!(output.status.code(), Some(0), "{}", text(&output.stderr));
+    assert!(std::fs::read_to_string(&doc).expect("read").contains("table-4.3"));
+}
+
+/// Regression (items 7, 8, 14): `--only` parses only what it selects, a
+/// pattern that selects nothing is an input error, and `--check` against a
+/// missing document says it cannot read it.
+#[test]
+fn only_and_check_refuse_what_they_cannot_do_with_exit_2() {
+    let scenarios = scenario_folder(Some("broken-elsewhere"));
+    std::fs::write(scenarios.path().join("unparsable.toml"), "experiment = [").expect("write");
+    let doc_dir = tempfile::tempdir().expect("temp dir");
+    let doc = doc_dir.path().join("VALIDATION.md");
+    let (output, _out) = reproduce_into(scenarios.path(), &doc, &["--only", "table-4.3"]);
+    assert_eq!(output.status.code(), Some(0), "{}", text(&output.stderr));
+    let (output, out) = reproduce_into(scenarios.path(), &doc, &["--only", "no-such-experiment"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(text(&output.stderr).contains("matches no scenario"), "{}", text(&output.stderr));
+    assert!(!out.path().join("validation.json").exists(), "nothing written");
+    let (output, _out) = reproduce_into(scenario_folder(None).path(), &doc, &["--check"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(text(&output.stderr).contains("cannot read the validation document"), "{}", text(&output.stderr));
+    assert!(!text(&output.stderr).contains("not what the current code writes"));
+}
+
+/// Regression (item 5): two scenarios with one file name would share one
+/// output folder.
+#[test]
+fn scenarios_with_one_file_name_in_two_folders_are_refused() {
+    let (first, second) = (scenario_folder(None), scenario_folder(None));
+    let doc_dir = tempfile::tempdir().expect("temp dir");
+    let doc = doc_dir.path().join("VALIDATION.md");
+    let out = tempfile::tempdir().expect("temp dir");
+    let output = phevsim(&[
+        "reproduce",
+        "--out",
+        out.path().to_str().expect("utf-8"),
+        "--force",
+        "--scenarios",
+        first.path().to_str().expect("utf-8"),
+        "--scenarios",
+        second.path().to_str().expect("utf-8"),
+        "--validation-doc",
+        doc.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(text(&output.stderr).contains("shares its file name"), "{}", text(&output.stderr));
 }
 
 #[test]

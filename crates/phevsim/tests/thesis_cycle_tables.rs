@@ -1,6 +1,8 @@
 //! The thesis's drive-cycle tables 4.1, 4.3, 4.5, 4.7 and 4.9, reproduced
 //! from the cycles. SC03 and NYCC are read in EPA's own format from
-//! `../shared/cycles/epa/` (they may not be shipped; see data/cycles/README.md).
+//! `../shared/cycles/epa/` (they are not shipped; see data/cycles/README.md).
+//! Without them those rows are skipped with a note, unless
+//! `PHEVSIM_REQUIRE_EPA_CYCLES` is set (CI sets it), when their absence fails.
 
 use std::path::{Path, PathBuf};
 
@@ -24,11 +26,28 @@ fn shared_epa(file: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/cycles/epa").join(file)
 }
 
-fn load(name: &str) -> cycle::DriveCycle {
+/// An EPA file from `../shared/cycles/epa/`, or `None` with a note when it
+/// is absent (a failure when `PHEVSIM_REQUIRE_EPA_CYCLES` is set).
+#[allow(clippy::print_stderr)] // the skip note is meant for whoever runs the tests
+fn epa_file(file: &str) -> Option<cycle::DriveCycle> {
+    let path = shared_epa(file);
+    if !path.is_file() {
+        assert!(
+            std::env::var_os("PHEVSIM_REQUIRE_EPA_CYCLES").is_none(),
+            "PHEVSIM_REQUIRE_EPA_CYCLES is set but {} is absent",
+            path.display()
+        );
+        eprintln!("note: skipped {file}: {} is absent", path.display());
+        return None;
+    }
+    Some(cycle::load_path(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display())))
+}
+
+fn load(name: &str) -> Option<cycle::DriveCycle> {
     match name {
-        "sc03" => cycle::load_path(&shared_epa("sc03.csv")).expect("SC03 from ../shared"),
-        "nycc" => cycle::load_path(&shared_epa("nycc.txt")).expect("NYCC from ../shared"),
-        builtin => cycle::builtin(builtin).expect("built-in").expect("valid"),
+        "sc03" => epa_file("sc03.csv"),
+        "nycc" => epa_file("nycc.txt"),
+        builtin => Some(cycle::builtin(builtin).expect("built-in").expect("valid")),
     }
 }
 
@@ -40,8 +59,9 @@ fn relative_error(value: f64, reference: f64) -> f64 {
 fn kinematics_within_half_a_percent_of_the_thesis() {
     let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
     for &(name, minutes, max_kmph, mean_kmph, distance_km, ..) in TABLES {
+        let Some(drive_cycle) = load(name) else { continue };
         let report =
-            CycleReport::new(&cycle::statistics(&load(name), &build::road_load(&vehicle)), ReportConvention::Thesis);
+            CycleReport::new(&cycle::statistics(&drive_cycle, &build::road_load(&vehicle)), ReportConvention::Thesis);
         for (quantity, value, reference) in [
             ("duration_min", report.duration_min, minutes),
             ("max_speed_kmph", report.max_speed_kmph, max_kmph),
@@ -61,8 +81,9 @@ fn braking_ratio_within_15_percent_and_energy_factor_is_uniform() {
     // 1/0.7457 = 1.341) rather than any physical term (docs/DECISIONS.md).
     let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
     for &(name, .., propulsion_kwh, braking_kwh, ratio) in TABLES {
+        let Some(drive_cycle) = load(name) else { continue };
         let report =
-            CycleReport::new(&cycle::statistics(&load(name), &build::road_load(&vehicle)), ReportConvention::Standard);
+            CycleReport::new(&cycle::statistics(&drive_cycle, &build::road_load(&vehicle)), ReportConvention::Standard);
         let error = relative_error(report.braking_to_propulsion_ratio, ratio);
         assert!(error < 0.15, "{name}: ratio {} vs thesis {ratio}", report.braking_to_propulsion_ratio);
         for (what, thesis, ours) in [
@@ -80,8 +101,8 @@ fn builtins_match_epa_text_files() {
     // The FASTSim copies and EPA's files are the same schedules (to the
     // FASTSim file's rounding of mph to m/s).
     for (name, file) in [("udds", "udds.txt"), ("hwfet", "hwfet.txt"), ("us06", "us06.txt")] {
-        let builtin = load(name);
-        let epa = cycle::load_path(&shared_epa(file)).expect("EPA file");
+        let builtin = load(name).expect("built-in");
+        let Some(epa) = epa_file(file) else { continue };
         assert_eq!(builtin.len(), epa.len(), "{name}");
         for (a, b) in builtin.speed_mps().iter().zip(epa.speed_mps()) {
             assert!((a - b).abs() < 1e-3, "{name}: {a} vs {b}");

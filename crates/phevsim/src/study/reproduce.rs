@@ -33,6 +33,19 @@ pub struct ReproduceOptions {
 pub struct ScenarioFailure {
     pub scenario: String,
     pub message: String,
+    /// Whether the user's input caused it (a file, a spec, a name), rather
+    /// than an internal failure.
+    pub input: bool,
+}
+
+impl ScenarioFailure {
+    fn new(path: &Path, error: &Error) -> Self {
+        ScenarioFailure {
+            scenario: path.display().to_string(),
+            message: error.to_string(),
+            input: error.is_input_error(),
+        }
+    }
 }
 
 /// What a reproduction found.
@@ -46,6 +59,9 @@ pub struct ReproduceOutcome {
     pub validation_doc_stale: bool,
     /// Whether the validation document was written.
     pub validation_doc_written: bool,
+    /// A full run with failed scenarios neither writes nor checks the
+    /// document: it would drop their rows.
+    pub validation_doc_withheld: bool,
 }
 
 impl ReproduceOutcome {
@@ -83,18 +99,45 @@ pub fn reproduce(options: &ReproduceOptions, progress: &mut dyn FnMut(usize, usi
     for directory in &options.scenario_dirs {
         paths.extend(scenario_files(directory)?);
     }
+    let selected = |stem: &str, experiment: &str| {
+        options.only.as_deref().is_none_or(|pattern| stem.contains(pattern) || experiment.contains(pattern))
+    };
     for path in paths {
         match Scenario::load(&path) {
-            Ok(scenario) => scenarios.push(scenario),
+            Ok(scenario) => {
+                if selected(&scenario.stem(), &scenario.spec.experiment) {
+                    scenarios.push(scenario);
+                }
+            }
+            // Under --only, a file that does not parse counts only if its
+            // name is selected: an unrelated broken file must not fail the run.
             Err(error) => {
-                failures.push(ScenarioFailure { scenario: path.display().to_string(), message: error.to_string() })
+                let stem = path.file_stem().map(|stem| stem.to_string_lossy().into_owned()).unwrap_or_default();
+                if selected(&stem, "") || options.only.is_none() {
+                    failures.push(ScenarioFailure::new(&path, &error));
+                }
             }
         }
     }
-    if let Some(pattern) = &options.only {
-        scenarios.retain(|scenario| {
-            scenario.stem().contains(pattern.as_str()) || scenario.spec.experiment.contains(pattern.as_str())
-        });
+    if let (Some(pattern), true) = (&options.only, scenarios.is_empty() && failures.is_empty()) {
+        return Err(Error::invalid(
+            "--only",
+            format!("\"{pattern}\""),
+            "matches no scenario's file name or experiment",
+        ));
+    }
+    let mut stems = std::collections::HashMap::new();
+    for scenario in &scenarios {
+        if let Some(other) = stems.insert(scenario.stem(), &scenario.path) {
+            return Err(Error::invalid(
+                "--scenarios",
+                scenario.path.display(),
+                format!(
+                    "shares its file name with {}: each scenario's output folder is named after it",
+                    other.display()
+                ),
+            ));
+        }
     }
     scenarios.sort_by_key(|scenario| report::natural_key(&scenario.spec.experiment));
     let total = scenarios.len();
@@ -105,8 +148,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &mut dyn FnMut(usize, usi
         let outcome = prepare_output_dir(&run_dir, true).and_then(|()| run_scenario(scenario, &run_dir));
         match outcome {
             Ok(outcome) => entries.push(Entry { scenario: scenario.spec.clone(), folder: scenario.stem(), outcome }),
-            Err(error) => failures
-                .push(ScenarioFailure { scenario: scenario.path.display().to_string(), message: error.to_string() }),
+            Err(error) => failures.push(ScenarioFailure::new(&scenario.path, &error)),
         }
     }
     progress(total, total, "");
@@ -119,10 +161,14 @@ pub fn reproduce(options: &ReproduceOptions, progress: &mut dyn FnMut(usize, usi
     let markdown = report::markdown(&entries, &failures);
     let mut validation_doc_stale = false;
     let mut validation_doc_written = false;
-    // A partial run must not overwrite the document of the full one.
-    if options.only.is_none() {
+    // A partial run, or one with failures, must not overwrite the document
+    // of the full one.
+    let full = options.only.is_none();
+    let validation_doc_withheld = full && !failures.is_empty();
+    if full && failures.is_empty() {
         if options.check {
-            let committed = std::fs::read_to_string(&options.validation_doc).unwrap_or_default();
+            let committed = std::fs::read_to_string(&options.validation_doc)
+                .map_err(|source| Error::io(&options.validation_doc, "cannot read the validation document", source))?;
             validation_doc_stale = committed != markdown;
         } else {
             write_atomic(&options.validation_doc, |writer| writer.write_all(markdown.as_bytes()))?;
@@ -136,5 +182,6 @@ pub fn reproduce(options: &ReproduceOptions, progress: &mut dyn FnMut(usize, usi
         failures,
         validation_doc_stale,
         validation_doc_written,
+        validation_doc_withheld,
     })
 }
