@@ -53,7 +53,11 @@ fn malformed_cycles_exit_2_with_file_line_and_problem() {
         ("non_numeric.csv", ":3: speed_mps: `fast` is not a number"),
         ("single_sample.csv", "has 1 data rows"),
         ("steep_grade.csv", ":3: grade 45 % is outside ±30 %"),
-        ("text_only.txt", ":3: expected data (time s, speed mph) after at most 2 header lines"),
+        ("text_only.txt", "unrecognised cycle format at `a`"),
+        ("unknown_header.csv", "unrecognised cycle format at `foo,bar`"),
+        ("time_without_unit.csv", "unrecognised cycle format at `time,speed_mps`"),
+        ("nanosecond_step.csv", ":3: time step 1e-9 s after 0 s is shorter than 0.001 s"),
+        ("absurd_speed.csv", ":3: speed 1e308 m/s is above 150 m/s"),
         ("unknown_column.csv", ":1: unknown column `wind_mps`"),
     ];
     let files = inputs("malformed-cycles");

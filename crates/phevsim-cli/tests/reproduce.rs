@@ -84,21 +84,16 @@ fn reproduce_only_runs_a_subset_and_refuses_check() {
 
 #[test]
 fn a_stale_validation_document_fails_the_check() {
+    // Built-in cycles only, so that the check runs without EPA's files.
+    let scenarios = scenario_folder(None);
     let out = tempfile::tempdir().expect("temp dir");
     let stale = out.path().join("VALIDATION.md");
     std::fs::write(&stale, "# Validation\n\nstale\n").expect("write");
-    let run_dir = out.path().join("run");
-    let output = phevsim(&[
-        "reproduce",
-        "--out",
-        run_dir.to_str().expect("utf-8"),
-        "--check",
-        "--validation-doc",
-        stale.to_str().expect("utf-8"),
-    ]);
+    let (output, _run) = reproduce_into(scenarios.path(), &stale, &["--check"]);
     // A stale document is the user's to regenerate: an input error.
-    assert_eq!(output.status.code(), Some(2));
+    assert_eq!(output.status.code(), Some(2), "{}", text(&output.stderr));
     assert!(text(&output.stderr).contains("is not what the current code writes"), "{}", text(&output.stderr));
+    assert_eq!(std::fs::read_to_string(&stale).expect("read"), "# Validation\n\nstale\n", "--check writes nothing");
 }
 
 /// A folder of scenarios: table-4.3 (built-in cycle) and, optionally, a

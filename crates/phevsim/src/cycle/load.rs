@@ -3,10 +3,12 @@
 //! - phevsim CSV: header `time_s` plus one of `speed_mps`, `speed_kmph`,
 //!   `speed_mph`, and optionally `grade_percent`;
 //! - FASTSim cycle CSV: `cycSecs,cycMps[,cycGrade,…]` (grade as a fraction);
-//! - EPA's text format: up to two header lines (a title and the column
-//!   names), then time in s and speed in mph, tab or comma separated, with a
-//!   possible UTF-8 byte-order mark and quoted headers.
+//! - EPA's text format, recognised by a header naming time and mph (after an
+//!   optional title line), then time in s and speed in mph, tab or comma
+//!   separated, with a possible UTF-8 byte-order mark and quoted headers.
 //!
+//! Anything else is refused with the headers each format expects. Lines
+//! whose first non-blank character is `#` are comments in every format.
 //! Every error names the file, the line and the problem. No input panics.
 
 use std::path::Path;
@@ -25,23 +27,44 @@ pub fn load_path(path: &Path) -> Result<DriveCycle> {
     parse_text(&name, &label, text)
 }
 
+/// Whether a line is a comment (`#` first), in every format.
+fn is_comment(line: &str) -> bool {
+    line.trim_start().starts_with('#')
+}
+
+/// The formats and what each expects, for a refusal.
+const EXPECTED_FORMATS: &str = "expected a phevsim CSV header (time_s, one of speed_mps, speed_kmph, speed_mph, \
+     optionally grade_percent), a FASTSim header (cycSecs, cycMps, …), or EPA's text format (an optional \
+     title line, then a header naming the time in secs and the speed in mph)";
+
 /// Parses cycle text; `label` names the source in error messages.
 pub fn parse_text(name: &str, label: &str, text: &str) -> Result<DriveCycle> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let first_line = text
-        .lines()
-        .map(str::trim)
-        .find(|line| !line.is_empty())
+    let mut content = text.lines().map(str::trim).filter(|line| !line.is_empty() && !is_comment(line));
+    let first_line = content
+        .next()
         .ok_or_else(|| Error::Format { path: label.to_string(), message: "file is empty".to_string() })?;
     let lowered = first_line.to_ascii_lowercase();
     let columns = if lowered.contains("cycsecs") {
         parse_csv(label, text, &FASTSIM_LAYOUT)?
     } else if lowered.split(',').any(|field| field.trim().trim_matches('"') == "time_s") {
         parse_csv(label, text, &PHEVSIM_LAYOUT)?
-    } else {
+    } else if is_epa_header(&lowered)
+        || content.next().is_some_and(|second| is_epa_header(&second.to_ascii_lowercase()))
+    {
         parse_epa(label, text)?
+    } else {
+        return Err(Error::Format {
+            path: label.to_string(),
+            message: format!("unrecognised cycle format at `{}`: {EXPECTED_FORMATS}", truncate(first_line)),
+        });
     };
     columns.into_cycle(name, label)
+}
+
+/// EPA's column header, lower-cased: it names the time and the speed in mph.
+fn is_epa_header(lowered: &str) -> bool {
+    lowered.contains("time") && lowered.contains("mph")
 }
 
 /// Parsed columns before the whole-cycle checks.
@@ -64,7 +87,8 @@ impl Columns {
     }
 
     fn push(&mut self, label: &str, line: usize, time_s: f64, speed_mps: f64, grade: f64) -> Result<()> {
-        check_sample(self.time_s.last().copied(), time_s, speed_mps, grade).map_err(|message| Error::Parse {
+        let previous = self.time_s.last().copied().zip(self.speed_mps.last().copied());
+        check_sample(previous, time_s, speed_mps, grade).map_err(|message| Error::Parse {
             path: label.to_string(),
             line,
             message,
@@ -147,17 +171,24 @@ fn find_column(
 }
 
 fn parse_csv(label: &str, text: &str, layout: &CsvLayout) -> Result<Columns> {
-    let mut reader =
-        csv::ReaderBuilder::new().has_headers(true).flexible(true).trim(csv::Trim::All).from_reader(text.as_bytes());
-    // Lines come from byte offsets: with CRLF line ends csv starts a record
-    // at the '\n' of the line before, so its own line count is one short.
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    // Lines come from byte offsets, through a table of line ends built once:
+    // with CRLF line ends csv starts a record at the '\n' of the line
+    // before, so its own line count is one short.
+    let bytes = text.as_bytes();
+    let line_ends: Vec<usize> =
+        bytes.iter().enumerate().filter(|(_, byte)| **byte == b'\n').map(|(at, _)| at).collect();
     let line_at = |byte: u64| {
-        let bytes = text.as_bytes();
         let mut start = usize::try_from(byte).unwrap_or(usize::MAX).min(bytes.len());
         while start < bytes.len() && matches!(bytes[start], b'\r' | b'\n') {
             start += 1;
         }
-        bytes[..start].iter().filter(|&&b| b == b'\n').count() + 1
+        line_ends.partition_point(|end| *end < start) + 1
     };
     let csv_error = |error: csv::Error| {
         let line = error.position().map_or(1, |position| line_at(position.byte()));
@@ -229,7 +260,7 @@ fn parse_epa(label: &str, text: &str) -> Result<Columns> {
     for (index, raw_line) in text.lines().enumerate() {
         let line_number = index + 1;
         let line = raw_line.trim();
-        if line.is_empty() {
+        if line.is_empty() || is_comment(line) {
             continue;
         }
         let mut fields: Vec<&str> = line
@@ -297,8 +328,52 @@ mod tests {
         assert_relative_eq!(kmph.speed_mps()[1], 10.0);
         assert_relative_eq!(kmph.grade_fraction()[1], 0.02);
         assert!(kmph.has_grade());
-        let mph = parse_text("a", "a", "time_s,speed_mph\r\n0,0\r\n1,60\r\n").unwrap();
+        let mph = parse_text("a", "a", "time_s,speed_mph\r\n0,0\r\n10,60\r\n").unwrap();
         assert_relative_eq!(mph.speed_mps()[1], 26.8224, max_relative = 1e-12);
+    }
+
+    /// Regression (issue "Reliability", item 3): unknown headers fell
+    /// through to the EPA reader, which read the numbers as mph.
+    #[test]
+    fn unrecognised_headers_are_refused_and_comments_are_skipped_everywhere() {
+        for text in ["foo,bar\n0,0\n1,10\n", "time,speed_mps\n0,0\n1,10\n", "0\t0\n1\t10\n"] {
+            let message = error_of(text);
+            assert!(message.contains("unrecognised cycle format"), "{text:?}: {message}");
+            assert!(message.contains("time_s") && message.contains("cycSecs") && message.contains("mph"), "{message}");
+        }
+        // A comment is skipped, so 10 m/s stays 10 m/s, in each format.
+        let csv = parse_text("a", "a", "# my cycle\ntime_s,speed_mps\n0,0\n# mid-file note\n1,10\n").unwrap();
+        assert_eq!(csv.speed_mps(), &[0.0, 10.0]);
+        let fastsim = parse_text("a", "a", "# note\ncycSecs,cycMps\n0,0\n1,10\n").unwrap();
+        assert_eq!(fastsim.speed_mps(), &[0.0, 10.0]);
+        let epa =
+            parse_text("a", "a", "# note\nUDDS.TXT\tUrban\nTest Time, secs Target Speed, mph\n0\t0\n# x\n1\t10\n")
+                .unwrap();
+        assert_relative_eq!(epa.speed_mps()[1], 4.4704, max_relative = 1e-12);
+    }
+
+    /// Regression (item 10, item 2): 1e308 m/s gave NaN statistics, and a
+    /// 1 ns step asked for 10⁹ rows a second.
+    #[test]
+    fn absurd_speeds_accelerations_and_steps_are_refused_with_their_line() {
+        assert!(error_of("time_s,speed_mps\n0,0\n1,1e308\n").contains("bad.csv:3: speed 1e308 m/s is above 150 m/s"));
+        assert!(error_of("time_s,speed_mps\n0,0\n1,151\n").contains("speed 151 m/s is above"));
+        assert!(error_of("time_s,speed_mps\n0,0\n1,30\n").contains("bad.csv:3: speed changes at 30.0 m/s²"));
+        assert!(error_of("time_s,speed_mps\n0,0\n0.000000001,0\n").contains("bad.csv:3: time step 1e-9 s"));
+    }
+
+    /// Regression (item 17): lines were counted from the start of the file
+    /// for every record (100 k rows took 22 s). A late error still names its
+    /// line.
+    #[test]
+    fn a_long_file_parses_and_a_late_error_names_its_line() {
+        let mut text = String::from("time_s,speed_mps\n");
+        for second in 0..200_000 {
+            text.push_str(&format!("{second},1\n"));
+        }
+        assert_eq!(parse_text("a", "a", &text).unwrap().len(), 200_000);
+        text.push_str("200000,x\n");
+        assert!(error_of(&text).contains("bad.csv:200002: "), "{}", error_of(&text));
     }
 
     #[test]
@@ -334,8 +409,9 @@ mod tests {
         assert!(error_of("time_s\n0\n").contains("no speed_mps or speed_kmph or speed_mph column"));
         assert!(error_of("time_s,speed_mps,speed_kmph\n0,0,0\n").contains("more than one"));
         assert!(error_of("time_s,speed_mps\n0,0\n1\n").starts_with("bad.csv:3: has 1 fields"));
-        assert!(error_of("a\nb\nc\n0 0\n").starts_with("bad.csv:3: expected data"));
-        assert!(error_of("t\n0\t0\t0\n").starts_with("bad.csv:2: expected 2 fields"));
+        assert!(error_of("a\nb\nc\n0 0\n").starts_with("bad.csv: unrecognised cycle format at `a`"));
+        assert!(error_of("Title\nTime, secs Speed, mph\nmore\n0 0\n").starts_with("bad.csv:3: expected data"));
+        assert!(error_of("Time, mph\n0\t0\t0\n").starts_with("bad.csv:2: expected 2 fields"));
         assert!(error_of("time_s,speed_mps,grade_percent\n0,0,40\n").contains("outside ±30 %"));
     }
 

@@ -17,11 +17,23 @@ use crate::error::{Error, Result};
 /// Largest grade magnitude accepted, as a fraction (30 %).
 pub const MAX_GRADE_FRACTION: f64 = 0.30;
 
+/// Fastest speed accepted, m/s (540 km/h: beyond any road vehicle's).
+pub const MAX_SPEED_MPS: f64 = 150.0;
+
+/// Largest change of speed between samples, m/s² (2 g: beyond what tires
+/// can give; US06, the hardest EPA schedule, peaks at 3.8 m/s²).
+pub const MAX_ACCELERATION_MPS2: f64 = 19.62;
+
+/// Shortest time step accepted, s: every run samples the cycle at its own
+/// steps, and a 1 ns step would ask for 10⁹ rows a second.
+pub const MIN_TIME_STEP_S: f64 = 1e-3;
+
 /// A speed-against-time schedule with an optional road grade.
 ///
 /// Invariants (checked on construction): at least 2 samples; time finite and
-/// strictly increasing; speed finite and non-negative (m/s); grade finite
-/// and within ±30 % (fraction, rise over run, positive uphill).
+/// increasing by at least 1 ms a step; speed finite, non-negative and at
+/// most 150 m/s, changing by at most 2 g between samples; grade finite and
+/// within ±30 % (fraction, rise over run, positive uphill).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DriveCycle {
     name: String,
@@ -31,10 +43,19 @@ pub struct DriveCycle {
     has_grade: bool,
 }
 
-/// Checks one sample against the previous sample's time. Returns the
-/// problem as text, so loaders can prefix it with file and line.
+/// A number as a person reads it: 151, or 1e308 rather than 309 digits.
+fn readable(value: f64) -> String {
+    if value.abs() >= 1e6 {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
+/// Checks one sample against the previous sample's time and speed. Returns
+/// the problem as text, so loaders can prefix it with file and line.
 pub(crate) fn check_sample(
-    previous_time_s: Option<f64>,
+    previous: Option<(f64, f64)>,
     time_s: f64,
     speed_mps: f64,
     grade_fraction: f64,
@@ -42,16 +63,31 @@ pub(crate) fn check_sample(
     if !time_s.is_finite() {
         return Err(format!("time {time_s} s is not a finite number"));
     }
-    if let Some(previous) = previous_time_s {
-        if time_s <= previous {
-            return Err(format!("time {time_s:.1} s is not after the previous {previous:.1} s"));
-        }
-    }
     if !speed_mps.is_finite() {
         return Err(format!("speed {speed_mps} m/s is not a finite number"));
     }
     if speed_mps < 0.0 {
         return Err(format!("speed {speed_mps} m/s is negative"));
+    }
+    if speed_mps > MAX_SPEED_MPS {
+        return Err(format!("speed {} m/s is above {MAX_SPEED_MPS} m/s", readable(speed_mps)));
+    }
+    if let Some((previous_time_s, previous_speed_mps)) = previous {
+        if time_s <= previous_time_s {
+            return Err(format!("time {time_s:.1} s is not after the previous {previous_time_s:.1} s"));
+        }
+        let step_s = time_s - previous_time_s;
+        if step_s < MIN_TIME_STEP_S {
+            return Err(format!(
+                "time step {step_s:e} s after {previous_time_s} s is shorter than {MIN_TIME_STEP_S} s"
+            ));
+        }
+        let acceleration = (speed_mps - previous_speed_mps) / step_s;
+        if acceleration.abs() > MAX_ACCELERATION_MPS2 {
+            return Err(format!(
+                "speed changes at {acceleration:.1} m/s² from {previous_time_s} s, beyond ±{MAX_ACCELERATION_MPS2} m/s² (2 g)"
+            ));
+        }
     }
     if !grade_fraction.is_finite() || grade_fraction.abs() > MAX_GRADE_FRACTION {
         return Err(format!("grade {} % is outside ±{} %", grade_fraction * 100.0, MAX_GRADE_FRACTION * 100.0));
@@ -87,7 +123,7 @@ impl DriveCycle {
             ));
         }
         for index in 0..count {
-            let previous = index.checked_sub(1).map(|i| time_s[i]);
+            let previous = index.checked_sub(1).map(|i| (time_s[i], speed_mps[i]));
             check_sample(previous, time_s[index], speed_mps[index], grade_fraction[index])
                 .map_err(|rule| Error::invalid(format!("cycle `{name}` sample {index}"), "", rule))?;
         }
