@@ -366,10 +366,11 @@ fn toml_text(spec: &VehicleSpec) -> Result<String> {
     Ok(spec.to_toml()?)
 }
 
+/// The `run` results table; header and rows share one layout.
 fn format_rows(rows: &[ValidationRow]) -> String {
     let mut text = format!(
-        "{:<32} {:>10} {:>12} {:>12} {:>14}  {}\n",
-        "quantity", "unit", "thesis", "empirical", "phevsim", "result"
+        "{:<40} {:>10} {:>12} {:>12} {:>12} {:>14}  {}\n",
+        "quantity", "unit", "thesis", "empirical", "analytic", "phevsim", "result"
     );
     let optional = |value: Option<f64>| value.map_or_else(|| "-".to_string(), |value| format!("{value:.4}"));
     for row in rows {
@@ -476,4 +477,34 @@ fn reproduce(options: &ReproduceOptions, strict: bool, force: bool) -> Result<Ex
         anyhow::bail!("{} quantities outside tolerance (--strict)", misses.len());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression (issue "Reliability", item 12): the header lacked the
+    /// analytic column, so "phevsim" sat over the wrong one.
+    #[test]
+    fn the_results_header_has_a_column_over_every_value() {
+        let row = ValidationRow {
+            experiment: "x".into(),
+            quantity: "distance_km".into(),
+            unit: "km",
+            thesis: Some(1.0),
+            empirical: Some(2.0),
+            analytic: Some(3.0),
+            phevsim: 4.0,
+            tolerance: None,
+            pass: Some(true),
+        };
+        let text = format_rows(&[row]);
+        let lines: Vec<&str> = text.lines().collect();
+        for (heading, value) in
+            [("thesis", "1.0000"), ("empirical", "2.0000"), ("analytic", "3.0000"), ("phevsim", "4.0000")]
+        {
+            let end = |line: &str, word: &str| line.find(word).map(|at| at + word.len());
+            assert_eq!(end(lines[0], heading), end(lines[1], value), "{heading} over {value}:\n{text}");
+        }
+    }
 }

@@ -13,12 +13,28 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
+/// The error and its causes, each said once: the library's errors already
+/// carry their source in their text, which `{:#}` would print again.
+fn message(error: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in error.chain() {
+        let part = cause.to_string();
+        if !text.contains(&part) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&part);
+        }
+    }
+    text
+}
+
 fn main() -> ExitCode {
     let cli = commands::Cli::parse();
     match commands::run(cli) {
         Ok(code) => code,
         Err(error) => {
-            eprintln!("error: {error:#}");
+            eprintln!("error: {}", message(&error));
             let is_input = error
                 .chain()
                 .find_map(|cause| cause.downcast_ref::<phevsim::Error>())

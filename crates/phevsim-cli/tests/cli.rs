@@ -35,6 +35,18 @@ fn assert_rejected(output: &Output, path: &Path, expected: &str) {
     assert!(message.contains(expected), "{}: expected `{expected}` in: {message}", path.display());
 }
 
+/// Regression (issue "Reliability", item 11): an I/O error was printed
+/// twice, `cannot read: Is a directory (os error 21): Is a directory (os
+/// error 21)`.
+#[test]
+fn an_io_error_is_said_once() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let output = phevsim(&["cycle", "stats", folder.path().to_str().expect("utf-8")]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{message}");
+    assert_eq!(message.matches("os error").count(), 1, "{message}");
+}
+
 #[test]
 fn malformed_cycles_exit_2_with_file_line_and_problem() {
     let expectations = [

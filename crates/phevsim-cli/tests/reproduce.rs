@@ -217,6 +217,9 @@ fn bad_scenarios_exit_2_naming_the_key() {
         // The tagged [analysis] table is read whole, so the error points at it.
         ("unknown_key.toml", "unknown_key.toml:9: analysis: unknown field `speed_limit_kmph`"),
         ("bad_value.toml", "outputs.output_interval_s = -1: must be > 0"),
+        // Regression (issue "Reliability", item 2): this aborted the process
+        // reserving 800 GB.
+        ("tiny_interval.toml", "outputs.output_interval_s = 0.000000001: asks for"),
         // Lane A leaves 0.23 m a side of a 2.014 m body: no path keeps 0.3 m.
         (
             "infeasible_margin.toml",

@@ -43,9 +43,21 @@ impl History {
             ));
         }
         let capacity = rows as usize;
+        let mut columns = Vec::with_capacity(names.len());
+        for _ in names {
+            let mut column = Vec::new();
+            column.try_reserve_exact(capacity).map_err(|_| {
+                Error::invalid(
+                    "outputs.output_interval_s",
+                    output_interval_s,
+                    format!("asks for {capacity} rows of {} columns, more memory than is free", names.len()),
+                )
+            })?;
+            columns.push(column);
+        }
         Ok(History {
             names: names.iter().map(|name| (*name).to_string()).collect(),
-            columns: names.iter().map(|_| Vec::with_capacity(capacity)).collect(),
+            columns,
             output_interval_s,
             next_output_time_s: f64::NEG_INFINITY,
         })

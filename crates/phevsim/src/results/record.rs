@@ -69,12 +69,19 @@ impl<R: Record> Recorder<R> {
             ));
         }
         let capacity = rows as usize;
-        Ok(Recorder {
-            time_s: Vec::with_capacity(capacity),
-            rows: Vec::with_capacity(capacity),
-            output_interval_s,
-            next_output_time_s: f64::NEG_INFINITY,
-        })
+        // Fallible: a reservation the machine cannot give is the request's
+        // fault, an input error, never an abort.
+        let refuse = |_| {
+            Error::invalid(
+                interval_key,
+                output_interval_s,
+                format!("asks for {capacity} rows of {} bytes, more memory than is free", std::mem::size_of::<R>()),
+            )
+        };
+        let (mut time_s, mut rows) = (Vec::new(), Vec::new());
+        time_s.try_reserve_exact(capacity).map_err(refuse)?;
+        rows.try_reserve_exact(capacity).map_err(refuse)?;
+        Ok(Recorder { time_s, rows, output_interval_s, next_output_time_s: f64::NEG_INFINITY })
     }
 
     /// Whether a row offered at `time_s` would be kept.
