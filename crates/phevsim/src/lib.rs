@@ -25,6 +25,7 @@ pub mod control;
 pub mod cycle;
 pub mod electric;
 pub mod error;
+pub mod input;
 pub mod plot;
 pub mod powertrain;
 pub mod results;

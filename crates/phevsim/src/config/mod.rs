@@ -28,7 +28,7 @@ pub(crate) fn parse_toml<T: DeserializeOwned>(label: &str, text: &str) -> Result
 
 /// Reads a UTF-8 text file.
 pub(crate) fn read_text(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|source| Error::io(path, "cannot read", source))?;
+    let bytes = crate::input::read_limited(path, crate::input::MAX_SPEC_BYTES)?;
     let text = String::from_utf8(bytes).map_err(|error| Error::Format {
         path: path.display().to_string(),
         message: format!("not UTF-8 text ({error})"),

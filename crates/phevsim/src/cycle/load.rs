@@ -19,7 +19,7 @@ use crate::units;
 
 /// Loads a cycle file of any supported format; the name is the file stem.
 pub fn load_path(path: &Path) -> Result<DriveCycle> {
-    let bytes = std::fs::read(path).map_err(|source| Error::io(path, "cannot read", source))?;
+    let bytes = crate::input::read_limited(path, crate::input::MAX_CYCLE_BYTES)?;
     let label = path.display().to_string();
     let text = std::str::from_utf8(&bytes)
         .map_err(|error| Error::Format { path: label.clone(), message: format!("not UTF-8 text ({error})") })?;

@@ -48,14 +48,16 @@ pub(super) fn run(
         ("cycle_repeats_count".into(), f64::from(run.repeats_count)),
     ];
     if run.end == RangeEnd::NotReached {
-        return Err(Error::Scenario {
-            scenario: scenario.spec.experiment.clone(),
-            message: format!(
-                "the range did not end within analysis.max_repeats = {max_repeats} repeats of {} ({range_km:.1} km driven); \
-                 raise max_repeats",
+        // Too few repeats is the scenario's input, named by its key.
+        return Err(Error::invalid(
+            "analysis.max_repeats",
+            max_repeats,
+            format!(
+                "the range did not end within {max_repeats} repeats of {} ({range_km:.1} km driven); raise it",
                 drive_cycle.name()
             ),
-        });
+        )
+        .in_file(&scenario.path));
     }
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {

@@ -233,6 +233,29 @@ convention = "thesis"
 distance_km = { value = 11.99, tolerance = 0.005 }
 "#;
 
+    /// Regression (issue "Reliability", item 15): too few repeats printed
+    /// a NaN range with no reason.
+    #[test]
+    fn an_electric_range_that_does_not_end_names_max_repeats() {
+        let text = r#"
+experiment = "figure-5.3"
+title = "range"
+chapter = "5"
+vehicle = "pacifica-phev"
+[input]
+kind = "cycle"
+cycle = "udds"
+[analysis]
+kind = "electric-range"
+max_repeats = 1
+"#;
+        let out = tempfile::tempdir().expect("temp dir");
+        let error = run_scenario(&scenario(text), out.path()).expect_err("one UDDS does not empty the battery");
+        assert!(error.is_input_error());
+        let message = error.to_string();
+        assert!(message.contains("s.toml: analysis.max_repeats = 1: the range did not end"), "{message}");
+    }
+
     #[test]
     fn a_reference_must_name_a_declared_metric() {
         check_references(&scenario(STATISTICS)).expect("distance_km is declared");
