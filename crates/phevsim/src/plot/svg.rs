@@ -45,9 +45,11 @@ fn range<'a>(values: impl Iterator<Item = &'a f64>) -> std::ops::Range<f64> {
     (low - pad)..(high + pad)
 }
 
-/// Finite (x, y) pairs of a series.
+/// Finite (x, y) pairs of a series, thinned for drawing.
 fn points(series: &Series<'_>) -> Vec<(f64, f64)> {
-    series.x.iter().zip(series.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y)).collect()
+    let finite: Vec<(f64, f64)> =
+        series.x.iter().zip(series.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y)).collect();
+    super::thin(&finite, super::MAX_FIGURE_POINTS)
 }
 
 fn save_svg(path: &Path, svg: &str) -> Result<()> {
@@ -176,7 +178,12 @@ pub fn contour_map(
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], level_color.stroke_width(2)));
         }
         chart
-            .draw_series(operating_points.iter().map(|point| Circle::new(*point, 2, BLACK.filled())))
+            .draw_series(
+                operating_points
+                    .iter()
+                    .step_by(operating_points.len().div_ceil(super::MAX_FIGURE_POINTS).max(1))
+                    .map(|point| Circle::new(*point, 2, BLACK.filled())),
+            )
             .map_err(|error| fail(&error))?
             .label(labels.points_label)
             .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
