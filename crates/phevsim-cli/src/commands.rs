@@ -11,7 +11,7 @@ use phevsim::chassis::VehicleModel;
 use phevsim::config::scenario::Scenario;
 use phevsim::config::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
 use phevsim::cycle::{self, CycleReport, ReportConvention};
-use phevsim::results::prepare_output_dir;
+use phevsim::results::StagedOutput;
 use phevsim::study::{self, ReproduceOptions, RunMode, ValidationRow};
 use phevsim::vehicle::build;
 
@@ -262,9 +262,7 @@ fn drive(
 ) -> Result<String> {
     let spec = VehicleSpec::resolve(vehicle)?;
     let drive_cycle = cycle::resolve(cycle_name)?;
-    if let Some(out) = &out {
-        prepare_output_dir(out, force)?;
-    }
+    let staged = out.as_deref().map(|out| StagedOutput::begin(out, force)).transpose()?;
     let outcome = study::drive(&spec, &drive_cycle, mode)?;
     let mut text = match format {
         DriveFormat::Json => {
@@ -286,10 +284,13 @@ fn drive(
             text
         }
     };
-    if let Some(out) = &out {
-        for file in study::write_drive_outputs(&outcome, out)? {
+    if let Some(staged) = staged {
+        let files = study::write_drive_outputs(&outcome, staged.path())?;
+        let final_dir = staged.final_path().to_path_buf();
+        staged.commit()?;
+        for file in files {
             // Status lines go to stderr so that --format json stays parseable.
-            eprintln!("wrote {}", out.join(file).display());
+            eprintln!("wrote {}", final_dir.join(file).display());
         }
     }
     if matches!(format, DriveFormat::Table) {
@@ -396,8 +397,9 @@ fn format_rows(rows: &[ValidationRow]) -> String {
 fn run_one(path: &std::path::Path, out: Option<PathBuf>, force: bool) -> Result<String> {
     let scenario = Scenario::load(path)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(scenario.stem()));
-    prepare_output_dir(&out, force)?;
-    let outcome = study::run_scenario(&scenario, &out)?;
+    let staged = StagedOutput::begin(&out, force)?;
+    let outcome = study::run_scenario(&scenario, staged.path())?;
+    staged.commit()?;
     let mut text = format!("{}: {}\n", scenario.spec.experiment, scenario.spec.title);
     text.push_str(&format_rows(&outcome.rows));
     let _ = writeln!(text, "wrote {}", out.join("summary.json").display());
@@ -411,18 +413,20 @@ fn run_one(path: &std::path::Path, out: Option<PathBuf>, force: bool) -> Result<
 }
 
 fn reproduce(options: &ReproduceOptions, strict: bool, force: bool) -> Result<ExitCode> {
-    prepare_output_dir(&options.out_dir, force)?;
+    let staged = StagedOutput::begin(&options.out_dir, force)?;
+    let staged_options = ReproduceOptions { out_dir: staged.path().to_path_buf(), ..options.clone() };
     let bar = indicatif::ProgressBar::new(0);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let outcome = study::reproduce(options, &mut |done, total, name| {
+    let outcome = study::reproduce(&staged_options, &mut |done, total, name| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
         bar.set_message(name.to_string());
     })?;
     bar.finish_and_clear();
+    staged.commit()?;
     let checked = outcome.rows.iter().filter(|row| row.pass.is_some()).count();
     let misses: Vec<&ValidationRow> = outcome.out_of_tolerance().collect();
     let mut text = format!(

@@ -39,6 +39,9 @@ pub enum Error {
     /// The output directory exists and is not empty.
     #[error("{path}: output directory is not empty (use --force to write into it)")]
     OutputNotEmpty { path: String },
+    /// Another run holds the output directory.
+    #[error("{path}: another phevsim run is writing this output directory")]
+    OutputBusy { path: String },
     /// The integrator failed; carries the time and the state vector.
     #[error("solver failed at t = {time_s} s: {message}; state = {state:?}")]
     Solver { time_s: f64, message: String, state: Vec<f64> },
@@ -75,7 +78,8 @@ impl Error {
             | Error::Format { .. }
             | Error::Invalid { .. }
             | Error::UnknownName { .. }
-            | Error::OutputNotEmpty { .. } => true,
+            | Error::OutputNotEmpty { .. }
+            | Error::OutputBusy { .. } => true,
             Error::InFile { source, .. } => source.is_input_error(),
             Error::Solver { .. } | Error::Scenario { .. } | Error::Plot { .. } => false,
         }

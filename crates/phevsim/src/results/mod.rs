@@ -7,5 +7,5 @@ mod output;
 mod record;
 
 pub use history::History;
-pub use output::{prepare_output_dir, write_atomic, write_json, Metrics};
+pub use output::{prepare_output_dir, write_atomic, write_json, Metrics, StagedOutput};
 pub use record::{Record, Recorder, MAX_ROWS};

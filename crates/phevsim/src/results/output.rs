@@ -2,7 +2,7 @@
 
 use std::fs::{self, File};
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
@@ -63,6 +63,108 @@ pub fn prepare_output_dir(directory: &Path, force: bool) -> Result<()> {
     fs::create_dir_all(directory).map_err(|source| Error::io(directory, "cannot create", source))
 }
 
+/// A run's output folder, written whole or not at all (docs/DECISIONS.md
+/// D39). The run writes into a staging folder beside the final one, under
+/// an exclusive lock on `.<name>.lock`; [`StagedOutput::commit`] renames
+/// it into place (replacing an old folder only with `force`). Dropped
+/// uncommitted, by an error or a panic, the staging folder is removed; one
+/// left by a killed run is removed by the next run, which holds the lock.
+#[derive(Debug)]
+pub struct StagedOutput {
+    final_dir: PathBuf,
+    staging_dir: PathBuf,
+    /// Held for the run: a second run into the same folder is refused.
+    _lock: File,
+    committed: bool,
+}
+
+impl StagedOutput {
+    /// Locks `directory` for this run and makes its staging folder. An
+    /// existing non-empty folder is refused unless `force` is set; a folder
+    /// another run holds is refused always.
+    pub fn begin(directory: &Path, force: bool) -> Result<Self> {
+        let refuse =
+            |reason: &str| Error::io(directory, "cannot use as output directory", std::io::Error::other(reason));
+        let name = directory
+            .file_name()
+            .filter(|name| !name.is_empty() && *name != "." && *name != "..")
+            .ok_or_else(|| refuse("an output folder needs a name of its own"))?
+            .to_string_lossy()
+            .into_owned();
+        let parent = directory.parent().filter(|parent| !parent.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        fs::create_dir_all(parent).map_err(|source| Error::io(parent, "cannot create", source))?;
+        if directory.exists() {
+            if !directory.is_dir() {
+                return Err(refuse("not a directory"));
+            }
+            let mut entries = fs::read_dir(directory).map_err(|source| Error::io(directory, "cannot read", source))?;
+            if entries.next().is_some() && !force {
+                return Err(Error::OutputNotEmpty { path: directory.display().to_string() });
+            }
+        }
+        let lock_path = parent.join(format!(".{name}.lock"));
+        let lock = File::options()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&lock_path)
+            .map_err(|source| Error::io(&lock_path, "cannot create", source))?;
+        if lock.try_lock().is_err() {
+            return Err(Error::OutputBusy { path: directory.display().to_string() });
+        }
+        // Under the lock, any staging folder left behind is a killed run's.
+        let prefix = format!(".{name}.staging-");
+        if let Ok(entries) = fs::read_dir(parent) {
+            for entry in entries.flatten() {
+                if entry.file_name().to_string_lossy().starts_with(&prefix) {
+                    let _ = fs::remove_dir_all(entry.path());
+                }
+            }
+        }
+        let staging_dir = parent.join(format!("{prefix}{}", std::process::id()));
+        fs::create_dir(&staging_dir).map_err(|source| Error::io(&staging_dir, "cannot create", source))?;
+        Ok(StagedOutput { final_dir: directory.to_path_buf(), staging_dir, _lock: lock, committed: false })
+    }
+
+    /// Where the run writes.
+    pub fn path(&self) -> &Path {
+        &self.staging_dir
+    }
+
+    /// Where the folder will be.
+    pub fn final_path(&self) -> &Path {
+        &self.final_dir
+    }
+
+    /// Moves the finished folder into place.
+    pub fn commit(mut self) -> Result<()> {
+        let old = self.staging_dir.with_file_name(format!(
+            ".{}.old-{}",
+            self.final_dir.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default(),
+            std::process::id()
+        ));
+        let replace = self.final_dir.exists();
+        if replace {
+            fs::rename(&self.final_dir, &old).map_err(|source| Error::io(&self.final_dir, "cannot replace", source))?;
+        }
+        fs::rename(&self.staging_dir, &self.final_dir)
+            .map_err(|source| Error::io(&self.final_dir, "cannot move into place", source))?;
+        self.committed = true;
+        if replace {
+            let _ = fs::remove_dir_all(&old);
+        }
+        Ok(())
+    }
+}
+
+impl Drop for StagedOutput {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_dir_all(&self.staging_dir);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -117,5 +219,42 @@ mod tests {
         let file = directory.path().join("file");
         fs::write(&file, "").unwrap();
         assert!(prepare_output_dir(&file, true).is_err());
+    }
+
+    /// Regression (issue "Reliability", items 4 and 6): two runs into one
+    /// folder both succeeded and mixed their files, and a killed run left a
+    /// half-written folder.
+    #[test]
+    fn a_staged_folder_is_whole_or_absent_and_held_by_one_run() {
+        let parent = tempfile::tempdir().unwrap();
+        let out = parent.path().join("run");
+        let first = StagedOutput::begin(&out, false).unwrap();
+        fs::write(first.path().join("summary.json"), "{}").unwrap();
+        assert!(!out.exists(), "absent until committed");
+        let second = StagedOutput::begin(&out, true).unwrap_err();
+        assert!(matches!(second, Error::OutputBusy { .. }) && second.is_input_error(), "{second}");
+        first.commit().unwrap();
+        assert_eq!(entries(&out), vec!["summary.json"]);
+        // A run that fails leaves the old folder as it was.
+        let failing = StagedOutput::begin(&out, true).unwrap();
+        fs::write(failing.path().join("figure.svg"), "<svg/>").unwrap();
+        drop(failing);
+        assert_eq!(entries(&out), vec!["summary.json"]);
+        // Without force a finished folder is kept; with it, it is replaced whole.
+        assert!(matches!(StagedOutput::begin(&out, false), Err(Error::OutputNotEmpty { .. })));
+        let replacing = StagedOutput::begin(&out, true).unwrap();
+        fs::write(replacing.path().join("timeseries.csv"), "time_s\n").unwrap();
+        replacing.commit().unwrap();
+        assert_eq!(entries(&out), vec!["timeseries.csv"]);
+        // A killed run's staging folder is cleaned by the next run.
+        fs::create_dir(parent.path().join(".run.staging-999999")).unwrap();
+        StagedOutput::begin(&out, true).unwrap().commit().unwrap();
+        assert!(!parent.path().join(".run.staging-999999").exists());
+        assert!(
+            entries(parent.path()).iter().all(|name| name == "run" || name == ".run.lock"),
+            "{:?}",
+            entries(parent.path())
+        );
+        assert!(StagedOutput::begin(Path::new("."), true).is_err());
     }
 }
