@@ -64,7 +64,7 @@ impl AxleSuspensionSpec {
     }
 
     fn validate(&self, section: Section) -> Result<()> {
-        section.positive("wheel_rate_n_per_m", self.wheel_rate_n_per_m)?;
+        section.plausible("wheel_rate_n_per_m", self.wheel_rate_n_per_m, 5000.0, 500000.0)?;
         section.non_negative("damping_rate_ns_per_m", self.damping_rate_ns_per_m)?;
         section.non_negative("anti_roll_bar_nm_per_rad", self.anti_roll_bar_nm_per_rad)
     }
@@ -82,19 +82,19 @@ impl ChassisSpec {
     }
 
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
-        section.positive("mass_kg", self.mass_kg)?;
+        section.plausible("mass_kg", self.mass_kg, 300.0, 10000.0)?;
         section.within("rotating_mass_factor", self.rotating_mass_factor, 1.0, 2.0)?;
-        section.positive("yaw_inertia_kgm2", self.yaw_inertia_kgm2)?;
-        section.positive("roll_inertia_kgm2", self.roll_inertia_kgm2)?;
+        section.plausible("yaw_inertia_kgm2", self.yaw_inertia_kgm2, 100.0, 50000.0)?;
+        section.plausible("roll_inertia_kgm2", self.roll_inertia_kgm2, 50.0, 20000.0)?;
         section.finite("roll_yaw_product_of_inertia_kgm2", self.roll_yaw_product_of_inertia_kgm2)?;
-        section.positive("cg_to_front_axle_m", self.cg_to_front_axle_m)?;
-        section.positive("cg_to_rear_axle_m", self.cg_to_rear_axle_m)?;
-        section.positive("cg_height_m", self.cg_height_m)?;
+        section.plausible("cg_to_front_axle_m", self.cg_to_front_axle_m, 0.3, 4.0)?;
+        section.plausible("cg_to_rear_axle_m", self.cg_to_rear_axle_m, 0.3, 4.0)?;
+        section.plausible("cg_height_m", self.cg_height_m, 0.2, 2.0)?;
         section.non_negative("roll_axis_to_cg_m", self.roll_axis_to_cg_m)?;
         section.less("roll_axis_to_cg_m", self.roll_axis_to_cg_m, "cg_height_m", self.cg_height_m)?;
-        section.positive("track_width_front_m", self.track_width_front_m)?;
-        section.positive("track_width_rear_m", self.track_width_rear_m)?;
-        section.positive("overall_width_m", self.overall_width_m)?;
+        section.plausible("track_width_front_m", self.track_width_front_m, 0.8, 2.5)?;
+        section.plausible("track_width_rear_m", self.track_width_rear_m, 0.8, 2.5)?;
+        section.plausible("overall_width_m", self.overall_width_m, 1.0, 3.0)?;
         section.less(
             "track_width_front_m",
             self.track_width_front_m.max(self.track_width_rear_m),
@@ -140,7 +140,7 @@ pub struct AeroSpec {
 impl AeroSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
         section.within("drag_coefficient", self.drag_coefficient, 0.0, 2.0)?;
-        section.positive("frontal_area_m2", self.frontal_area_m2)?;
+        section.plausible("frontal_area_m2", self.frontal_area_m2, 0.5, 10.0)?;
         section.within("air_density_kgpm3", self.air_density_kgpm3, 0.5, 1.5)
     }
 }
@@ -188,8 +188,8 @@ fn unit_scale() -> f64 {
 impl TireSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
         section.within("road_friction_scale", self.road_friction_scale, 0.05, 1.5)?;
-        section.positive("rolling_radius_m", self.rolling_radius_m)?;
-        section.positive("wheel_inertia_kgm2", self.wheel_inertia_kgm2)?;
+        section.plausible("rolling_radius_m", self.rolling_radius_m, 0.15, 1.5)?;
+        section.plausible("wheel_inertia_kgm2", self.wheel_inertia_kgm2, 0.1, 50.0)?;
         section.within("rolling_resistance_coefficient", self.rolling_resistance_coefficient, 0.0, 0.1)?;
         for (key, value, known) in [
             ("longitudinal_coefficients", &self.longitudinal_coefficients, LONGITUDINAL_SETS),
@@ -203,7 +203,7 @@ impl TireSpec {
         section.within("longitudinal_relaxation_length_m", self.longitudinal_relaxation_length_m, 0.01, 1.0)?;
         section.within("lateral_relaxation_length_m", self.lateral_relaxation_length_m, 0.01, 2.0)?;
         section.within("low_speed_damping_ratio", self.low_speed_damping_ratio, 0.0, 2.0)?;
-        section.positive("low_speed_damping_speed_mps", self.low_speed_damping_speed_mps)
+        section.plausible("low_speed_damping_speed_mps", self.low_speed_damping_speed_mps, 0.01, 10.0)
     }
 }
 

@@ -177,7 +177,7 @@ impl ControlSpec {
                     &format!("battery_share + ultracapacitor_share must be 1, is {total}"),
                 ));
             }
-            pps_section.positive("full_regeneration_speed_mps", pps.full_regeneration_speed_mps)?;
+            pps_section.plausible("full_regeneration_speed_mps", pps.full_regeneration_speed_mps, 1.0, 100.0)?;
             pps_section.within("ultracapacitor_soc_min", pps.ultracapacitor_soc_min, 0.0, 1.0)?;
             pps_section.within("battery_soc_high", pps.battery_soc_high, 0.0, 1.0)?;
             pps_section.non_negative("max_recharge_current_a", pps.max_recharge_current_a)?;

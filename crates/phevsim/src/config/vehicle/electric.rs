@@ -57,11 +57,11 @@ pub struct MotorEfficiencyTable {
 
 impl MotorSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
-        section.positive("peak_torque_nm", self.peak_torque_nm)?;
-        section.positive("peak_power_w", self.peak_power_w)?;
-        section.positive("continuous_power_w", self.continuous_power_w)?;
+        section.plausible("peak_torque_nm", self.peak_torque_nm, 1.0, 5000.0)?;
+        section.plausible("peak_power_w", self.peak_power_w, 1000.0, 1000000.0)?;
+        section.plausible("continuous_power_w", self.continuous_power_w, 1000.0, 1000000.0)?;
         section.less("continuous_power_w", self.continuous_power_w, "peak_power_w", self.peak_power_w + 1e-9)?;
-        section.positive("max_speed_rpm", self.max_speed_rpm)?;
+        section.plausible("max_speed_rpm", self.max_speed_rpm, 1000.0, 30000.0)?;
         let base_speed_rpm = crate::units::rpm_from_radps(self.peak_power_w / self.peak_torque_nm);
         section.less("max_speed_rpm", base_speed_rpm, "max_speed_rpm", self.max_speed_rpm).map_err(|_| {
             section.fail(
@@ -70,7 +70,7 @@ impl MotorSpec {
                 &format!("must exceed the base speed {base_speed_rpm:.0} rpm = peak_power_w / peak_torque_nm"),
             )
         })?;
-        section.positive("gear_ratio", self.gear_ratio)?;
+        section.plausible("gear_ratio", self.gear_ratio, 1.0, 30.0)?;
         section.efficiency("gear_efficiency", self.gear_efficiency)?;
         section.non_negative("rotor_inertia_kgm2", self.rotor_inertia_kgm2)?;
         section.non_negative("torque_time_constant_s", self.torque_time_constant_s)?;
@@ -128,13 +128,13 @@ pub struct BatteryTables {
 
 impl BatterySpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
-        section.positive("capacity_ah", self.capacity_ah)?;
+        section.plausible("capacity_ah", self.capacity_ah, 0.1, 1000.0)?;
         if self.cells_in_series == 0 {
             return Err(section.fail("cells_in_series", 0, "must be >= 1"));
         }
-        section.positive("max_power_w", self.max_power_w)?;
-        section.positive("max_discharge_current_a", self.max_discharge_current_a)?;
-        section.positive("max_charge_current_a", self.max_charge_current_a)?;
+        section.plausible("max_power_w", self.max_power_w, 1000.0, 2000000.0)?;
+        section.plausible("max_discharge_current_a", self.max_discharge_current_a, 1.0, 5000.0)?;
+        section.plausible("max_charge_current_a", self.max_charge_current_a, 1.0, 5000.0)?;
         section.efficiency("coulombic_efficiency", self.coulombic_efficiency)?;
         section.within("soc_min", self.soc_min, 0.0, 1.0)?;
         section.within("soc_max", self.soc_max, 0.0, 1.0)?;
@@ -212,11 +212,11 @@ pub struct UltracapacitorSpec {
 
 impl UltracapacitorSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
-        section.positive("capacitance_f", self.capacitance_f)?;
-        section.positive("max_voltage_v", self.max_voltage_v)?;
-        section.positive("series_resistance_ohm", self.series_resistance_ohm)?;
-        section.positive("leakage_resistance_ohm", self.leakage_resistance_ohm)?;
-        section.positive("max_power_w", self.max_power_w)?;
+        section.plausible("capacitance_f", self.capacitance_f, 0.1, 100000.0)?;
+        section.plausible("max_voltage_v", self.max_voltage_v, 1.0, 1500.0)?;
+        section.plausible("series_resistance_ohm", self.series_resistance_ohm, 1e-5, 10.0)?;
+        section.plausible("leakage_resistance_ohm", self.leakage_resistance_ohm, 1.0, 1000000000.0)?;
+        section.plausible("max_power_w", self.max_power_w, 1000.0, 2000000.0)?;
         section.within("min_voltage_fraction", self.min_voltage_fraction, 0.0, 0.95)?;
         if self.cells_in_series == 0 {
             return Err(section.fail("cells_in_series", 0, "must be >= 1"));
@@ -247,6 +247,6 @@ pub struct DcDcSpec {
 impl DcDcSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
         section.efficiency("efficiency", self.efficiency)?;
-        section.positive("max_power_w", self.max_power_w)
+        section.plausible("max_power_w", self.max_power_w, 1000.0, 2000000.0)
     }
 }

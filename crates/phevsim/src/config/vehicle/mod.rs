@@ -304,7 +304,38 @@ mod tests {
     fn validation_names_key_value_and_rule() {
         let text = stock_text().replace("mass_kg = 2299.0", "mass_kg = -5.0");
         let message = VehicleSpec::from_toml("v.toml", &text).unwrap_err().to_string();
-        assert_eq!(message, "v.toml: chassis.mass_kg = -5: must be > 0");
+        assert_eq!(
+            message,
+            "v.toml: chassis.mass_kg = -5: must be within [300, 10000], the plausible range for a road vehicle"
+        );
+    }
+
+    /// Regression (issue "Reliability", item 9): these passed `vehicle
+    /// check` and then failed in the solver or ran for a minute.
+    #[test]
+    fn absurd_magnitudes_are_refused_with_their_plausible_range() {
+        for (from, to, key) in [
+            (
+                "rolling_radius_m = 0.432",
+                "rolling_radius_m = 1e6",
+                "tires.rolling_radius_m = 1000000: must be within [0.15, 1.5]",
+            ),
+            (
+                "final_drive_ratio = 4.27",
+                "final_drive_ratio = 1e-12",
+                "transmission.final_drive_ratio = 0.000000000001: must be within [1, 10]",
+            ),
+            (
+                "wheel_inertia_kgm2 = 2.0",
+                "wheel_inertia_kgm2 = 1e-9",
+                "tires.wheel_inertia_kgm2 = 0.000000001: must be within [0.1, 50]",
+            ),
+        ] {
+            let text = stock_text();
+            assert!(text.contains(from), "{from}");
+            let message = VehicleSpec::from_toml("v.toml", &text.replace(from, to)).unwrap_err().to_string();
+            assert!(message.contains(key), "{message}");
+        }
     }
 
     #[test]

@@ -98,10 +98,10 @@ pub struct FuelMapTable {
 
 impl EngineSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
-        section.positive("displacement_m3", self.displacement_m3)?;
-        section.positive("rated_power_w", self.rated_power_w)?;
-        section.positive("peak_torque_nm", self.peak_torque_nm)?;
-        section.positive("idle_speed_rpm", self.idle_speed_rpm)?;
+        section.plausible("displacement_m3", self.displacement_m3, 0.0001, 0.02)?;
+        section.plausible("rated_power_w", self.rated_power_w, 1000.0, 1000000.0)?;
+        section.plausible("peak_torque_nm", self.peak_torque_nm, 1.0, 5000.0)?;
+        section.plausible("idle_speed_rpm", self.idle_speed_rpm, 300.0, 2000.0)?;
         section.less("idle_speed_rpm", self.idle_speed_rpm, "peak_torque_speed_rpm", self.peak_torque_speed_rpm)?;
         section.less("peak_torque_speed_rpm", self.peak_torque_speed_rpm, "rated_speed_rpm", self.rated_speed_rpm)?;
         section.less("rated_speed_rpm", self.rated_speed_rpm, "redline_rpm", self.redline_rpm + 1e-9)?;
@@ -115,12 +115,17 @@ impl EngineSpec {
             ));
         }
         section.within("idle_full_load_torque_fraction", self.idle_full_load_torque_fraction, 0.1, 1.0)?;
-        section.positive("inertia_kgm2", self.inertia_kgm2)?;
+        section.plausible("inertia_kgm2", self.inertia_kgm2, 0.01, 5.0)?;
         section.within("indicated_efficiency", self.indicated_efficiency, 0.1, 0.6)?;
         section.finite_list("friction_mep_pa", &self.friction_mep_pa, 1)?;
         section.within("heat_loss_mep_at_1000_rpm_pa", self.heat_loss_mep_at_1000_rpm_pa, 0.0, 1.0e6)?;
-        section.positive("fuel_lower_heating_value_j_per_kg", self.fuel_lower_heating_value_j_per_kg)?;
-        section.positive("fuel_density_kg_per_l", self.fuel_density_kg_per_l)?;
+        section.plausible(
+            "fuel_lower_heating_value_j_per_kg",
+            self.fuel_lower_heating_value_j_per_kg,
+            10000000.0,
+            150000000.0,
+        )?;
+        section.plausible("fuel_density_kg_per_l", self.fuel_density_kg_per_l, 0.05, 1.5)?;
         if let Some(map) = &self.fuel_map {
             let map_section = Section::new("engine.fuel_map");
             validate_axis(map_section, "speed_rpm", &map.speed_rpm, 2)?;
@@ -173,7 +178,7 @@ impl TorqueConverterSpec {
         section.positive("capacity_factor_coefficients[0]", self.capacity_factor_coefficients[0])?;
         section.within("coupling_speed_ratio", self.coupling_speed_ratio, 0.5, 1.0)?;
         section.non_negative("impeller_inertia_kgm2", self.impeller_inertia_kgm2)?;
-        section.positive("turbine_inertia_kgm2", self.turbine_inertia_kgm2)?;
+        section.plausible("turbine_inertia_kgm2", self.turbine_inertia_kgm2, 0.005, 2.0)?;
         Ok(())
     }
 }
@@ -216,7 +221,7 @@ impl TransmissionSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
         section.finite_list("gear_ratios", &self.gear_ratios, 1)?;
         for (index, ratio) in self.gear_ratios.iter().enumerate() {
-            section.positive(&format!("gear_ratios[{index}]"), *ratio)?;
+            section.plausible(&format!("gear_ratios[{index}]"), *ratio, 0.2, 10.0)?;
         }
         if let Some(index) = self.gear_ratios.windows(2).position(|pair| pair[1] >= pair[0]) {
             return Err(section.fail(
@@ -225,7 +230,7 @@ impl TransmissionSpec {
                 "ratios must decrease from first gear up",
             ));
         }
-        section.positive("final_drive_ratio", self.final_drive_ratio)?;
+        section.plausible("final_drive_ratio", self.final_drive_ratio, 1.0, 10.0)?;
         section.efficiency("efficiency", self.efficiency)?;
         section.non_negative("shift_time_s", self.shift_time_s)?;
         let schedule = Section::new("transmission.shift_schedule");
@@ -261,7 +266,7 @@ impl TransmissionSpec {
                 ));
             }
         }
-        schedule.positive("downshift_hysteresis_mps", self.shift_schedule.downshift_hysteresis_mps)?;
+        schedule.plausible("downshift_hysteresis_mps", self.shift_schedule.downshift_hysteresis_mps, 0.1, 20.0)?;
         if let Some(first) = self.shift_schedule.upshift_light_throttle_mps.first() {
             schedule.less(
                 "downshift_hysteresis_mps",
@@ -360,12 +365,12 @@ impl BrakeSpec {
             return Err(section.fail("friction_surfaces", 0, "must be >= 1"));
         }
         section.within("pad_friction_coefficient", self.pad_friction_coefficient, 0.05, 1.0)?;
-        section.positive("piston_area_front_m2", self.piston_area_front_m2)?;
-        section.positive("piston_area_rear_m2", self.piston_area_rear_m2)?;
-        section.positive("pad_radius_front_m", self.pad_radius_front_m)?;
-        section.positive("pad_radius_rear_m", self.pad_radius_rear_m)?;
-        section.positive("max_pressure_pa", self.max_pressure_pa)?;
-        section.positive("pressure_time_constant_s", self.pressure_time_constant_s)?;
+        section.plausible("piston_area_front_m2", self.piston_area_front_m2, 0.0001, 0.02)?;
+        section.plausible("piston_area_rear_m2", self.piston_area_rear_m2, 0.0001, 0.02)?;
+        section.plausible("pad_radius_front_m", self.pad_radius_front_m, 0.05, 0.5)?;
+        section.plausible("pad_radius_rear_m", self.pad_radius_rear_m, 0.05, 0.5)?;
+        section.plausible("max_pressure_pa", self.max_pressure_pa, 100000.0, 50000000.0)?;
+        section.plausible("pressure_time_constant_s", self.pressure_time_constant_s, 0.001, 1.0)?;
         let abs = Section::new("brakes.abs");
         abs.within("release_slip", self.abs.release_slip, 0.01, 0.9)?;
         abs.within("reapply_slip", self.abs.reapply_slip, 0.0, 0.9)?;
