@@ -154,9 +154,20 @@ pub enum SolverSpec {
         absolute_tolerance: f64,
         #[serde(default = "default_max_step_s")]
         max_step_s: f64,
+        /// The run ends with an error after this many steps.
+        #[serde(default = "default_max_steps")]
+        max_steps: u64,
     },
     /// Fixed-step classical Runge–Kutta.
-    RungeKutta4 { step_s: f64 },
+    RungeKutta4 {
+        step_s: f64,
+        #[serde(default = "default_max_steps")]
+        max_steps: u64,
+    },
+}
+
+fn default_max_steps() -> u64 {
+    crate::solver::DEFAULT_MAX_STEPS
 }
 
 fn default_relative_tolerance() -> f64 {
@@ -177,6 +188,7 @@ impl Default for SolverSpec {
             relative_tolerance: default_relative_tolerance(),
             absolute_tolerance: default_absolute_tolerance(),
             max_step_s: default_max_step_s(),
+            max_steps: default_max_steps(),
         }
     }
 }
@@ -185,14 +197,21 @@ impl SolverSpec {
     /// The integration method.
     pub fn method(&self) -> Method {
         match *self {
-            SolverSpec::DormandPrince45 { relative_tolerance, absolute_tolerance, max_step_s } => {
+            SolverSpec::DormandPrince45 { relative_tolerance, absolute_tolerance, max_step_s, .. } => {
                 Method::DormandPrince45 {
                     tolerances: Tolerances { relative: relative_tolerance, absolute: absolute_tolerance },
                     max_step_s,
                     min_step_s: 1e-12,
                 }
             }
-            SolverSpec::RungeKutta4 { step_s } => Method::RungeKutta4 { step_s },
+            SolverSpec::RungeKutta4 { step_s, .. } => Method::RungeKutta4 { step_s },
+        }
+    }
+
+    /// The step budget of a run.
+    pub fn max_steps(&self) -> u64 {
+        match *self {
+            SolverSpec::DormandPrince45 { max_steps, .. } | SolverSpec::RungeKutta4 { max_steps, .. } => max_steps,
         }
     }
 }
@@ -635,12 +654,15 @@ impl ScenarioSpec {
         }
         let solver = Section::new("solver");
         match self.solver {
-            SolverSpec::DormandPrince45 { relative_tolerance, absolute_tolerance, max_step_s } => {
+            SolverSpec::DormandPrince45 { relative_tolerance, absolute_tolerance, max_step_s, .. } => {
                 solver.within("relative_tolerance", relative_tolerance, 1e-14, 0.1)?;
                 solver.within("absolute_tolerance", absolute_tolerance, 1e-16, 1.0)?;
                 solver.within("max_step_s", max_step_s, 1e-6, 10.0)?;
             }
-            SolverSpec::RungeKutta4 { step_s } => solver.within("step_s", step_s, 1e-6, 1.0)?,
+            SolverSpec::RungeKutta4 { step_s, .. } => solver.within("step_s", step_s, 1e-6, 1.0)?,
+        }
+        if self.solver.max_steps() == 0 {
+            return Err(solver.fail("max_steps", 0, "must be >= 1"));
         }
         Ok(())
     }

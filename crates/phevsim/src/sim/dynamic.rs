@@ -70,6 +70,8 @@ pub struct DynamicOptions {
     pub duration_s: f64,
     pub control_period_s: f64,
     pub output_interval_s: f64,
+    /// The run ends with an error after this many integrator steps.
+    pub max_steps: u64,
 }
 
 /// What a run leaves.
@@ -142,7 +144,7 @@ pub fn run_dynamic(
     options: &DynamicOptions,
     mut driver: impl FnMut(f64, &[f64], &mut VehiclePlant) -> WheelCommand,
 ) -> Result<DynamicRun> {
-    let mut integrator = Integrator::new(options.method, STATE_DIMENSION)?;
+    let mut integrator = Integrator::new(options.method, STATE_DIMENSION)?.with_max_steps(options.max_steps)?;
     let mut history = Recorder::new(options.duration_s, options.output_interval_s, "outputs.output_interval_s")?;
     let mut state = initial_state;
     run_sampled(

@@ -73,6 +73,7 @@ impl Integrator {
         let mut step = self.next_step_s.min(max_step_s);
         let mut rejected_last = false;
         while time < end_s {
+            self.check_budget(time, state)?;
             // Land on end_s exactly; avoid a sliver of a last step.
             let remaining = end_s - time;
             let landing = step >= remaining * (1.0 - 1e-12) || remaining - step < 0.01 * step;

@@ -68,6 +68,11 @@ impl Default for Method {
     }
 }
 
+/// Most steps (accepted and rejected) a run may take unless it says
+/// otherwise: about 35 times what the longest built-in experiment takes at
+/// a 1 ms control period, and a few minutes of work.
+pub const DEFAULT_MAX_STEPS: u64 = 50_000_000;
+
 /// Work counters of an integrator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct SolverStatistics {
@@ -89,6 +94,8 @@ pub struct Integrator {
     /// The error norm of the last accepted step (PI control).
     previous_error: f64,
     statistics: SolverStatistics,
+    /// A run that needs more steps than this ends with an error.
+    max_steps: u64,
 }
 
 impl Integrator {
@@ -128,6 +135,31 @@ impl Integrator {
             next_step_s: 0.0,
             previous_error: 1e-4,
             statistics: SolverStatistics::default(),
+            max_steps: DEFAULT_MAX_STEPS,
+        })
+    }
+
+    /// Caps the steps of this integrator's run (`solver.max_steps`).
+    pub fn with_max_steps(mut self, max_steps: u64) -> Result<Self> {
+        if max_steps == 0 {
+            return Err(Error::invalid("solver.max_steps", max_steps, "must be >= 1"));
+        }
+        self.max_steps = max_steps;
+        Ok(self)
+    }
+
+    /// An error carrying the time and state once the step budget is spent.
+    fn check_budget(&self, time_s: f64, state: &[f64]) -> Result<()> {
+        if self.statistics.accepted_steps + self.statistics.rejected_steps < self.max_steps {
+            return Ok(());
+        }
+        Err(Error::Solver {
+            time_s,
+            message: format!(
+                "took solver.max_steps = {} steps without finishing: the problem is stiff or its step too small",
+                self.max_steps
+            ),
+            state: state.to_vec(),
         })
     }
 

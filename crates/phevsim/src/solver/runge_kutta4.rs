@@ -22,6 +22,7 @@ impl Integrator {
         let n = state.len();
         for index in 0..steps as u64 {
             let time = start_s + index as f64 * step;
+            self.check_budget(time, state)?;
             let [k1, k2, k3, k4, ..] = &mut self.stages;
             let trial = &mut self.trial;
             system.derivatives(time, state, k1);

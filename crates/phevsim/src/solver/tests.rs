@@ -163,3 +163,28 @@ fn the_sampled_loop_ticks_at_the_period_and_holds_commands() {
     assert_eq!(ticks, 11);
     assert_relative_eq!(state[0], 4.5, max_relative = 1e-9);
 }
+
+/// Regression (issue "Reliability", item 18): a stiff run went on with no
+/// bound. Past its step budget a run ends with an error carrying the time
+/// and the state, for either method.
+#[test]
+fn a_run_past_its_step_budget_ends_with_the_time_and_state() {
+    // Stiff for the adaptive method; a short fixed step for RK4.
+    for (method, stiff) in
+        [(Method::default(), Decay { rate: 1e7 }), (Method::RungeKutta4 { step_s: 1e-6 }, Decay { rate: 1.0 })]
+    {
+        let mut integrator = Integrator::new(method, 1).unwrap().with_max_steps(1000).unwrap();
+        let mut state = [1.0];
+        let error = integrator.advance(&stiff, 0.0, 1.0, &mut state).unwrap_err();
+        match &error {
+            Error::Solver { time_s, message, state } => {
+                assert!(*time_s > 0.0 && *time_s < 1.0, "{time_s}");
+                assert!(message.contains("solver.max_steps = 1000"), "{message}");
+                assert_eq!(state.len(), 1);
+            }
+            other => panic!("{other}"),
+        }
+        assert!(integrator.statistics().accepted_steps + integrator.statistics().rejected_steps <= 1000);
+    }
+    assert!(Integrator::new(Method::default(), 1).unwrap().with_max_steps(0).is_err());
+}

@@ -101,6 +101,7 @@ pub fn drive(spec: &VehicleSpec, drive_cycle: &DriveCycle, mode: RunMode) -> Res
                 duration_s: drive_cycle.duration_s(),
                 control_period_s: vehicle.control_period_s,
                 output_interval_s: 0.1,
+                max_steps: crate::solver::DEFAULT_MAX_STEPS,
             };
             let run = run_forward_cycle(&vehicle, drive_cycle, model, &options, None)?;
             let history = &run.run.history;

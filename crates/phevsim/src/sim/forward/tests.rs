@@ -8,6 +8,7 @@ fn options(duration_s: f64) -> DynamicOptions {
         duration_s,
         control_period_s: 0.01,
         output_interval_s: 1.0,
+        max_steps: crate::solver::DEFAULT_MAX_STEPS,
     }
 }
 
