@@ -208,6 +208,14 @@ impl SolverSpec {
         }
     }
 
+    /// The method's name in scenario files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SolverSpec::DormandPrince45 { .. } => "dormand-prince45",
+            SolverSpec::RungeKutta4 { .. } => "runge-kutta4",
+        }
+    }
+
     /// The step budget of a run.
     pub fn max_steps(&self) -> u64 {
         match *self {
@@ -350,6 +358,31 @@ impl AnalysisSpec {
         }
     }
 
+    /// Whether the analysis integrates the plant, and so reads `[solver]`.
+    pub fn integrates(&self) -> bool {
+        matches!(
+            self,
+            AnalysisSpec::CoastDown { .. }
+                | AnalysisSpec::SteadyCornering { .. }
+                | AnalysisSpec::EnergyBalance { .. }
+                | AnalysisSpec::BrakeLock { .. }
+                | AnalysisSpec::StopAndHold { .. }
+                | AnalysisSpec::DoubleLaneChange { .. }
+                | AnalysisSpec::Acceleration { .. }
+                | AnalysisSpec::StoppingDistance { .. }
+                | AnalysisSpec::CycleForward { .. }
+                | AnalysisSpec::EvCycle { .. }
+                | AnalysisSpec::VehicleDynamics { .. }
+        )
+    }
+
+    /// Whether the analysis records at `outputs.output_interval_s` (the
+    /// backward runs record at the cycle's own steps, the maps and curves
+    /// at their own grids).
+    pub fn reads_output_interval(&self) -> bool {
+        self.integrates() || matches!(self, AnalysisSpec::CycleStatistics { .. } | AnalysisSpec::CycleKinematics { .. })
+    }
+
     /// Whether the analysis reads a drive cycle from `[input]`.
     pub fn needs_cycle(&self) -> bool {
         matches!(
@@ -466,10 +499,18 @@ impl Scenario {
 
     /// The vehicle: a built-in name or a spec path relative to the scenario.
     pub fn vehicle(&self) -> Result<VehicleSpec> {
-        match VehicleSpec::builtin(&self.spec.vehicle) {
+        let name = &self.spec.vehicle;
+        match VehicleSpec::builtin(name) {
             Some(spec) => spec,
-            None => VehicleSpec::resolve(&self.relative(&self.spec.vehicle)),
+            None => VehicleSpec::resolve(&self.relative(name)),
         }
+        .map_err(|error| self.keyed("vehicle", name, error))
+    }
+
+    /// An error about the file or name a key gives, said as this scenario's
+    /// key: `scenario.toml: vehicle = "x.toml": x.toml:3: ...`.
+    fn keyed(&self, key: &str, value: &str, error: Error) -> Error {
+        Error::invalid(key, format!("\"{value}\""), error.to_string()).in_file(&self.path)
     }
 
     /// The drive cycle of a cycle input.
@@ -481,6 +522,7 @@ impl Scenario {
             Some(cycle) => cycle,
             None => cycle::resolve(&self.relative(name)),
         }
+        .map_err(|error| self.keyed("input.cycle", name, error))
     }
 }
 
@@ -528,7 +570,29 @@ impl ScenarioSpec {
                 }
             }
         }
-        Section::new("outputs").positive("output_interval_s", self.outputs.output_interval_s)?;
+        let outputs = Section::new("outputs");
+        outputs.positive("output_interval_s", self.outputs.output_interval_s)?;
+        // Options the analysis would ignore are refused, as unknown keys are.
+        if !self.analysis.integrates() && self.solver != SolverSpec::default() {
+            return Err(Error::invalid(
+                "solver",
+                self.solver.name(),
+                format!(
+                    "the {} analysis integrates nothing and would ignore it; remove [solver]",
+                    self.analysis.kind()
+                ),
+            ));
+        }
+        if !self.analysis.reads_output_interval() && self.outputs.output_interval_s != default_output_interval_s() {
+            return Err(outputs.fail(
+                "output_interval_s",
+                self.outputs.output_interval_s,
+                &format!(
+                    "the {} analysis records at its own steps and would ignore it; remove the key",
+                    self.analysis.kind()
+                ),
+            ));
+        }
         if self.analysis.needs_cycle() != self.input.is_some() {
             let rule = if self.analysis.needs_cycle() {
                 "a cycle analysis needs [input] kind = \"cycle\""
@@ -690,6 +754,39 @@ distance_km = { value = 11.99, tolerance = 0.005 }
         let spec: ScenarioSpec = crate::config::parse_toml("s.toml", text)?;
         spec.validate()?;
         Ok(spec)
+    }
+
+    /// Regression (issue "Reliability", item 16): options the analysis
+    /// ignores were accepted silently, and a bad vehicle or cycle did not
+    /// name the scenario or its key.
+    #[test]
+    fn ignored_options_are_refused_and_bad_names_say_which_key() {
+        let message =
+            parse(&format!("{VALID}[solver]\nmethod = \"runge-kutta4\"\nstep_s = 0.001\n")).unwrap_err().to_string();
+        assert!(
+            message.contains("solver = runge-kutta4: the cycle-statistics analysis integrates nothing"),
+            "{message}"
+        );
+        let fuel = VALID.replace("kind = \"cycle-statistics\"\nconvention = \"thesis\"", "kind = \"cycle-fuel\"");
+        let fuel = fuel.replace("[thesis]\ndistance_km = { value = 11.99, tolerance = 0.005 }\n", "");
+        parse(&fuel).expect("the default interval is fine");
+        let message = parse(&format!("{fuel}[outputs]\noutput_interval_s = 0.1\n")).unwrap_err().to_string();
+        assert!(
+            message.contains("outputs.output_interval_s = 0.1: the cycle-fuel analysis records at its own steps"),
+            "{message}"
+        );
+        parse(&format!("{VALID}[outputs]\noutput_interval_s = 0.1\n")).expect("statistics record at the interval");
+
+        let scenario = |text: &str| Scenario { spec: parse(text).expect("valid"), path: "dir/s.toml".into() };
+        let message = scenario(&VALID.replace("cycle = \"udds\"", "cycle = \"nowhere.csv\"")).cycle().unwrap_err();
+        assert!(message.is_input_error());
+        let message = message.to_string();
+        assert!(message.starts_with("dir/s.toml: input.cycle = \"nowhere.csv\": unknown cycle"), "{message}");
+        let message = scenario(&VALID.replace("chapter = \"4\"", "chapter = \"4\"\nvehicle = \"no-such-car\""))
+            .vehicle()
+            .unwrap_err()
+            .to_string();
+        assert!(message.starts_with("dir/s.toml: vehicle = \"no-such-car\": unknown vehicle"), "{message}");
     }
 
     #[test]
