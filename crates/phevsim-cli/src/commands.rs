@@ -201,6 +201,32 @@ impl From<Convention> for ReportConvention {
 }
 
 /// Runs a parsed command line.
+/// Runs `work`, showing a spinner with the elapsed time on stderr once it
+/// has taken a second (indicatif draws nothing when stderr is not a
+/// terminal, so piped and tested output is unchanged).
+fn with_spinner<T>(message: &str, work: impl FnOnce() -> T) -> T {
+    let (done, finished) = std::sync::mpsc::channel::<()>();
+    let message = message.to_string();
+    let spinner = std::thread::spawn(move || {
+        if finished.recv_timeout(std::time::Duration::from_secs(1)).is_ok() {
+            return;
+        }
+        let bar = indicatif::ProgressBar::new_spinner().with_elapsed(std::time::Duration::from_secs(1));
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+        );
+        bar.set_message(message);
+        bar.enable_steady_tick(std::time::Duration::from_millis(100));
+        let _ = finished.recv();
+        bar.finish_and_clear();
+    });
+    let result = work();
+    let _ = done.send(());
+    let _ = spinner.join();
+    result
+}
+
 pub fn run(cli: Cli) -> Result<ExitCode> {
     let text = match cli.command {
         Command::Drive { vehicle, cycle, mode, model, out, force, format } => {
@@ -212,7 +238,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 Mode::Backward => RunMode::Backward,
                 Mode::Forward => RunMode::Forward(model),
             };
-            drive(&vehicle, &cycle, mode, out, force, format)?
+            with_spinner(&format!("driving {vehicle} over {cycle}"), || {
+                drive(&vehicle, &cycle, mode, out, force, format)
+            })?
         }
         Command::Cycle { command } => match command {
             CycleCommand::List => cycle_list(),
@@ -227,7 +255,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 format!("{}: ok ({})\n", path.display(), spec.name)
             }
         },
-        Command::Run { scenario, out, force } => run_one(&scenario, out, force)?,
+        Command::Run { scenario, out, force } => {
+            with_spinner(&format!("running {}", scenario.display()), || run_one(&scenario, out, force))?
+        }
         Command::Reproduce { out, only, strict, check, force, scenarios, validation_doc } => {
             if check && only.is_some() {
                 return Err(UsageError(
