@@ -256,3 +256,22 @@ fn validation_tables_have_as_many_cells_as_their_headers() {
     }
     assert!(tables >= 30, "{tables} tables");
 }
+
+/// Regression (issue "Reliability", item 13): a miss printed Rust's
+/// `Some(3.18)` for its references.
+#[test]
+fn a_quantity_outside_its_tolerance_is_printed_as_numbers() {
+    let scenarios = scenario_folder(None);
+    let path = scenarios.path().join("table-4.3.toml");
+    let original = std::fs::read_to_string(&path).expect("read");
+    let missed = original.replace("duration_min = { value = 12.75,", "duration_min = { value = 99.0,");
+    assert_ne!(original, missed);
+    std::fs::write(&path, missed).expect("write");
+    let doc_dir = tempfile::tempdir().expect("temp dir");
+    let (output, _out) = reproduce_into(scenarios.path(), &doc_dir.path().join("VALIDATION.md"), &[]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("outside tolerance: table-4.3 duration_min = "), "{stderr}");
+    assert!(stderr.contains("(thesis 99, empirical —, analytic —)"), "{stderr}");
+    assert!(!stderr.contains("Some("), "{stderr}");
+}

@@ -480,9 +480,7 @@ impl Scenario {
     /// Loads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self> {
         let text = super::read_text(path)?;
-        let label = path.display().to_string();
-        let spec: ScenarioSpec = super::parse_toml(&label, &text)?;
-        spec.validate().map_err(|error| error.in_file(path))?;
+        let spec = ScenarioSpec::from_toml(&path.display().to_string(), &text)?;
         Ok(Scenario { spec, path: path.to_path_buf() })
     }
 
@@ -527,6 +525,13 @@ impl Scenario {
 }
 
 impl ScenarioSpec {
+    /// Parses and validates scenario text; `label` names it in errors.
+    pub fn from_toml(label: &str, text: &str) -> Result<Self> {
+        let spec: ScenarioSpec = super::parse_toml(label, text)?;
+        spec.validate().map_err(|error| error.in_file(Path::new(label)))?;
+        Ok(spec)
+    }
+
     /// Checks the labels and the numbers. That every reference names a
     /// metric the analysis reports is checked where the metrics are
     /// declared, beside the analyses (`study::check_references`).

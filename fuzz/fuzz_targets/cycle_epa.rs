@@ -1,0 +1,7 @@
+//! The EPA text cycle reader (see cycle_check.rs).
+#![no_main]
+
+#[path = "cycle_check.rs"]
+mod cycle_check;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| cycle_check::check("Test Time, secs Target Speed, mph\n", data));
