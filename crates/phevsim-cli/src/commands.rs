@@ -4,6 +4,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -12,6 +13,7 @@ use phevsim::config::scenario::Scenario;
 use phevsim::config::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
 use phevsim::cycle::{self, CycleReport, ReportConvention};
 use phevsim::results::StagedOutput;
+use phevsim::sim::RunProgress;
 use phevsim::study::{self, ReproduceOptions, RunMode, ValidationRow};
 use phevsim::vehicle::build;
 
@@ -201,29 +203,35 @@ impl From<Convention> for ReportConvention {
 }
 
 /// Runs a parsed command line.
-/// Runs `work`, showing a spinner with the elapsed time on stderr once it
-/// has taken a second (indicatif draws nothing when stderr is not a
+/// Runs `work`, handing it a progress sink; once the work has taken a
+/// second, a bar on stderr shows the simulated time of the current run
+/// against its duration (indicatif draws nothing when stderr is not a
 /// terminal, so piped and tested output is unchanged).
-fn with_spinner<T>(message: &str, work: impl FnOnce() -> T) -> T {
+fn with_progress<T>(message: &str, work: impl FnOnce(Arc<RunProgress>) -> T) -> T {
+    let progress = Arc::new(RunProgress::default());
     let (done, finished) = std::sync::mpsc::channel::<()>();
-    let message = message.to_string();
-    let spinner = std::thread::spawn(move || {
+    let (watched, message) = (Arc::clone(&progress), message.to_string());
+    let drawer = std::thread::spawn(move || {
+        let tick = std::time::Duration::from_millis(100);
         if finished.recv_timeout(std::time::Duration::from_secs(1)).is_ok() {
             return;
         }
-        let bar = indicatif::ProgressBar::new_spinner().with_elapsed(std::time::Duration::from_secs(1));
+        let bar = indicatif::ProgressBar::new(1000).with_elapsed(std::time::Duration::from_secs(1));
         bar.set_style(
-            indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+            indicatif::ProgressStyle::with_template("{bar:40} {msg} ({elapsed})")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
-        bar.set_message(message);
-        bar.enable_steady_tick(std::time::Duration::from_millis(100));
-        let _ = finished.recv();
+        while finished.recv_timeout(tick).is_err() {
+            let (runs, simulated_s, duration_s) = watched.read();
+            let fraction = if duration_s > 0.0 { (simulated_s / duration_s).clamp(0.0, 1.0) } else { 0.0 };
+            bar.set_position((fraction * 1000.0) as u64);
+            bar.set_message(format!("{message}: run {runs}, {simulated_s:.0} of {duration_s:.0} s"));
+        }
         bar.finish_and_clear();
     });
-    let result = work();
+    let result = work(progress);
     let _ = done.send(());
-    let _ = spinner.join();
+    let _ = drawer.join();
     result
 }
 
@@ -238,8 +246,8 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 Mode::Backward => RunMode::Backward,
                 Mode::Forward => RunMode::Forward(model),
             };
-            with_spinner(&format!("driving {vehicle} over {cycle}"), || {
-                drive(&vehicle, &cycle, mode, out, force, format)
+            with_progress(&format!("{vehicle} over {cycle}"), |progress| {
+                drive(&vehicle, &cycle, mode, out, force, format, progress)
             })?
         }
         Command::Cycle { command } => match command {
@@ -256,7 +264,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             }
         },
         Command::Run { scenario, out, force } => {
-            with_spinner(&format!("running {}", scenario.display()), || run_one(&scenario, out, force))?
+            with_progress(&scenario.display().to_string(), |progress| run_one(&scenario, out, force, progress))?
         }
         Command::Reproduce { out, only, strict, check, force, scenarios, validation_doc } => {
             if check && only.is_some() {
@@ -289,11 +297,12 @@ fn drive(
     out: Option<PathBuf>,
     force: bool,
     format: DriveFormat,
+    progress: Arc<RunProgress>,
 ) -> Result<String> {
     let spec = VehicleSpec::resolve(vehicle)?;
     let drive_cycle = cycle::resolve(cycle_name)?;
     let staged = out.as_deref().map(|out| StagedOutput::begin(out, force)).transpose()?;
-    let outcome = study::drive(&spec, &drive_cycle, mode)?;
+    let outcome = study::drive(&spec, &drive_cycle, mode, Some(progress))?;
     let mut text = match format {
         DriveFormat::Json => {
             let metrics: serde_json::Map<String, serde_json::Value> =
@@ -424,8 +433,9 @@ fn format_rows(rows: &[ValidationRow]) -> String {
     text
 }
 
-fn run_one(path: &std::path::Path, out: Option<PathBuf>, force: bool) -> Result<String> {
-    let scenario = Scenario::load(path)?;
+fn run_one(path: &std::path::Path, out: Option<PathBuf>, force: bool, progress: Arc<RunProgress>) -> Result<String> {
+    let mut scenario = Scenario::load(path)?;
+    scenario.progress = Some(progress);
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(scenario.stem()));
     let staged = StagedOutput::begin(&out, force)?;
     let outcome = study::run_scenario(&scenario, staged.path())?;

@@ -30,6 +30,7 @@ fn benchmarks(c: &mut Criterion) {
         control_period_s: stock.control_period_s,
         output_interval_s: 1.0,
         max_steps: phevsim::solver::DEFAULT_MAX_STEPS,
+        progress: None,
     };
     let mut group = c.benchmark_group("UDDS forward");
     group.sample_size(10);

@@ -30,6 +30,7 @@ fn brake_with_disturbance(brake_torque_nm: [f64; 4], combined_slip: &str) -> (f6
         control_period_s: spec.control.control_period_s,
         output_interval_s: 0.01,
         max_steps: phevsim::solver::DEFAULT_MAX_STEPS,
+        progress: None,
     };
     let run = run_dynamic(&mut plant, initial, &options, |time, _, _| WheelCommand {
         steer_angle_rad: if time < 0.5 { 0.01 } else { 0.0 },

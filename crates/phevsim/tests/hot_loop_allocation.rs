@@ -126,6 +126,7 @@ fn cycle_runs_allocate_the_same_for_a_short_and_a_long_cycle() {
         control_period_s: 0.01,
         output_interval_s: 1.0,
         max_steps: phevsim::solver::DEFAULT_MAX_STEPS,
+        progress: None,
     };
     for cycle in [&short, &udds] {
         // Warm up whatever a first call sets up lazily.

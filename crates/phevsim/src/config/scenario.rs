@@ -474,6 +474,8 @@ pub struct Scenario {
     pub spec: ScenarioSpec,
     /// The scenario file.
     pub path: PathBuf,
+    /// Where its dynamic runs report their progress, if anyone watches.
+    pub progress: Option<std::sync::Arc<crate::sim::RunProgress>>,
 }
 
 impl Scenario {
@@ -481,7 +483,7 @@ impl Scenario {
     pub fn load(path: &Path) -> Result<Self> {
         let text = super::read_text(path)?;
         let spec = ScenarioSpec::from_toml(&path.display().to_string(), &text)?;
-        Ok(Scenario { spec, path: path.to_path_buf() })
+        Ok(Scenario { spec, path: path.to_path_buf(), progress: None })
     }
 
     /// The file's stem, used to name its output folder.
@@ -782,7 +784,8 @@ distance_km = { value = 11.99, tolerance = 0.005 }
         );
         parse(&format!("{VALID}[outputs]\noutput_interval_s = 0.1\n")).expect("statistics record at the interval");
 
-        let scenario = |text: &str| Scenario { spec: parse(text).expect("valid"), path: "dir/s.toml".into() };
+        let scenario =
+            |text: &str| Scenario { spec: parse(text).expect("valid"), path: "dir/s.toml".into(), progress: None };
         let message = scenario(&VALID.replace("cycle = \"udds\"", "cycle = \"nowhere.csv\"")).cycle().unwrap_err();
         assert!(message.is_input_error());
         let message = message.to_string();

@@ -1,6 +1,9 @@
 //! The forward dynamic run: the sampled-data loop over the vehicle plant,
 //! recording typed rows into storage sized before the run.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
 use crate::chassis::{StateIndex as S, VehiclePlant, WheelCommand, STATE_DIMENSION};
 use crate::error::Result;
 use crate::results::Recorder;
@@ -63,8 +66,40 @@ impl ChassisRecord {
     }
 }
 
+/// How far the current run has got, for a progress bar drawn by another
+/// thread: the run stores its simulated time at each tick (a relaxed
+/// atomic store, no allocation), the reader polls.
+#[derive(Debug, Default)]
+pub struct RunProgress {
+    simulated_s_bits: AtomicU64,
+    duration_s_bits: AtomicU64,
+    runs_started: AtomicU64,
+}
+
+impl RunProgress {
+    fn start(&self, duration_s: f64) {
+        self.simulated_s_bits.store(0.0_f64.to_bits(), Ordering::Relaxed);
+        self.duration_s_bits.store(duration_s.to_bits(), Ordering::Relaxed);
+        self.runs_started.fetch_add(1, Ordering::Relaxed);
+    }
+
+    fn advance(&self, time_s: f64) {
+        self.simulated_s_bits.store(time_s.to_bits(), Ordering::Relaxed);
+    }
+
+    /// (runs started so far, simulated time of the current one s, its
+    /// duration s).
+    pub fn read(&self) -> (u64, f64, f64) {
+        (
+            self.runs_started.load(Ordering::Relaxed),
+            f64::from_bits(self.simulated_s_bits.load(Ordering::Relaxed)),
+            f64::from_bits(self.duration_s_bits.load(Ordering::Relaxed)),
+        )
+    }
+}
+
 /// How to run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct DynamicOptions {
     pub method: Method,
     pub duration_s: f64,
@@ -72,6 +107,8 @@ pub struct DynamicOptions {
     pub output_interval_s: f64,
     /// The run ends with an error after this many integrator steps.
     pub max_steps: u64,
+    /// Where the run reports its simulated time, if anyone watches.
+    pub progress: Option<Arc<RunProgress>>,
 }
 
 /// What a run leaves.
@@ -147,6 +184,10 @@ pub fn run_dynamic(
     let mut integrator = Integrator::new(options.method, STATE_DIMENSION)?.with_max_steps(options.max_steps)?;
     let mut history = Recorder::new(options.duration_s, options.output_interval_s, "outputs.output_interval_s")?;
     let mut state = initial_state;
+    let progress = options.progress.as_deref();
+    if let Some(progress) = progress {
+        progress.start(options.duration_s);
+    }
     run_sampled(
         plant,
         &mut integrator,
@@ -155,6 +196,9 @@ pub fn run_dynamic(
         options.duration_s,
         options.control_period_s,
         |time, state, plant| {
+            if let Some(progress) = progress {
+                progress.advance(time);
+            }
             plant.command = driver(time, state, plant);
             record(&mut history, plant, time, state);
             Ok(())

@@ -52,6 +52,7 @@ pub(super) fn options(scenario: &Scenario, vehicle: &VehicleSpec, duration_s: f6
         control_period_s: vehicle.control.control_period_s,
         output_interval_s: scenario.spec.outputs.output_interval_s,
         max_steps: scenario.spec.solver.max_steps(),
+        progress: scenario.progress.clone(),
     }
 }
 

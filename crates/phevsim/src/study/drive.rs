@@ -73,8 +73,14 @@ fn electrical_metrics(vehicle: &Vehicle, electrical: &ElectricalRun, distance_m:
     ]);
 }
 
-/// Runs `spec` over `drive_cycle` in `mode`.
-pub fn drive(spec: &VehicleSpec, drive_cycle: &DriveCycle, mode: RunMode) -> Result<DriveOutcome> {
+/// Runs `spec` over `drive_cycle` in `mode`; a forward run reports its
+/// simulated time to `progress`.
+pub fn drive(
+    spec: &VehicleSpec,
+    drive_cycle: &DriveCycle,
+    mode: RunMode,
+    progress: Option<std::sync::Arc<crate::sim::RunProgress>>,
+) -> Result<DriveOutcome> {
     let vehicle = Vehicle::from_spec(spec)?;
     let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();
     let mut metrics: Metrics = Vec::new();
@@ -102,6 +108,7 @@ pub fn drive(spec: &VehicleSpec, drive_cycle: &DriveCycle, mode: RunMode) -> Res
                 control_period_s: vehicle.control_period_s,
                 output_interval_s: 0.1,
                 max_steps: crate::solver::DEFAULT_MAX_STEPS,
+                progress,
             };
             let run = run_forward_cycle(&vehicle, drive_cycle, model, &options, None)?;
             let history = &run.run.history;
@@ -244,7 +251,7 @@ mod tests {
     fn the_phev_on_udds_uses_no_fuel_and_reports_its_electricity_and_balance() {
         let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
         let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
-        let outcome = drive(&spec, &udds, RunMode::Backward).expect("runs");
+        let outcome = drive(&spec, &udds, RunMode::Backward, None).expect("runs");
         assert_eq!(metric(&outcome, "fuel_used_kg"), 0.0);
         let electricity = metric(&outcome, "electricity_wh_per_km");
         assert!((100.0..=250.0).contains(&electricity), "{electricity} Wh/km");
@@ -270,14 +277,14 @@ mod tests {
     fn an_electric_vehicle_runs_backward_and_forward_on_its_motor_alone() {
         let electric = electric_pacifica();
         let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
-        let outcome = drive(&electric, &udds, RunMode::Backward).expect("runs");
+        let outcome = drive(&electric, &udds, RunMode::Backward, None).expect("runs");
         assert_eq!(metric(&outcome, "fuel_used_kg"), 0.0);
         assert_eq!(metric(&outcome, "unmet_demand_time_s"), 0.0);
         assert!(metric(&outcome, "energy_balance_error_fraction") < 0.01);
         // Same chassis, motor and bus as the PHEV in EV mode, whose engine
         // side is declutched: the electricity per km must agree closely.
         let phev = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
-        let phev_outcome = drive(&phev, &udds, RunMode::Backward).expect("runs");
+        let phev_outcome = drive(&phev, &udds, RunMode::Backward, None).expect("runs");
         let (electric_wh, phev_wh) =
             (metric(&outcome, "electricity_wh_per_km"), metric(&phev_outcome, "electricity_wh_per_km"));
         assert!((electric_wh / phev_wh - 1.0).abs() < 0.02, "{electric_wh} vs {phev_wh} Wh/km");
@@ -285,7 +292,7 @@ mod tests {
         let time: Vec<f64> = (0..=60).map(f64::from).collect();
         let speed: Vec<f64> = time.iter().map(|t| (t * 0.5).min(15.0)).collect();
         let ramp = DriveCycle::new("ramp", time, speed, None).expect("valid");
-        let forward = drive(&electric, &ramp, RunMode::Forward(VehicleModel::Longitudinal)).expect("runs");
+        let forward = drive(&electric, &ramp, RunMode::Forward(VehicleModel::Longitudinal), None).expect("runs");
         assert_eq!(metric(&forward, "fuel_used_kg"), 0.0);
         assert!(metric(&forward, "max_speed_error_mps") < 2.0);
         assert!(metric(&forward, "electricity_wh_per_km") > 50.0, "the motor alone drove it");
@@ -297,7 +304,7 @@ mod tests {
         let time: Vec<f64> = (0..=60).map(f64::from).collect();
         let speed: Vec<f64> = time.iter().map(|t| (t * 0.5).min(15.0)).collect();
         let cycle = DriveCycle::new("ramp", time, speed, None).expect("valid");
-        let outcome = drive(&spec, &cycle, RunMode::Forward(VehicleModel::Longitudinal)).expect("runs");
+        let outcome = drive(&spec, &cycle, RunMode::Forward(VehicleModel::Longitudinal), None).expect("runs");
         assert!(metric(&outcome, "fuel_used_kg") > 0.0);
         assert!(metric(&outcome, "max_speed_error_mps") < 2.0);
         assert!(!outcome.metrics.iter().any(|(key, _)| key == "final_battery_soc"));

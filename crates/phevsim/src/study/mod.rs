@@ -216,7 +216,7 @@ mod tests {
     fn scenario(text: &str) -> Scenario {
         let spec: crate::config::scenario::ScenarioSpec = crate::config::parse_toml("s.toml", text).expect("parses");
         spec.validate().expect("valid");
-        Scenario { spec, path: "s.toml".into() }
+        Scenario { spec, path: "s.toml".into(), progress: None }
     }
 
     const STATISTICS: &str = r#"

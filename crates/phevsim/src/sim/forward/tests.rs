@@ -9,6 +9,7 @@ fn options(duration_s: f64) -> DynamicOptions {
         control_period_s: 0.01,
         output_interval_s: 1.0,
         max_steps: crate::solver::DEFAULT_MAX_STEPS,
+        progress: None,
     }
 }
 
