@@ -363,17 +363,18 @@ mod tests {
     }
 
     /// Regression (item 17): lines were counted from the start of the file
-    /// for every record (100 k rows took 22 s). A late error still names its
-    /// line.
+    /// for every record (100 k rows took 22 s, so 1 M would take 40 min).
+    /// A 1 M-row file parses, and a late error still names its line; the
+    /// time per row is measured by `cargo bench --bench cycle_load`.
     #[test]
-    fn a_long_file_parses_and_a_late_error_names_its_line() {
+    fn a_million_row_file_parses_and_a_late_error_names_its_line() {
         let mut text = String::from("time_s,speed_mps\n");
-        for second in 0..200_000 {
+        for second in 0..1_000_000 {
             text.push_str(&format!("{second},1\n"));
         }
-        assert_eq!(parse_text("a", "a", &text).unwrap().len(), 200_000);
-        text.push_str("200000,x\n");
-        assert!(error_of(&text).contains("bad.csv:200002: "), "{}", error_of(&text));
+        assert_eq!(parse_text("a", "a", &text).unwrap().len(), 1_000_000);
+        text.push_str("1000000,x\n");
+        assert!(error_of(&text).contains("bad.csv:1000002: "), "{}", error_of(&text));
     }
 
     #[test]
