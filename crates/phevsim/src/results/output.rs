@@ -19,7 +19,9 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::
     let file_name = path
         .file_name()
         .ok_or_else(|| Error::io(path, "cannot write", std::io::Error::other("path has no file name")))?;
-    let temporary = directory.join(format!(".{}.partial-{}", file_name.to_string_lossy(), std::process::id()));
+    let prefix = format!(".{}.partial-", file_name.to_string_lossy());
+    remove_stale_partials(directory, &prefix);
+    let temporary = directory.join(format!("{prefix}{}", std::process::id()));
     let result = (|| {
         let file = File::create(&temporary)?;
         let mut writer = BufWriter::new(file);
@@ -33,6 +35,22 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::
         let _ = fs::remove_file(&temporary);
         Error::io(path, "cannot write", source)
     })
+}
+
+/// Removes `prefix<PID>` files whose process is gone: what a killed write
+/// left. Where `/proc` cannot tell (not Linux), nothing is removed.
+fn remove_stale_partials(directory: &Path, prefix: &str) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = fs::read_dir(directory) else { return };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name.to_str().and_then(|name| name.strip_prefix(prefix)) else { continue };
+        if pid.parse::<u32>().is_ok() && !Path::new("/proc").join(pid).exists() {
+            let _ = fs::remove_file(entry.path());
+        }
+    }
 }
 
 /// Writes a value as pretty JSON, atomically.
@@ -219,6 +237,23 @@ mod tests {
         let file = directory.path().join("file");
         fs::write(&file, "").unwrap();
         assert!(prepare_output_dir(&file, true).is_err());
+    }
+
+    /// A killed write's temporary file is removed by the next write of the
+    /// same file; a live process's is left alone.
+    #[test]
+    fn a_killed_writes_temporary_is_cleaned_by_the_next_write() {
+        let directory = tempfile::tempdir().unwrap();
+        let path = directory.path().join("VALIDATION.md");
+        let stale = directory.path().join(".VALIDATION.md.partial-4000000");
+        // Process 1 is always alive: its write may be under way.
+        let live = directory.path().join(".VALIDATION.md.partial-1");
+        fs::write(&stale, "half").unwrap();
+        fs::write(&live, "writing").unwrap();
+        write_atomic(&path, |writer| writer.write_all(b"whole")).unwrap();
+        assert!(!stale.exists(), "no process 4000000 (above Linux's pid_max)");
+        assert!(live.exists());
+        assert_eq!(entries(directory.path()), vec![".VALIDATION.md.partial-1", "VALIDATION.md"]);
     }
 
     /// Regression (issue "Reliability", items 4 and 6): two runs into one
