@@ -21,6 +21,17 @@ fn benchmarks(c: &mut Criterion) {
     c.bench_function("UDDS backward quasi-static", |b| {
         b.iter(|| run_backward(&stock, &udds, None).expect("runs").fuel_kg)
     });
+    // What one Python `phevsim.run` does natively: build the vehicle, run,
+    // and report the metrics (docs/PERFORMANCE.md compares the two).
+    let phev_spec = phevsim::config::vehicle::VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    c.bench_function("UDDS drive (spec to metrics), PHEV in EV mode", |b| {
+        b.iter(|| {
+            phevsim::study::drive(&phev_spec, &udds, phevsim::study::RunMode::Backward, None)
+                .expect("runs")
+                .metrics
+                .len()
+        })
+    });
     c.bench_function("UDDS backward quasi-static, PHEV in EV mode", |b| {
         b.iter(|| run_backward(&phev, &udds, None).expect("runs").distance_m)
     });

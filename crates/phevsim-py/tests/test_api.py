@@ -1,0 +1,132 @@
+"""The Python API: round trips, agreement with the CLI, errors, threads and
+a Dask sweep."""
+
+import json
+import os
+import pathlib
+import pickle
+import shutil
+import subprocess
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import phevsim
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+
+
+def test_a_spec_round_trips_through_dict_and_pickle():
+    vehicle = phevsim.Vehicle.builtin("pacifica-phev")
+    spec = vehicle.to_dict()
+    assert spec["chassis"]["mass_kg"] == 2299.0
+    again = pickle.loads(pickle.dumps(vehicle))
+    assert again.to_dict() == spec
+    changed = vehicle.with_values({"chassis.mass_kg": 2100, "battery.capacity_ah": 40})
+    assert changed.to_dict()["chassis"]["mass_kg"] == 2100
+    assert changed.to_dict()["battery"]["capacity_ah"] == 40
+    assert vehicle.to_dict() == spec, "with_values returns a copy"
+
+
+def test_cycles_from_names_files_and_arrays():
+    udds = phevsim.Cycle.builtin("udds")
+    assert len(udds) == 1370 and udds.duration_s == 1369.0
+    time_s = np.arange(0.0, 61.0)
+    cycle = phevsim.Cycle.from_arrays(time_s, np.minimum(0.5 * time_s, 15.0), name="ramp")
+    assert cycle.name == "ramp" and len(cycle) == 61
+    again = pickle.loads(pickle.dumps(cycle))
+    assert again.duration_s == 60.0
+    result = phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, mode="forward", model="longitudinal")
+    assert result.summary["fuel_used_kg"] > 0
+    assert result.history["time_s"][0] == 0.0 and result.history["time_s"].dtype == np.float64
+
+
+def test_a_run_gives_its_summary_history_and_frame():
+    result = phevsim.run(phevsim.Vehicle.builtin("pacifica-phev"), phevsim.Cycle.builtin("udds"))
+    assert result.summary["fuel_used_kg"] == 0.0
+    assert 100 < result.summary["electricity_wh_per_km"] < 250
+    history = result.history
+    assert list(history)[0] == "time_s" and len(history["battery_soc"]) == len(history["time_s"])
+    frame = result.to_pandas()
+    assert frame.shape == (len(history["time_s"]), len(history))
+
+
+def test_errors_map_to_their_exception_types(tmp_path):
+    with pytest.raises(phevsim.InputError, match="unknown vehicle"):
+        phevsim.Vehicle.builtin("no-such-car")
+    assert issubclass(phevsim.InputError, ValueError)
+    with pytest.raises(ValueError, match="chassis.mass_kg = -1"):
+        phevsim.Vehicle.builtin("pacifica-stock").with_values({"chassis.mass_kg": -1})
+    with pytest.raises(phevsim.InputError, match="no key `mass_lb`"):
+        phevsim.Vehicle.builtin("pacifica-stock").with_values({"chassis.mass_lb": 3})
+    with pytest.raises(phevsim.InputError, match="is negative"):
+        phevsim.Cycle.from_arrays([0.0, 1.0], [0.0, -1.0])
+    with pytest.raises(phevsim.InputError, match="mode"):
+        phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), phevsim.Cycle.builtin("udds"), mode="sideways")
+    stiff = (ROOT / "scenarios/checks/coast-down-ers.toml").read_text() + "\n[solver]\nmethod = \"dormand-prince45\"\nmax_steps = 10\n"
+    path = tmp_path / "stiff.toml"
+    path.write_text(stiff)
+    with pytest.raises(phevsim.SolverError, match="max_steps = 10"):
+        phevsim.run_scenario(path)
+
+
+def cli():
+    for candidate in (os.environ.get("PHEVSIM_CLI"), ROOT / "target/release/phevsim", shutil.which("phevsim")):
+        if candidate and pathlib.Path(candidate).is_file():
+            return str(candidate)
+    return None
+
+
+@pytest.mark.skipif(cli() is None, reason="the phevsim command is not built (cargo build --release)")
+def test_results_equal_the_cli_to_the_last_bit(tmp_path):
+    scenario = ROOT / "scenarios/thesis/table-7.1-udds.toml"
+    out = tmp_path / "cli"
+    subprocess.run([cli(), "run", str(scenario), "--out", str(out)], check=True, capture_output=True)
+    from_cli = json.loads((out / "summary.json").read_text())["validation"]
+    from_python = phevsim.run_scenario(scenario)
+    assert [(row["quantity"], row["phevsim"]) for row in from_python] == [
+        (row["quantity"], row["phevsim"]) for row in from_cli
+    ]
+    drive = subprocess.run([cli(), "drive", "pacifica-phev", "udds", "--format", "json"], check=True, capture_output=True)
+    metrics = json.loads(drive.stdout)["metrics"]
+    summary = phevsim.run(phevsim.Vehicle.builtin("pacifica-phev"), phevsim.Cycle.builtin("udds")).summary
+    assert summary == metrics
+
+
+def test_runs_release_the_gil_so_threads_scale():
+    vehicle, cycle = phevsim.Vehicle.builtin("pacifica-phev"), phevsim.Cycle.builtin("udds")
+    runs = 200
+    phevsim.run(vehicle, cycle)
+    start = time.perf_counter()
+    serial = [phevsim.run(vehicle, cycle).summary for _ in range(runs)]
+    serial_s = time.perf_counter() - start
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        start = time.perf_counter()
+        threaded = list(pool.map(lambda _: phevsim.run(vehicle, cycle).summary, range(runs)))
+        threaded_s = time.perf_counter() - start
+    assert threaded == serial
+    if (os.cpu_count() or 1) >= 2:
+        # 1.8x is the target on an idle 2-core machine (docs/PERFORMANCE.md);
+        # the test allows for a busy one.
+        assert serial_s / threaded_s > 1.4, f"{serial_s:.3f} s serial, {threaded_s:.3f} s on 2 threads"
+
+
+def test_a_dask_sweep_equals_the_serial_one_and_records_a_bad_design():
+    distributed = pytest.importorskip("dask.distributed")
+    vehicle = phevsim.Vehicle.builtin("pacifica-phev")
+    grid = [{"battery.capacity_ah": ah, "ultracapacitor.capacitance_f": farad} for ah in (25, 30, 35, 40) for farad in (30, 60, 90)]
+    grid.append({"battery.capacity_ah": -5.0, "ultracapacitor.capacitance_f": 60})
+    grid.extend({"battery.capacity_ah": 32 + ah, "ultracapacitor.capacitance_f": 45} for ah in range(12))
+    cycles = ["udds", "us06"]
+    serial = phevsim.sweep(vehicle, grid, cycles, threads=1)
+    assert len(grid) >= 25 and len(serial) == 2 * len(grid)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            clustered = phevsim.sweep(vehicle, grid, cycles, client=client, batch_size=8)
+    assert clustered.equals(serial), "bit-identical, in the same order"
+    bad = serial[serial["battery.capacity_ah"] == -5.0]
+    assert len(bad) == 2 and bad["error"].str.contains("battery.capacity_ah = -5").all()
+    good = serial[serial["error"].isna()]
+    assert len(good) == 2 * (len(grid) - 1) and (good["fuel_used_kg"] == 0.0).all()
