@@ -130,11 +130,14 @@ impl StagedOutput {
         if lock.try_lock().is_err() {
             return Err(Error::OutputBusy { path: directory.display().to_string() });
         }
-        // Under the lock, any staging folder left behind is a killed run's.
+        // Under the lock, any staging or replaced folder left behind is a
+        // killed run's.
         let prefix = format!(".{name}.staging-");
+        let replaced = format!(".{name}.old-");
         if let Ok(entries) = fs::read_dir(parent) {
             for entry in entries.flatten() {
-                if entry.file_name().to_string_lossy().starts_with(&prefix) {
+                let file_name = entry.file_name().to_string_lossy().into_owned();
+                if file_name.starts_with(&prefix) || file_name.starts_with(&replaced) {
                     let _ = fs::remove_dir_all(entry.path());
                 }
             }
@@ -283,8 +286,10 @@ mod tests {
         assert_eq!(entries(&out), vec!["timeseries.csv"]);
         // A killed run's staging folder is cleaned by the next run.
         fs::create_dir(parent.path().join(".run.staging-999999")).unwrap();
+        fs::create_dir(parent.path().join(".run.old-999999")).unwrap();
         StagedOutput::begin(&out, true).unwrap().commit().unwrap();
         assert!(!parent.path().join(".run.staging-999999").exists());
+        assert!(!parent.path().join(".run.old-999999").exists());
         assert!(
             entries(parent.path()).iter().all(|name| name == "run" || name == ".run.lock"),
             "{:?}",
