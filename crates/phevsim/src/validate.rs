@@ -66,16 +66,9 @@ impl<'a> Section<'a> {
     /// from a city car to a light truck (docs/DECISIONS.md D40): a typo of
     /// a few orders of magnitude is refused here, not found by the solver.
     pub(crate) fn plausible(&self, name: &str, value: f64, low: f64, high: f64) -> Result<()> {
-        self.finite(name, value)?;
-        if (low..=high).contains(&value) {
-            Ok(())
-        } else {
-            Err(self.fail(
-                name,
-                value,
-                &format!("must be within [{low}, {high}], the plausible range for a road vehicle"),
-            ))
-        }
+        self.within(name, value, low, high).map_err(|_| {
+            self.fail(name, value, &format!("must be within [{low}, {high}], the plausible range for a road vehicle"))
+        })
     }
 
     /// `0 < value <= 1`, such as an efficiency.

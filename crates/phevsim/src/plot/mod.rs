@@ -19,10 +19,10 @@ pub const MAX_FIGURE_POINTS: usize = 4000;
 /// `points` thinned to at most `max_points` (≥ 4), keeping the shape a
 /// figure shows: the first and last points and, in each of equal buckets
 /// along the series, its lowest and highest y in their order.
-pub fn thin(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
+pub fn thin(points: Vec<(f64, f64)>, max_points: usize) -> Vec<(f64, f64)> {
     let max_points = max_points.max(4);
     if points.len() <= max_points {
-        return points.to_vec();
+        return points;
     }
     let inner = &points[1..points.len() - 1];
     let buckets = (max_points - 2) / 2;
@@ -30,16 +30,16 @@ pub fn thin(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
     thinned.push(points[0]);
     for bucket in 0..buckets {
         let slice = &inner[bucket * inner.len() / buckets..(bucket + 1) * inner.len() / buckets];
-        let by_y = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
-        let (Some(low), Some(high)) = (slice.iter().min_by(by_y), slice.iter().max_by(by_y)) else { continue };
-        let (low_at, high_at) = (
-            slice.iter().position(|point| std::ptr::eq(point, low)),
-            slice.iter().position(|point| std::ptr::eq(point, high)),
-        );
-        match (low_at, high_at) {
-            (Some(l), Some(h)) if l == h => thinned.push(*low),
-            (Some(l), Some(h)) if l < h => thinned.extend([*low, *high]),
-            _ => thinned.extend([*high, *low]),
+        let by_y = |a: &(usize, &(f64, f64)), b: &(usize, &(f64, f64))| a.1 .1.total_cmp(&b.1 .1);
+        let (Some((low_at, low)), Some((high_at, high))) =
+            (slice.iter().enumerate().min_by(by_y), slice.iter().enumerate().max_by(by_y))
+        else {
+            continue;
+        };
+        match low_at.cmp(&high_at) {
+            std::cmp::Ordering::Equal => thinned.push(*low),
+            std::cmp::Ordering::Less => thinned.extend([*low, *high]),
+            std::cmp::Ordering::Greater => thinned.extend([*high, *low]),
         }
     }
     thinned.push(points[points.len() - 1]);
@@ -93,13 +93,13 @@ mod tests {
         let points: Vec<(f64, f64)> = (0..1_000_000)
             .map(|i| (f64::from(i), (f64::from(i) * 0.001).sin() + if i == 777_777 { 5.0 } else { 0.0 }))
             .collect();
-        let thinned = thin(&points, MAX_FIGURE_POINTS);
+        let thinned = thin(points.clone(), MAX_FIGURE_POINTS);
         assert!(thinned.len() <= MAX_FIGURE_POINTS, "{}", thinned.len());
         assert_eq!((thinned[0], thinned[thinned.len() - 1]), (points[0], points[999_999]));
         assert!(thinned.contains(&points[777_777]), "the spike survives");
         let lowest = points.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
         assert!(thinned.iter().any(|p| p.1 == lowest));
         assert!(thinned.windows(2).all(|pair| pair[1].0 > pair[0].0), "still in order");
-        assert_eq!(thin(&points[..10], MAX_FIGURE_POINTS), points[..10].to_vec());
+        assert_eq!(thin(points[..10].to_vec(), MAX_FIGURE_POINTS), points[..10].to_vec());
     }
 }

@@ -49,7 +49,7 @@ fn range<'a>(values: impl Iterator<Item = &'a f64>) -> std::ops::Range<f64> {
 fn points(series: &Series<'_>) -> Vec<(f64, f64)> {
     let finite: Vec<(f64, f64)> =
         series.x.iter().zip(series.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y)).collect();
-    super::thin(&finite, super::MAX_FIGURE_POINTS)
+    super::thin(finite, super::MAX_FIGURE_POINTS)
 }
 
 fn save_svg(path: &Path, svg: &str) -> Result<()> {

@@ -112,14 +112,6 @@ impl Powertrain {
         }
     }
 
-    /// The motor's driveline and its bus, where there are.
-    pub fn electric_drive(&self) -> Option<(&MotorDrive, &BusParams)> {
-        match self {
-            Powertrain::Conventional { .. } => None,
-            Powertrain::Electric { motor, bus } | Powertrain::ThroughTheRoad { motor, bus, .. } => Some((motor, bus)),
-        }
-    }
-
     /// Refuses a hybrid operating mode the run layer cannot drive yet: a
     /// spec is never run silently as another vehicle.
     pub fn check_supported(&self, vehicle: &str, analysis: &str) -> Result<()> {
