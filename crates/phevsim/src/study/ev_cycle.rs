@@ -25,7 +25,7 @@ use crate::plot::{Panel, Series};
 use crate::results::Metrics;
 use crate::sim::{run_backward, run_forward_cycle, ElectricalRun, ForwardRun, InitialCharge};
 use crate::units;
-use crate::vehicle::{Powertrain, Vehicle};
+use crate::vehicle::Vehicle;
 
 /// The metrics of the ev-cycle analysis.
 pub(super) const METRICS: [&str; 27] = [
@@ -82,20 +82,21 @@ pub(super) fn energy_balance_error_fraction(vehicle: &Vehicle, electrical: &Elec
     (stored - accounted).abs() / stored.abs().max(1.0)
 }
 
-/// The hybrid's electrical run, or an error naming the spec and analysis.
+/// The run's electrical side, or an error naming the spec and analysis.
 fn electrical<'a>(run: &'a ForwardRun, spec: &VehicleSpec) -> Result<&'a ElectricalRun> {
     run.electrical.as_ref().ok_or_else(|| {
-        Error::invalid("driveline.layout", format!("vehicle {}", spec.name), "the ev-cycle analysis needs a hybrid")
+        Error::invalid("driveline.layout", format!("vehicle {}", spec.name), "the ev-cycle analysis needs a battery")
     })
 }
 
 pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, model: VehicleModel, out_dir: &Path) -> Result<Outcome> {
     let vehicle = Vehicle::from_spec(spec)?;
-    let Powertrain::ThroughTheRoad { bus, .. } = &vehicle.powertrain else {
+    // Any vehicle with a bus: the hybrid in EV mode, or an electric one.
+    let Some(bus) = vehicle.powertrain.bus() else {
         return Err(Error::invalid(
             "driveline.layout",
             format!("vehicle {}", spec.name),
-            format!("the ev-cycle analysis drives a through-the-road hybrid; this is a {}", vehicle.powertrain.name()),
+            format!("the ev-cycle analysis drives a vehicle with a battery; this is a {}", vehicle.powertrain.name()),
         ));
     };
     let drive_cycle = scenario.cycle()?;
@@ -255,4 +256,47 @@ fn speed_figure(
     }];
     let title = format!("{} in EV mode, {}: speed", spec.name, drive_cycle.name().to_uppercase());
     write_figure(scenario, out_dir, "speed", &title, FigureKind::TimeSeries(&panels))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An electric vehicle (the hybrid without its engine side) runs the
+    /// analysis as the hybrid in EV mode does; it was once refused because
+    /// the analysis matched the through-the-road layout instead of asking
+    /// for a bus.
+    #[test]
+    fn an_electric_vehicle_runs_the_ev_cycle_analysis_like_the_hybrid_in_ev_mode() {
+        let text = r#"
+experiment = "table-7.1-udds"
+title = "UDDS"
+chapter = "7"
+vehicle = "pacifica-phev"
+[input]
+kind = "cycle"
+cycle = "udds"
+[analysis]
+kind = "ev-cycle"
+model = "longitudinal"
+"#;
+        let spec = crate::config::scenario::ScenarioSpec::from_toml("s.toml", text).expect("valid");
+        let mut scenario = Scenario { spec, path: "s.toml".into(), progress: None };
+        scenario.spec.outputs.figures = false;
+        let phev = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        let mut electric = phev.clone();
+        electric.driveline.layout = crate::config::vehicle::DrivelineLayout::Electric;
+        (electric.engine, electric.torque_converter, electric.transmission, electric.control.hybrid) =
+            (None, None, None, None);
+        let out = tempfile::tempdir().expect("temp dir");
+        let metric = |metrics: &Metrics, name: &str| metrics.iter().find(|(key, _)| key == name).expect("reported").1;
+        let (hybrid, ..) = run(&scenario, &phev, VehicleModel::Longitudinal, out.path()).expect("runs");
+        let (alone, ..) = run(&scenario, &electric, VehicleModel::Longitudinal, out.path()).expect("runs");
+        let soc = |metrics: &Metrics| metric(metrics, "battery_soc_used");
+        assert!((soc(&alone) / soc(&hybrid) - 1.0).abs() < 0.02, "{} vs {}", soc(&alone), soc(&hybrid));
+        assert!(metric(&alone, "energy_balance_error_fraction") < 0.01);
+        let stock = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        let refused = run(&scenario, &stock, VehicleModel::Longitudinal, out.path()).unwrap_err();
+        assert!(refused.to_string().contains("drives a vehicle with a battery; this is a conventional"), "{refused}");
+    }
 }
