@@ -13,7 +13,7 @@ use phevsim::config::scenario::Scenario;
 use phevsim::config::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
 use phevsim::cycle::{self, CycleReport, ReportConvention};
 use phevsim::results::StagedOutput;
-use phevsim::sim::RunProgress;
+use phevsim::solver::RunProgress;
 use phevsim::study::{self, ReproduceOptions, RunMode, ValidationRow};
 use phevsim::vehicle::build;
 

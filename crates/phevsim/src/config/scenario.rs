@@ -475,7 +475,7 @@ pub struct Scenario {
     /// The scenario file.
     pub path: PathBuf,
     /// Where its dynamic runs report their progress, if anyone watches.
-    pub progress: Option<std::sync::Arc<crate::sim::RunProgress>>,
+    pub progress: Option<std::sync::Arc<crate::solver::RunProgress>>,
 }
 
 impl Scenario {

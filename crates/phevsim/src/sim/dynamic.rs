@@ -1,13 +1,12 @@
 //! The forward dynamic run: the sampled-data loop over the vehicle plant,
 //! recording typed rows into storage sized before the run.
 
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use crate::chassis::{StateIndex as S, VehiclePlant, WheelCommand, STATE_DIMENSION};
 use crate::error::Result;
 use crate::results::Recorder;
-use crate::solver::{run_sampled, Integrator, Method, SolverStatistics};
+use crate::solver::{run_sampled, Integrator, Method, RunProgress, SolverStatistics};
 
 crate::record! {
     /// The plant's recorded signals: body motion in the earth frame (x, y,
@@ -63,38 +62,6 @@ impl ChassisRecord {
     /// The four slip ratios, FL, FR, RL, RR.
     pub fn slip_ratios(&self) -> [f64; 4] {
         [self.front_left_slip_ratio, self.front_right_slip_ratio, self.rear_left_slip_ratio, self.rear_right_slip_ratio]
-    }
-}
-
-/// How far the current run has got, for a progress bar drawn by another
-/// thread: the run stores its simulated time at each tick (a relaxed
-/// atomic store, no allocation), the reader polls.
-#[derive(Debug, Default)]
-pub struct RunProgress {
-    simulated_s_bits: AtomicU64,
-    duration_s_bits: AtomicU64,
-    runs_started: AtomicU64,
-}
-
-impl RunProgress {
-    fn start(&self, duration_s: f64) {
-        self.simulated_s_bits.store(0.0_f64.to_bits(), Ordering::Relaxed);
-        self.duration_s_bits.store(duration_s.to_bits(), Ordering::Relaxed);
-        self.runs_started.fetch_add(1, Ordering::Relaxed);
-    }
-
-    fn advance(&self, time_s: f64) {
-        self.simulated_s_bits.store(time_s.to_bits(), Ordering::Relaxed);
-    }
-
-    /// (runs started so far, simulated time of the current one s, its
-    /// duration s).
-    pub fn read(&self) -> (u64, f64, f64) {
-        (
-            self.runs_started.load(Ordering::Relaxed),
-            f64::from_bits(self.simulated_s_bits.load(Ordering::Relaxed)),
-            f64::from_bits(self.duration_s_bits.load(Ordering::Relaxed)),
-        )
     }
 }
 

@@ -9,7 +9,7 @@ mod electric_range;
 mod forward;
 
 pub use backward::{run_backward, BackwardRecord, BackwardRun, ElectricalRun, InitialCharge};
-pub use dynamic::{run_dynamic, ChassisRecord, DynamicOptions, DynamicRun, RunProgress};
+pub use dynamic::{run_dynamic, ChassisRecord, DynamicOptions, DynamicRun};
 pub use electric_range::{run_electric_range, ElectricRangeRun, RangeEnd, RangeRecord};
 pub use forward::{
     run_forward, run_forward_cycle, CycleDriver, Driver, DriverCommand, ForwardRun, HeldPedal, Observation,

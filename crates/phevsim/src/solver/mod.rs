@@ -12,7 +12,10 @@
 //! an [`Error::Solver`] carrying the time and the state.
 
 mod dormand_prince;
+mod progress;
 mod runge_kutta4;
+
+pub use progress::RunProgress;
 
 use crate::error::{Error, Result};
 

@@ -79,7 +79,7 @@ pub fn drive(
     spec: &VehicleSpec,
     drive_cycle: &DriveCycle,
     mode: RunMode,
-    progress: Option<std::sync::Arc<crate::sim::RunProgress>>,
+    progress: Option<std::sync::Arc<crate::solver::RunProgress>>,
 ) -> Result<DriveOutcome> {
     let vehicle = Vehicle::from_spec(spec)?;
     let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();

@@ -78,3 +78,18 @@ fn ev_udds_forward_closes_its_energy_balance_and_agrees_with_the_backward_run() 
         "forward ΔSOC {forward_drop}, backward {backward_drop}"
     );
 }
+
+/// The injected observer sees each run start and reach its end (the CLI's
+/// progress bar reads it from another thread).
+#[test]
+fn a_run_reports_its_simulated_time_to_its_observer() {
+    let vehicle = Vehicle::builtin("pacifica-stock").expect("built-in");
+    let cycle = DriveCycle::new("still", vec![0.0, 5.0], vec![0.0, 0.0], None).expect("valid");
+    let progress = std::sync::Arc::new(crate::solver::RunProgress::default());
+    assert_eq!(progress.read(), (0, 0.0, 0.0));
+    let options = DynamicOptions { progress: Some(std::sync::Arc::clone(&progress)), ..options(5.0) };
+    for run in 1..=2 {
+        run_forward_cycle(&vehicle, &cycle, VehicleModel::Longitudinal, &options, None).expect("runs");
+        assert_eq!(progress.read(), (run, 5.0, 5.0));
+    }
+}
