@@ -14,7 +14,6 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 DEFAULT_BATCH_SIZE = 64
 
 Design = Dict[str, Any]
-Task = Tuple[int, Design, Any]
 
 
 def _designs(grid: Union[Mapping[str, Sequence[Any]], Sequence[Mapping[str, Any]]]) -> List[Design]:

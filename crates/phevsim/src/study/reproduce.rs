@@ -113,7 +113,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &mut dyn FnMut(usize, usi
             // name is selected: an unrelated broken file must not fail the run.
             Err(error) => {
                 let stem = path.file_stem().map(|stem| stem.to_string_lossy().into_owned()).unwrap_or_default();
-                if selected(&stem, "") || options.only.is_none() {
+                if selected(&stem, "") {
                     failures.push(ScenarioFailure::new(&path, &error));
                 }
             }
