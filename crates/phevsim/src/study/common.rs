@@ -236,3 +236,14 @@ pub(crate) fn write_figure(
         Ok(Some(Figure { label, title: title.to_string(), file: file.into() }))
     }
 }
+
+/// For tests: the PHEV's chassis, motor and bus with the engine side taken
+/// out, a battery-electric Pacifica.
+#[cfg(test)]
+pub(super) fn electric_pacifica() -> VehicleSpec {
+    let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    spec.driveline.layout = crate::config::vehicle::DrivelineLayout::Electric;
+    (spec.engine, spec.torque_converter, spec.transmission, spec.control.hybrid) = (None, None, None, None);
+    spec.validate().expect("an electric vehicle");
+    spec
+}

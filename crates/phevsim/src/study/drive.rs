@@ -264,18 +264,9 @@ mod tests {
         }
     }
 
-    /// The PHEV's chassis, motor and bus with the engine side taken out.
-    fn electric_pacifica() -> VehicleSpec {
-        let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
-        spec.driveline.layout = crate::config::vehicle::DrivelineLayout::Electric;
-        (spec.engine, spec.torque_converter, spec.transmission, spec.control.hybrid) = (None, None, None, None);
-        spec.validate().expect("an electric vehicle");
-        spec
-    }
-
     #[test]
     fn an_electric_vehicle_runs_backward_and_forward_on_its_motor_alone() {
-        let electric = electric_pacifica();
+        let electric = super::super::common::electric_pacifica();
         let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
         let outcome = drive(&electric, &udds, RunMode::Backward, None).expect("runs");
         assert_eq!(metric(&outcome, "fuel_used_kg"), 0.0);

@@ -284,10 +284,7 @@ model = "longitudinal"
         let mut scenario = Scenario { spec, path: "s.toml".into(), progress: None };
         scenario.spec.outputs.figures = false;
         let phev = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
-        let mut electric = phev.clone();
-        electric.driveline.layout = crate::config::vehicle::DrivelineLayout::Electric;
-        (electric.engine, electric.torque_converter, electric.transmission, electric.control.hybrid) =
-            (None, None, None, None);
+        let electric = super::super::common::electric_pacifica();
         let out = tempfile::tempdir().expect("temp dir");
         let metric = |metrics: &Metrics, name: &str| metrics.iter().find(|(key, _)| key == name).expect("reported").1;
         let (hybrid, ..) = run(&scenario, &phev, VehicleModel::Longitudinal, out.path()).expect("runs");
