@@ -9,6 +9,10 @@
 //!
 //! Signs: pressures and torque capacities ≥ 0; the torque opposes the
 //! wheel's spin.
+//!
+//! [`distribution`] has the axle-force physics of section 6.2.1.
+
+pub mod distribution;
 
 /// Validated brake parameters, corners in the order FL, FR, RL, RR.
 #[derive(Debug, Clone, PartialEq)]

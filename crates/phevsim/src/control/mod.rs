@@ -12,16 +12,21 @@
 //! - [`abs`]: the anti-lock braking controller, per wheel;
 //! - [`shift_logic`]: the automatic transmission's shift schedule with
 //!   hysteresis and a hold time;
+//! - [`hybrid`]: the integrated hybrid controller, eqs. 6.1–6.2, with
+//!   engine on/off and the operating modes;
+//! - [`regen`]: the regenerative-braking controller of Fig. 6.11;
 //! - [`prescribed`]: drive and brake torques at each wheel as functions of
 //!   time.
 
 pub mod abs;
 pub mod course;
 pub mod driver;
+pub mod hybrid;
 pub mod path;
 pub mod path_planner;
 pub mod prescribed;
 pub mod reference_path;
+pub mod regen;
 pub mod shift_logic;
 pub mod speed_hold;
 pub mod steer;

@@ -150,6 +150,50 @@ impl EngineParams {
         }
     }
 
+    /// The band of brake torques at this speed whose BSFC is at most
+    /// `bsfc_max_kg_per_j`, N·m, or `None` where there is none. The Willans
+    /// line's BSFC, (T + T_f + T_h)/(η·LHV·T), falls with load, so its band
+    /// runs from a closed-form minimum to full load; a tabulated map is
+    /// scanned and bisected on either side of its best torque.
+    pub fn torque_band_within_bsfc_nm(&self, speed_radps: f64, bsfc_max_kg_per_j: f64) -> Option<(f64, f64)> {
+        let full = self.full_load_torque_nm(speed_radps);
+        if full <= 0.0 || speed_radps <= 0.0 {
+            return None;
+        }
+        match &self.fuel {
+            FuelModel::Willans => {
+                let scale = self.indicated_efficiency * self.lower_heating_value_j_per_kg * bsfc_max_kg_per_j;
+                let losses = self.friction_torque_nm(speed_radps) + self.heat_loss_torque_nm(speed_radps);
+                let lowest = if scale > 1.0 { losses / (scale - 1.0) } else { f64::INFINITY };
+                (lowest <= full).then_some((lowest, full))
+            }
+            FuelModel::Table(_) => {
+                let bsfc = |torque: f64| self.brake_specific_fuel_kg_per_j(speed_radps, torque);
+                const SAMPLES: usize = 32;
+                let best = (1..=SAMPLES)
+                    .map(|index| full * index as f64 / SAMPLES as f64)
+                    .min_by(|a, b| bsfc(*a).total_cmp(&bsfc(*b)))
+                    .unwrap_or(full);
+                if bsfc(best) > bsfc_max_kg_per_j {
+                    return None;
+                }
+                let edge = |mut inside: f64, mut outside: f64| {
+                    for _ in 0..30 {
+                        let middle = 0.5 * (inside + outside);
+                        if bsfc(middle) <= bsfc_max_kg_per_j {
+                            inside = middle;
+                        } else {
+                            outside = middle;
+                        }
+                    }
+                    inside
+                };
+                let upper = if bsfc(full) <= bsfc_max_kg_per_j { full } else { edge(best, full) };
+                Some((edge(best, 0.0), upper))
+            }
+        }
+    }
+
     /// The best point of the map: (speed rad/s, torque N·m, BSFC kg/J),
     /// by a scan every 10 rpm and 1 % of full load from idle to redline.
     pub fn best_efficiency_point(&self) -> (f64, f64, f64) {
@@ -259,6 +303,34 @@ mod tests {
         // The cell's centre: the mean of its corners.
         assert_relative_eq!(engine.fuel_rate_kg_per_s(radps_from_rpm(2000.0), 150.0), 0.0042, max_relative = 1e-12);
         assert_eq!(engine.fuel_rate_kg_per_s(radps_from_rpm(2000.0), -200.0), 0.0, "motored: fuel cut");
+    }
+
+    #[test]
+    fn the_acceptable_torque_band_bounds_the_bsfc_on_either_model() {
+        let willans = engine();
+        let speed = radps_from_rpm(2500.0);
+        let best = willans.best_efficiency_point().2;
+        let (low, high) = willans.torque_band_within_bsfc_nm(speed, 1.2 * best).expect("a band");
+        assert_relative_eq!(willans.brake_specific_fuel_kg_per_j(speed, low), 1.2 * best, max_relative = 1e-9);
+        assert_eq!(high, willans.full_load_torque_nm(speed));
+        assert!(willans.brake_specific_fuel_kg_per_j(speed, 0.9 * low) > 1.2 * best);
+        // Stricter than the map's best: no band anywhere.
+        assert_eq!(willans.torque_band_within_bsfc_nm(speed, 0.99 * best), None);
+        // A tabulated map whose BSFC rises again near full load.
+        let mut spec =
+            VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid").engine.expect("an engine");
+        spec.fuel_map = Some(crate::config::vehicle::FuelMapTable {
+            speed_rpm: vec![1000.0, 3000.0],
+            torque_nm: vec![0.0, 150.0, 300.0],
+            fuel_rate_kg_per_s: vec![vec![0.0005, 0.0025, 0.008], vec![0.0005, 0.0025, 0.008]],
+        });
+        let table = build::engine(&spec);
+        let bsfc_max = 1.1 * table.brake_specific_fuel_kg_per_j(speed, 150.0);
+        let (low, high) = table.torque_band_within_bsfc_nm(speed, bsfc_max).expect("a band");
+        assert!(low < 150.0 && high > 150.0 && high < 300.0, "{low} {high}");
+        for edge in [low, high] {
+            assert_relative_eq!(table.brake_specific_fuel_kg_per_j(speed, edge), bsfc_max, max_relative = 1e-6);
+        }
     }
 
     #[test]

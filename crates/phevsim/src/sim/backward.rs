@@ -46,6 +46,12 @@ crate::record! {
         pub motor_torque_nm: f64,
         pub motor_electrical_power_w: f64,
         pub friction_brake_power_w: f64,
+        /// Braking power the motor takes at the wheels, W, ≥ 0.
+        pub regenerative_brake_power_w: f64,
+        /// Burnt in the resistor bank, W, ≥ 0.
+        pub resistor_power_w: f64,
+        /// 1 while the engine runs, 0 while it is off (hybrids).
+        pub engine_on_flag: f64,
         pub unmet_power_w: f64,
         pub battery_soc: f64,
         pub ultracapacitor_soc: f64,
@@ -107,6 +113,11 @@ pub struct BackwardRun {
     pub fuel_energy_j: f64,
     /// Energy the friction brakes took at the wheels, J.
     pub friction_brake_energy_j: f64,
+    /// Braking energy the motor took at the wheels, J.
+    pub regenerative_brake_energy_j: f64,
+    /// Time the engine ran, s (the whole cycle for a conventional car).
+    pub engine_on_time_s: f64,
+    pub engine_starts_count: u32,
     pub electrical: Option<ElectricalRun>,
 }
 
@@ -124,13 +135,21 @@ pub fn run_backward(vehicle: &Vehicle, drive_cycle: &DriveCycle, charge: Option<
         engine_work_j: 0.0,
         fuel_energy_j: 0.0,
         friction_brake_energy_j: 0.0,
+        regenerative_brake_energy_j: 0.0,
+        engine_on_time_s: 0.0,
+        engine_starts_count: 0,
         electrical: None,
     };
     match &vehicle.powertrain {
         Powertrain::Conventional { engine } => conventional(vehicle, engine, drive_cycle, &mut run),
-        Powertrain::Electric { motor, bus } | Powertrain::ThroughTheRoad { motor, bus, .. } => {
+        Powertrain::Electric { motor, bus } => {
             let start = charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus);
             electric(vehicle, motor, bus, start, drive_cycle, &mut run);
+        }
+        Powertrain::ThroughTheRoad { engine, motor, bus, controls } => {
+            let start = charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus);
+            let parts = hybrid::Parts { engine, motor, bus, controls };
+            hybrid::through_the_road(vehicle, &parts, start, drive_cycle, &mut run);
         }
     }
     Ok(run)
@@ -148,23 +167,7 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
         let slip = vehicle.slip_ratio(&drive.wheels, wheel_nm.max(0.0) / radius, interval.acceleration_mps2);
         let wheel_speed = speed * (1.0 + slip);
         let point = if wheel_nm > 0.0 {
-            let scheduled = drive.driving(shift.gear, wheel_nm, wheel_speed, interval.acceleration_mps2);
-            if scheduled.met {
-                scheduled
-            } else {
-                // Kick-down: the highest lower gear that makes the torque.
-                let lower = (1..shift.gear)
-                    .rev()
-                    .map(|gear| drive.driving(gear, wheel_nm, wheel_speed, interval.acceleration_mps2))
-                    .find(|point| point.met);
-                match lower {
-                    Some(point) => {
-                        shift = ShiftState { gear: point.gear, time_in_gear_s: 0.0 };
-                        point
-                    }
-                    None => scheduled,
-                }
-            }
+            driving_with_kick_down(drive, &mut shift, wheel_nm, wheel_speed, interval.acceleration_mps2)
         } else {
             drive.not_driving(shift.gear, speed)
         };
@@ -181,12 +184,14 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
         }
         let friction_power = (-interval.wheel_power_w).max(0.0);
         run.friction_brake_energy_j += friction_power * interval.step_s;
+        run.engine_on_time_s += interval.step_s;
         run.records.record(
             interval.start_time_s,
             BackwardRecord {
                 speed_mps: speed,
                 acceleration_mps2: interval.acceleration_mps2,
                 wheel_torque_nm: wheel_nm,
+                engine_on_flag: 1.0,
                 gear_index: point.gear as f64,
                 engine_speed_radps: point.engine_speed_radps,
                 engine_torque_nm: point.engine_torque_nm,
@@ -200,6 +205,32 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
             },
         );
         run.distance_m += speed * interval.step_s;
+    }
+}
+
+/// The engine's point in the scheduled gear, or, when it cannot make the
+/// torque there, in the highest lower gear that can (kick-down).
+pub(super) fn driving_with_kick_down(
+    drive: &EngineDrive,
+    shift: &mut ShiftState,
+    wheel_nm: f64,
+    wheel_speed_mps: f64,
+    acceleration_mps2: f64,
+) -> crate::vehicle::EngineOperatingPoint {
+    let scheduled = drive.driving(shift.gear, wheel_nm, wheel_speed_mps, acceleration_mps2);
+    if scheduled.met {
+        return scheduled;
+    }
+    let lower = (1..shift.gear)
+        .rev()
+        .map(|gear| drive.driving(gear, wheel_nm, wheel_speed_mps, acceleration_mps2))
+        .find(|point| point.met);
+    match lower {
+        Some(point) => {
+            *shift = ShiftState { gear: point.gear, time_in_gear_s: 0.0 };
+            point
+        }
+        None => scheduled,
     }
 }
 
@@ -244,6 +275,9 @@ fn electric(
             run.unmet_time_s += step;
         }
         run.friction_brake_energy_j += friction_power * step;
+        let regenerative_power =
+            ((-point.wheel_torque_nm) * wheel_radps).max(0.0).min((-wheel_nm * wheel_radps).max(0.0));
+        run.regenerative_brake_energy_j += regenerative_power * step;
         account_motor(&mut electrical, &point, &flow, step);
         state = bus.advance(&state, &flow, step, &mut electrical.accounts);
         run.records.record(
@@ -256,6 +290,8 @@ fn electric(
                 motor_torque_nm: point.torque_nm,
                 motor_electrical_power_w: point.electrical_power_w,
                 friction_brake_power_w: friction_power,
+                regenerative_brake_power_w: regenerative_power,
+                resistor_power_w: flow.resistor_power_w,
                 unmet_power_w: unmet_power,
                 battery_soc: state.battery.soc,
                 ultracapacitor_soc: state.ultracapacitor_soc(bus),
@@ -280,6 +316,8 @@ pub(super) fn account_motor(electrical: &mut ElectricalRun, point: &MotorOperati
     electrical.motor_air_gap_work_j += met * air_gap_w * step_s;
     electrical.motor_loss_j += met * (point.electrical_power_w - air_gap_w) * step_s;
 }
+
+mod hybrid;
 
 #[cfg(test)]
 mod tests;

@@ -16,18 +16,21 @@ mod braking;
 pub mod build;
 mod conventional;
 mod engine_drive;
+mod hybrid_drive;
 mod motor_drive;
 
 pub use braking::BrakeSystem;
 pub use conventional::{ConventionalDriveline, ConventionalState, DriveOutput, FUEL_CUT_OFF_SPEED_RPM};
 pub use engine_drive::{EngineDrive, EngineOperatingPoint};
+pub use hybrid_drive::{motor_force_range_n, HybridControls};
 pub use motor_drive::{EvCommand, MotorDrive, MotorOperatingPoint, MotorState};
 
 use crate::brakes::BrakeParams;
 use crate::chassis::{ChassisParams, StateIndex as S};
-use crate::config::vehicle::{DrivelineLayout, HybridMode, VehicleSpec};
+use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
 use crate::control::abs::Abs;
 use crate::control::driver::SpeedTracker;
+use crate::control::hybrid::OperatingMode;
 use crate::cycle::RoadLoad;
 use crate::electric::BusParams;
 use crate::error::{Error, Result};
@@ -82,8 +85,9 @@ pub enum Powertrain {
     /// The traction motor alone on the rear axle, fed by the bus.
     Electric { motor: MotorDrive, bus: BusParams },
     /// Through the road (Fig. 5.1): the conventional driveline on the front
-    /// axle, the traction motor on the rear, the bus feeding the motor.
-    ThroughTheRoad { engine: EngineDrive, motor: MotorDrive, bus: BusParams, mode: HybridMode },
+    /// axle, the traction motor on the rear, the bus feeding the motor,
+    /// under the hybrid controls.
+    ThroughTheRoad { engine: EngineDrive, motor: MotorDrive, bus: BusParams, controls: HybridControls },
 }
 
 impl Powertrain {
@@ -112,21 +116,28 @@ impl Powertrain {
         }
     }
 
-    /// Refuses a hybrid operating mode the run layer cannot drive yet: a
-    /// spec is never run silently as another vehicle.
+    /// Refuses a hybrid operating mode the forward run cannot drive yet: a
+    /// spec is never run silently as another vehicle. The backward run
+    /// drives every mode.
     pub fn check_supported(&self, vehicle: &str, analysis: &str) -> Result<()> {
         match self {
-            Powertrain::ThroughTheRoad { mode: HybridMode::Ev, .. }
-            | Powertrain::Conventional { .. }
-            | Powertrain::Electric { .. } => Ok(()),
-            Powertrain::ThroughTheRoad { mode, .. } => Err(Error::invalid(
-                "control.hybrid.mode",
-                format!("\"{}\"", mode.name()),
-                format!(
-                    "vehicle {vehicle}: the {analysis} analysis drives a through-the-road hybrid in \"ev\" mode only \
-                     (the blend and charge-sustaining controllers are not built yet)"
-                ),
-            )),
+            Powertrain::ThroughTheRoad { controls, .. }
+                if analysis == "forward" && controls.supervisor.mode != OperatingMode::Ev =>
+            {
+                let mode = match controls.supervisor.mode {
+                    OperatingMode::Blend => "blend",
+                    _ => "charge-sustaining",
+                };
+                Err(Error::invalid(
+                    "control.hybrid.mode",
+                    format!("\"{mode}\""),
+                    format!(
+                        "vehicle {vehicle}: the {analysis} run drives a through-the-road hybrid in \"ev\" mode only \
+                         (the backward run drives every mode)"
+                    ),
+                ))
+            }
+            _ => Ok(()),
         }
     }
 }

@@ -73,12 +73,21 @@ pub struct HybridSpec {
     /// c3 of eq. 6.2: shape exponent.
     pub bsfc_shape_exponent: f64,
     /// Battery SOC at which charge-depleting modes hand over to charge
-    /// sustaining.
+    /// sustaining, and which charge sustaining holds (s*).
     pub charge_sustaining_soc: f64,
+    /// Half-width Δ of the band charge sustaining holds, in SOC.
+    pub charge_sustaining_band: f64,
+    /// The most the engine charges through the road in charge sustaining, W.
+    pub charge_sustaining_power_w: f64,
     /// Engine stays off below this vehicle speed, m/s.
     pub engine_on_min_speed_mps: f64,
     /// Minimum time between engine starts and stops, s.
     pub engine_min_dwell_s: f64,
+    /// Relative hysteresis of the on/off threshold (0.1: on at 1.1× the
+    /// acceptable window's minimum, off below it over 1.1).
+    pub engine_on_off_hysteresis: f64,
+    /// A start's fuel, as seconds of idling (D44).
+    pub engine_start_idle_equivalent_s: f64,
 }
 
 /// Regenerative-braking strategy (section 6.2).
@@ -157,8 +166,17 @@ impl ControlSpec {
             }
             hybrid_section.within("bsfc_shape_exponent", hybrid.bsfc_shape_exponent, -20.0, 20.0)?;
             hybrid_section.within("charge_sustaining_soc", hybrid.charge_sustaining_soc, 0.0, 1.0)?;
-            hybrid_section.non_negative("engine_on_min_speed_mps", hybrid.engine_on_min_speed_mps)?;
-            hybrid_section.non_negative("engine_min_dwell_s", hybrid.engine_min_dwell_s)?;
+            hybrid_section.within("charge_sustaining_band", hybrid.charge_sustaining_band, 0.005, 0.5)?;
+            hybrid_section.plausible("charge_sustaining_power_w", hybrid.charge_sustaining_power_w, 0.0, 500_000.0)?;
+            hybrid_section.plausible("engine_on_min_speed_mps", hybrid.engine_on_min_speed_mps, 0.0, 50.0)?;
+            hybrid_section.plausible("engine_min_dwell_s", hybrid.engine_min_dwell_s, 0.0, 600.0)?;
+            hybrid_section.within("engine_on_off_hysteresis", hybrid.engine_on_off_hysteresis, 0.0, 1.0)?;
+            hybrid_section.plausible(
+                "engine_start_idle_equivalent_s",
+                hybrid.engine_start_idle_equivalent_s,
+                0.0,
+                120.0,
+            )?;
         }
         if let Some(regen) = &self.regen {
             let regen_section = Section::new("control.regen");

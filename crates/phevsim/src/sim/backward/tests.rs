@@ -127,14 +127,12 @@ fn ev_regeneration_raises_the_final_soc_and_off_leaves_it_to_the_friction_brakes
 }
 
 #[test]
-fn a_hybrid_mode_not_built_yet_is_refused_not_run_as_another() {
+fn blend_runs_backward() {
     let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
     spec.control.hybrid.as_mut().expect("hybrid").mode = HybridMode::Blend;
     let vehicle = Vehicle::from_spec(&spec).expect("valid");
-    let error = run_backward(&vehicle, &cruise(10.0, 10), None).expect_err("refused");
-    let message = error.to_string();
-    assert!(message.contains("control.hybrid.mode") && message.contains("pacifica-phev"), "{message}");
-    assert!(error.is_input_error());
+    let run = run_backward(&vehicle, &cruise(10.0, 10), None).expect("runs");
+    assert_eq!(run.unmet_time_s, 0.0);
 }
 
 #[test]

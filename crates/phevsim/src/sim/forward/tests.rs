@@ -93,3 +93,15 @@ fn a_run_reports_its_simulated_time_to_its_observer() {
         assert_eq!(progress.read(), (run, 5.0, 5.0));
     }
 }
+
+#[test]
+fn a_hybrid_mode_the_forward_run_cannot_drive_is_refused_not_run_as_another() {
+    let mut spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    spec.control.hybrid.as_mut().expect("hybrid").mode = crate::config::vehicle::HybridMode::Blend;
+    let vehicle = Vehicle::from_spec(&spec).expect("valid");
+    let cycle = DriveCycle::new("cruise", vec![0.0, 1.0], vec![10.0, 10.0], None).expect("valid");
+    let error = run_forward_cycle(&vehicle, &cycle, VehicleModel::Ers, &options(1.0), None).expect_err("refused");
+    let message = error.to_string();
+    assert!(message.contains("control.hybrid.mode") && message.contains("pacifica-phev"), "{message}");
+    assert!(error.is_input_error());
+}

@@ -8,17 +8,20 @@ mod components;
 
 pub use components::*;
 
+use crate::brakes::distribution::BrakingGeometry;
 use crate::brakes::BrakeParams;
 use crate::chassis::ChassisParams;
-use crate::config::vehicle::{DrivelineLayout, HybridMode, RegenStrategy, VehicleSpec};
+use crate::config::vehicle::{DrivelineLayout, HybridMode, HybridSpec, RegenStrategy, VehicleSpec};
 use crate::control::abs::Abs;
 use crate::control::driver::SpeedTracker;
+use crate::control::hybrid::{HybridController, OperatingMode};
+use crate::control::regen::{RegenController, RegenMode};
 use crate::cycle::RoadLoad;
 use crate::electric::{BusParams, PeakingSource};
 use crate::error::{Error, Result};
 use crate::tire::{lateral_set, longitudinal_set, CombinedSlip, TireParams};
 
-use super::{DrivenWheels, EngineDrive, MotorDrive, Powertrain};
+use super::{DrivenWheels, EngineDrive, HybridControls, MotorDrive, Powertrain};
 
 /// The quasi-static road load of this vehicle.
 pub fn road_load(spec: &VehicleSpec) -> RoadLoad {
@@ -181,8 +184,64 @@ pub fn powertrain(spec: &VehicleSpec) -> Result<Powertrain> {
         }
         DrivelineLayout::ThroughTheRoad => {
             let (motor, bus) = electric()?;
-            let mode = spec.control.hybrid.as_ref().map_or(HybridMode::Ev, |hybrid| hybrid.mode);
-            Powertrain::ThroughTheRoad { engine: engine()?, motor, bus, mode }
+            let engine = engine()?;
+            let hybrid = spec.control.hybrid.as_ref().ok_or_else(|| missing("control.hybrid"))?;
+            let controls = hybrid_controls(spec, hybrid, &engine, &bus);
+            Powertrain::ThroughTheRoad { engine, motor, bus, controls }
         }
     })
+}
+
+/// The regenerative-braking controller: the spec's strategy (hybrid when
+/// the spec has none) on the chassis's geometry, with the friction brakes'
+/// front share of torque per unit pressure as β.
+pub fn regen_controller(spec: &VehicleSpec) -> RegenController {
+    let regen = spec.control.regen.as_ref();
+    let brakes = brake_params(&spec.brakes);
+    let per_pressure = brakes.torque_per_pressure_nm_per_pa;
+    let total: f64 = per_pressure.iter().sum();
+    RegenController {
+        mode: match regen.map(|regen| regen.strategy) {
+            Some(RegenStrategy::Off) => RegenMode::Off,
+            Some(RegenStrategy::MotorOnly) => RegenMode::MotorOnly,
+            Some(RegenStrategy::Hybrid) | None => RegenMode::Hybrid,
+        },
+        geometry: BrakingGeometry {
+            mass_kg: spec.chassis.mass_kg,
+            cg_to_front_axle_m: spec.chassis.cg_to_front_axle_m,
+            cg_to_rear_axle_m: spec.chassis.cg_to_rear_axle_m,
+            cg_height_m: spec.chassis.cg_height_m,
+        },
+        friction_front_share: (per_pressure[0] + per_pressure[1]) / total,
+        design_adhesion: regen.map_or(0.8, |regen| regen.design_adhesion_coefficient),
+    }
+}
+
+/// The supervisor, the regenerative brake and the engine constants they use.
+fn hybrid_controls(spec: &VehicleSpec, hybrid: &HybridSpec, engine: &EngineDrive, bus: &BusParams) -> HybridControls {
+    let idle = engine.engine.idle_speed_radps;
+    let idle_fuel = engine.engine.fuel_rate_kg_per_s(idle, 0.0);
+    HybridControls {
+        supervisor: HybridController {
+            mode: match hybrid.mode {
+                HybridMode::Ev => OperatingMode::Ev,
+                HybridMode::Blend => OperatingMode::Blend,
+                HybridMode::ChargeSustaining => OperatingMode::ChargeSustaining,
+            },
+            battery_weight: hybrid.bsfc_battery_weight,
+            ultracapacitor_weight: hybrid.bsfc_ultracapacitor_weight,
+            shape_exponent: hybrid.bsfc_shape_exponent,
+            charge_sustaining_soc: hybrid.charge_sustaining_soc,
+            ev_depletion_soc: bus.battery.soc_min,
+            charge_sustaining_band: hybrid.charge_sustaining_band,
+            charging_power_w: hybrid.charge_sustaining_power_w,
+            engine_on_min_speed_mps: hybrid.engine_on_min_speed_mps,
+            engine_min_on_s: hybrid.engine_min_dwell_s,
+            engine_min_off_s: hybrid.engine_min_dwell_s,
+            on_off_hysteresis: hybrid.engine_on_off_hysteresis,
+        },
+        regen: regen_controller(spec),
+        best_bsfc_kg_per_j: engine.engine.best_efficiency_point().2,
+        engine_start_fuel_kg: idle_fuel * hybrid.engine_start_idle_equivalent_s,
+    }
 }

@@ -1,0 +1,340 @@
+//! The integrated hybrid controller (thesis section 6.1) of the
+//! through-the-road hybrid: engine on the front axle, motor on the rear.
+//! A pure tick over explicit state at the control period (or once per
+//! interval in the backward run).
+//!
+//! - **The request** is eq. 6.1: T_req = Throttle·T_max, with T_max the
+//!   most both machines could give together. Here it is a force at the
+//!   ground, so that the two axles add.
+//! - **Acceptable engine points** follow eq. 6.2: BSFC_max =
+//!   BSFC_min·(c1·SOC_bat + c2·SOC_uc)^c3 ([`HybridController::bsfc_ratio`]).
+//!   c3 < 0, so the tolerated BSFC grows as the SOCs fall (D44). The caller
+//!   turns BSFC_max into the band of ground forces the engine may give in
+//!   its gear, an [`EngineWindow`] (limits first, then the solve).
+//! - **The split.** While on, the engine gives the request within its
+//!   window and the motor the rest: it assists above the window and, below
+//!   it, absorbs the surplus as a generator (through the road) so that the
+//!   engine never runs where its BSFC is unacceptable. If the motor cannot
+//!   give its share, the engine gives more, up to full load (the driver
+//!   comes first).
+//! - **On/off** (section 6.1.1): on when an acceptable point exists within
+//!   the request (request ≥ window minimum·(1 + h)), when the motor alone
+//!   cannot meet the request, or in charge sustaining below the band; off
+//!   when none of these holds with the hysteresis h the other way, or
+//!   below the minimum speed. Each switch waits out a minimum time in the
+//!   state it leaves, except a start the motor's shortfall asks for.
+//! - **Modes.** EV runs the engine never, blend by eq. 6.2 with the SOCs;
+//!   EV mode latches into charge sustaining when the battery reaches its
+//!   SOC_min (the end of the all-electric range), blend when it reaches
+//!   `charge_sustaining_soc`. Charge sustaining (the thesis does not give
+//!   one; D44) uses eq. 6.2 with the battery's place in the band
+//!   [s* − Δ, s* + Δ] in place of its SOC, and below s* adds a charging
+//!   force that rises linearly to `charging_power_w`/v at s* − Δ.
+//!
+//! Signs: forces > 0 driving; the motor's < 0 generating.
+
+/// The supervisor's operating mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OperatingMode {
+    Ev,
+    Blend,
+    ChargeSustaining,
+}
+
+/// The controller's parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HybridController {
+    pub mode: OperatingMode,
+    /// c1, c2 and c3 of eq. 6.2.
+    pub battery_weight: f64,
+    pub ultracapacitor_weight: f64,
+    pub shape_exponent: f64,
+    /// s*: where blend's depletion ends and the SOC is held.
+    pub charge_sustaining_soc: f64,
+    /// Where EV mode's depletion ends: the battery's SOC_min.
+    pub ev_depletion_soc: f64,
+    /// Δ: the band's half-width.
+    pub charge_sustaining_band: f64,
+    /// The most the engine charges through the road, W.
+    pub charging_power_w: f64,
+    pub engine_on_min_speed_mps: f64,
+    pub engine_min_on_s: f64,
+    pub engine_min_off_s: f64,
+    /// h: relative hysteresis on the window's minimum.
+    pub on_off_hysteresis: f64,
+}
+
+/// The controller's discrete state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HybridState {
+    pub engine_on: bool,
+    pub time_in_state_s: f64,
+    /// Latched once a depleting mode reaches s*.
+    pub sustaining: bool,
+}
+
+/// The ground forces the engine may give in its present gear, N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineWindow {
+    /// Where its BSFC becomes acceptable (∞: nowhere).
+    pub acceptable_min_n: f64,
+    pub acceptable_max_n: f64,
+    pub full_load_n: f64,
+}
+
+/// What the controller reads each tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HybridObservation {
+    pub speed_mps: f64,
+    pub battery_soc: f64,
+    pub ultracapacitor_soc: f64,
+    /// Eq. 6.1's request at the ground, N (< 0: braking, the regenerative
+    /// controller's).
+    pub request_n: f64,
+    /// The most the motor can drive with and regenerate now, N, ≥ 0.
+    pub motor_drive_n: f64,
+    pub motor_regenerate_n: f64,
+    pub engine: EngineWindow,
+}
+
+/// The tick's command.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HybridCommand {
+    pub engine_on: bool,
+    /// The engine just started (its cost is the caller's to charge).
+    pub started: bool,
+    pub engine_n: f64,
+    pub motor_n: f64,
+}
+
+impl HybridController {
+    /// Whether charge depletion is over for this state.
+    fn sustaining(&self, state: &HybridState, battery_soc: f64) -> bool {
+        let depleted = match self.mode {
+            OperatingMode::ChargeSustaining => true,
+            OperatingMode::Ev => battery_soc <= self.ev_depletion_soc,
+            OperatingMode::Blend => battery_soc <= self.charge_sustaining_soc,
+        };
+        depleted || state.sustaining
+    }
+
+    /// Eq. 6.2's BSFC_max/BSFC_min for this state (∞ is never returned:
+    /// the base is floored at 10⁻³).
+    pub fn bsfc_ratio(&self, state: &HybridState, battery_soc: f64, ultracapacitor_soc: f64) -> f64 {
+        let battery = if self.sustaining(state, battery_soc) { self.band_position(battery_soc) } else { battery_soc };
+        let base = self.battery_weight * battery + self.ultracapacitor_weight * ultracapacitor_soc;
+        base.max(1e-3).powf(self.shape_exponent)
+    }
+
+    /// The battery's place in the sustaining band, 0 at its foot, 1 at its top.
+    fn band_position(&self, battery_soc: f64) -> f64 {
+        let foot = self.charge_sustaining_soc - self.charge_sustaining_band;
+        ((battery_soc - foot) / (2.0 * self.charge_sustaining_band)).clamp(0.0, 1.0)
+    }
+
+    /// The charging force charge sustaining asks below s*, N.
+    fn charging_n(&self, battery_soc: f64, speed_mps: f64) -> f64 {
+        let deficit = ((self.charge_sustaining_soc - battery_soc) / self.charge_sustaining_band).clamp(0.0, 1.0);
+        deficit * self.charging_power_w / speed_mps.max(1.0)
+    }
+
+    /// One tick.
+    pub fn tick(
+        &self,
+        state: HybridState,
+        period_s: f64,
+        observation: &HybridObservation,
+    ) -> (HybridCommand, HybridState) {
+        let sustaining = self.sustaining(&state, observation.battery_soc);
+        let permitted = self.mode != OperatingMode::Ev || sustaining;
+        let request = observation.request_n;
+        let window = observation.engine;
+        let hysteresis = 1.0 + self.on_off_hysteresis;
+        let fast_enough = observation.speed_mps >= self.engine_on_min_speed_mps;
+        let short_of_motor = request > observation.motor_drive_n;
+        let must_charge =
+            sustaining && observation.battery_soc < self.charge_sustaining_soc - self.charge_sustaining_band;
+        let wants_on = permitted
+            && fast_enough
+            && (request >= window.acceptable_min_n * hysteresis || short_of_motor || must_charge);
+        let may_stay_on = permitted
+            && fast_enough
+            && (request >= window.acceptable_min_n / hysteresis
+                || short_of_motor
+                || (sustaining && observation.battery_soc < self.charge_sustaining_soc));
+        let dwell = if state.engine_on { self.engine_min_on_s } else { self.engine_min_off_s };
+        let waited = state.time_in_state_s >= dwell;
+        let engine_on = match (state.engine_on, waited) {
+            (false, true) => wants_on,
+            (false, false) => permitted && fast_enough && short_of_motor,
+            (true, true) => may_stay_on,
+            (true, false) => true,
+        };
+        let next = HybridState {
+            engine_on,
+            time_in_state_s: if engine_on == state.engine_on { state.time_in_state_s + period_s } else { 0.0 },
+            sustaining,
+        };
+        let mut command =
+            HybridCommand { engine_on, started: engine_on && !state.engine_on, ..HybridCommand::default() };
+        if !engine_on || request <= 0.0 {
+            command.motor_n = request.clamp(-observation.motor_regenerate_n, observation.motor_drive_n);
+            return (command, next);
+        }
+        let charging = if sustaining { self.charging_n(observation.battery_soc, observation.speed_mps) } else { 0.0 };
+        let upper = window.acceptable_max_n.min(window.full_load_n);
+        let lower = window.acceptable_min_n.min(upper);
+        // The engine within its window; the motor takes the difference.
+        let engine = (request + charging).clamp(lower, upper);
+        let motor = (request - engine).clamp(-observation.motor_regenerate_n, observation.motor_drive_n);
+        // What the motor cannot give, the engine does, up to full load.
+        let engine = (request - motor).clamp(0.0, window.full_load_n.max(0.0));
+        command.engine_n = engine;
+        command.motor_n = motor;
+        (command, next)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn controller(mode: OperatingMode) -> HybridController {
+        HybridController {
+            mode,
+            battery_weight: 0.294,
+            ultracapacitor_weight: 0.706,
+            shape_exponent: -1.5,
+            charge_sustaining_soc: 0.3,
+            ev_depletion_soc: 0.2,
+            charge_sustaining_band: 0.05,
+            charging_power_w: 10_000.0,
+            engine_on_min_speed_mps: 3.0,
+            engine_min_on_s: 2.0,
+            engine_min_off_s: 2.0,
+            on_off_hysteresis: 0.1,
+        }
+    }
+
+    const WINDOW: EngineWindow =
+        EngineWindow { acceptable_min_n: 2000.0, acceptable_max_n: 6000.0, full_load_n: 8000.0 };
+
+    fn observe(request_n: f64, battery_soc: f64) -> HybridObservation {
+        HybridObservation {
+            speed_mps: 15.0,
+            battery_soc,
+            ultracapacitor_soc: 1.0,
+            request_n,
+            motor_drive_n: 5000.0,
+            motor_regenerate_n: 5000.0,
+            engine: WINDOW,
+        }
+    }
+
+    /// Ticks `count` times at 10 ms from `state`.
+    fn run(
+        hybrid: &HybridController,
+        mut state: HybridState,
+        observation: &HybridObservation,
+        count: usize,
+    ) -> (HybridCommand, HybridState) {
+        let mut command = HybridCommand::default();
+        for _ in 0..count {
+            (command, state) = hybrid.tick(state, 0.01, observation);
+        }
+        (command, state)
+    }
+
+    #[test]
+    fn eq_6_2_tolerates_more_bsfc_as_the_socs_fall() {
+        let hybrid = controller(OperatingMode::Blend);
+        let state = HybridState::default();
+        assert_relative_eq!(hybrid.bsfc_ratio(&state, 1.0, 1.0), 1.0, max_relative = 1e-12);
+        let half = hybrid.bsfc_ratio(&state, 0.5, 0.5);
+        assert_relative_eq!(half, 0.5_f64.powf(-1.5), max_relative = 1e-12);
+        assert!(hybrid.bsfc_ratio(&state, 0.4, 1.0) > hybrid.bsfc_ratio(&state, 0.8, 1.0));
+    }
+
+    #[test]
+    fn ev_mode_never_starts_the_engine_until_it_latches_into_charge_sustaining() {
+        let ev = controller(OperatingMode::Ev);
+        let (command, state) = run(&ev, HybridState::default(), &observe(7000.0, 0.8), 500);
+        assert!(!command.engine_on);
+        assert_relative_eq!(command.motor_n, 5000.0);
+        // Below s* it still runs electrically: EV mode depletes to SOC_min.
+        let (command, state) = run(&ev, state, &observe(3000.0, 0.25), 300);
+        assert!(!state.sustaining && !command.engine_on);
+        let (_, state) = run(&ev, state, &observe(3000.0, 0.2), 1);
+        assert!(state.sustaining);
+        // Latched: back above SOC_min, it stays sustaining.
+        let (_, state) = run(&ev, state, &observe(3000.0, 0.31), 1);
+        assert!(state.sustaining);
+    }
+
+    #[test]
+    fn blend_splits_the_engine_within_its_window_and_the_motor_for_the_rest() {
+        let blend = controller(OperatingMode::Blend);
+        // Above the window: the engine at its top, the motor assists.
+        let (command, _) = run(&blend, HybridState::default(), &observe(7500.0, 0.8), 300);
+        assert!(command.engine_on);
+        assert_relative_eq!(command.engine_n, 6000.0);
+        assert_relative_eq!(command.motor_n, 1500.0);
+        // A request the motor cannot share: the engine past its window.
+        let strong = HybridObservation { motor_drive_n: 500.0, ..observe(7500.0, 0.8) };
+        let (command, _) = run(&blend, HybridState::default(), &strong, 1);
+        assert!(command.engine_on && command.started);
+        assert_relative_eq!(command.engine_n, 7000.0);
+        // Below the window's minimum, the engine stays off: all electric.
+        let (command, _) = run(&blend, HybridState::default(), &observe(1500.0, 0.8), 300);
+        assert!(!command.engine_on);
+        assert_relative_eq!(command.motor_n, 1500.0);
+    }
+
+    #[test]
+    fn on_off_has_hysteresis_and_minimum_times() {
+        let blend = controller(OperatingMode::Blend);
+        // 2100 N is inside the window but not past its minimum by h: stays off.
+        let (command, off) = run(&blend, HybridState::default(), &observe(2100.0, 0.8), 300);
+        assert!(!command.engine_on);
+        // 2300 N starts it once the minimum off time is over.
+        let (command, started) = run(&blend, off, &observe(2300.0, 0.8), 1);
+        assert!(command.engine_on && command.started);
+        // Back to 2100 N it stays on (the hysteresis).
+        let (command, _) = run(&blend, started, &observe(2100.0, 0.8), 300);
+        assert!(command.engine_on);
+        // At 500 N it waits out the 2 s minimum on time, the motor absorbing
+        // the surplus so that the engine stays at its window's minimum.
+        let (command, _) = run(&blend, started, &observe(500.0, 0.8), 150);
+        assert!(command.engine_on);
+        assert_relative_eq!(command.engine_n, 2000.0);
+        assert_relative_eq!(command.motor_n, -1500.0);
+        let (command, _) = run(&blend, started, &observe(500.0, 0.8), 210);
+        assert!(!command.engine_on);
+        // Below the minimum speed it stops too.
+        let slow = HybridObservation { speed_mps: 1.0, ..observe(4000.0, 0.8) };
+        let (command, _) = run(&blend, started, &slow, 210);
+        assert!(!command.engine_on);
+    }
+
+    #[test]
+    fn charge_sustaining_charges_below_the_set_point_and_not_above_it() {
+        let sustain = controller(OperatingMode::ChargeSustaining);
+        // At the band's foot the engine runs and charges at the full rate.
+        let (command, _) = run(&sustain, HybridState::default(), &observe(3000.0, 0.24), 300);
+        assert!(command.engine_on);
+        assert_relative_eq!(command.engine_n, 3000.0 + 10_000.0 / 15.0, max_relative = 1e-12);
+        assert!(command.motor_n < 0.0);
+        // Above s*, a light request is met electrically.
+        let (command, _) = run(&sustain, HybridState::default(), &observe(1000.0, 0.34), 300);
+        assert!(!command.engine_on);
+    }
+
+    #[test]
+    fn braking_requests_go_to_the_motor_within_its_regeneration() {
+        let blend = controller(OperatingMode::Blend);
+        let (command, _) = blend.tick(HybridState::default(), 0.01, &observe(-7000.0, 0.8));
+        assert_eq!(command.engine_n, 0.0);
+        assert_relative_eq!(command.motor_n, -5000.0);
+    }
+}

@@ -1,0 +1,164 @@
+//! The backward run of the through-the-road hybrid under its controls, in
+//! every mode. In each interval, from the cycle's request F = T_w/r:
+//! 1. limits: what the bus gives and takes, so what the motor can drive
+//!    with and regenerate; the gear, from the schedule at the request's
+//!    share of the engine's best wheel power; the engine's window in that
+//!    gear at eq. 6.2's tolerated BSFC;
+//! 2. the supervisor's tick (control::hybrid): engine on or off, and the
+//!    split of a driving request;
+//! 3. braking, the regenerative-braking controller (control::regen) shares
+//!    the demand between the motor and the friction brakes;
+//! 4. the motor's point is solved first; the engine gives the rest of a
+//!    driving request (with kick-down), so the two always add to the
+//!    request where they can; the bus meets the motor's power.
+//!
+//! An engine that is off burns nothing and is declutched; a start costs the
+//! controls' start fuel. Nothing here allocates after the recorder is made.
+
+use super::{account_motor, driving_with_kick_down, BackwardRecord, BackwardRun, ElectricalRun};
+use crate::control::hybrid::{HybridObservation, HybridState};
+use crate::control::shift_logic::ShiftState;
+use crate::cycle::{self, DriveCycle};
+use crate::electric::{BusAccounts, BusFlow, BusParams, BusState};
+use crate::vehicle::{motor_force_range_n, EngineDrive, HybridControls, MotorDrive, Vehicle};
+
+/// The hybrid's powertrain, borrowed from its vehicle.
+pub(super) struct Parts<'a> {
+    pub engine: &'a EngineDrive,
+    pub motor: &'a MotorDrive,
+    pub bus: &'a BusParams,
+    pub controls: &'a HybridControls,
+}
+
+pub(super) fn through_the_road(
+    vehicle: &Vehicle,
+    parts: &Parts<'_>,
+    start: BusState,
+    drive_cycle: &DriveCycle,
+    run: &mut BackwardRun,
+) {
+    let Parts { engine, motor, bus, controls } = *parts;
+    let radius = motor.rolling_radius_m;
+    let mut state = start;
+    let mut shift = ShiftState::default();
+    let mut supervisor = HybridState::default();
+    let mut electrical = ElectricalRun {
+        start,
+        end: start,
+        accounts: BusAccounts::default(),
+        motor_air_gap_work_j: 0.0,
+        motor_loss_j: 0.0,
+    };
+    for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
+        let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
+        let request_n = if speed > 0.0 { interval.wheel_power_w / speed } else { 0.0 };
+        let wheel_radps = speed / radius;
+        let limits = bus.limits(&state, step);
+        let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, wheel_radps, &limits);
+        let pedal = (interval.wheel_power_w / engine.available_wheel_power_w(speed)).clamp(0.0, 1.0);
+        shift = engine.schedule.tick(shift, step, speed, pedal);
+        let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
+        let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
+        let observation = HybridObservation {
+            speed_mps: speed,
+            battery_soc,
+            ultracapacitor_soc,
+            request_n,
+            motor_drive_n,
+            motor_regenerate_n,
+            engine: controls.engine_window(engine, shift.gear, speed, ratio),
+        };
+        let (command, next) = controls.supervisor.tick(supervisor, step, &observation);
+        supervisor = next;
+        let motor_target_n = if request_n < 0.0 {
+            -controls.regen.split(-request_n, motor_regenerate_n).regenerative_n
+        } else {
+            command.motor_n
+        };
+        // The rear tires slip by the motor's force, the front by the engine's.
+        let rear_slip = vehicle.slip_ratio(&motor.wheels, motor_target_n, acceleration);
+        let motor_point = motor.backward(motor_target_n * radius, speed * (1.0 + rear_slip), acceleration, &limits);
+        let motor_n = motor_point.wheel_torque_nm / radius;
+        let engine_n = if command.engine_on { (request_n - motor_n).max(0.0) } else { 0.0 };
+        let engine_point = match (command.engine_on, engine_n > 0.0) {
+            (false, _) => None,
+            (true, true) => {
+                let front_slip = vehicle.slip_ratio(&engine.wheels, engine_n, acceleration);
+                let wheel_speed = speed * (1.0 + front_slip);
+                Some(driving_with_kick_down(engine, &mut shift, engine_n * radius, wheel_speed, acceleration))
+            }
+            (true, false) => Some(engine.not_driving(shift.gear, speed)),
+        };
+        let fuel_rate = engine_point
+            .map_or(0.0, |point| engine.engine.fuel_rate_kg_per_s(point.engine_speed_radps, point.engine_torque_nm));
+        run.fuel_kg += fuel_rate * step + if command.started { controls.engine_start_fuel_kg } else { 0.0 };
+        if command.engine_on {
+            run.engine_on_time_s += step;
+        }
+        if command.started {
+            run.engine_starts_count += 1;
+        }
+        if let Some(point) = engine_point {
+            let power = point.engine_torque_nm * point.engine_speed_radps;
+            if power > 0.0 {
+                run.engine_work_j += power * step;
+                run.fuel_energy_j += fuel_rate * step * engine.engine.lower_heating_value_j_per_kg;
+            }
+        }
+        let flow = if motor_point.electrical_power_w == 0.0 {
+            BusFlow::default()
+        } else {
+            bus.split(&state, &limits, motor_point.electrical_power_w)
+        };
+        // Braking the motor does not take goes to the friction brakes.
+        let braking_n = (-request_n).max(0.0);
+        let regenerative_n = (-motor_n).clamp(0.0, braking_n);
+        let friction_power = (braking_n - regenerative_n) * speed;
+        let engine_short = engine_point.is_some_and(|point| !point.met);
+        let motor_short = !command.engine_on && request_n > motor_n;
+        let shortfall_n = if engine_short || motor_short { (request_n - motor_n).max(0.0) } else { 0.0 };
+        let unmet_power =
+            if shortfall_n * speed > 1e-6 * interval.wheel_power_w.abs().max(1.0) { shortfall_n * speed } else { 0.0 };
+        if unmet_power > 0.0 || flow.unmet_power_w > 1e-6 {
+            run.unmet_time_s += step;
+        }
+        run.friction_brake_energy_j += friction_power * step;
+        run.regenerative_brake_energy_j += regenerative_n * speed * step;
+        account_motor(&mut electrical, &motor_point, &flow, step);
+        state = bus.advance(&state, &flow, step, &mut electrical.accounts);
+        let (gear, engine_speed, engine_torque) = engine_point
+            .map_or((0.0, 0.0, 0.0), |point| (point.gear as f64, point.engine_speed_radps, point.engine_torque_nm));
+        run.records.record(
+            interval.start_time_s,
+            BackwardRecord {
+                speed_mps: speed,
+                acceleration_mps2: acceleration,
+                wheel_torque_nm: request_n * radius,
+                gear_index: gear,
+                engine_speed_radps: engine_speed,
+                engine_torque_nm: engine_torque,
+                throttle_fraction: engine_point.map_or(0.0, |point| engine.throttle_fraction(&point)),
+                converter_speed_ratio: engine_point.map_or(0.0, |point| point.speed_ratio),
+                fuel_rate_kg_per_s: fuel_rate,
+                fuel_used_kg: run.fuel_kg,
+                motor_speed_radps: motor_point.speed_radps,
+                motor_torque_nm: motor_point.torque_nm,
+                motor_electrical_power_w: motor_point.electrical_power_w,
+                friction_brake_power_w: friction_power,
+                regenerative_brake_power_w: regenerative_n * speed,
+                resistor_power_w: flow.resistor_power_w,
+                engine_on_flag: if command.engine_on { 1.0 } else { 0.0 },
+                unmet_power_w: unmet_power.max(flow.unmet_power_w),
+                battery_soc: state.battery.soc,
+                ultracapacitor_soc: state.ultracapacitor_soc(bus),
+                battery_current_a: flow.battery_current_a,
+                battery_power_w: flow.battery_power_w,
+                ultracapacitor_current_a: flow.ultracapacitor_current_a,
+                distance_m: run.distance_m,
+            },
+        );
+        run.distance_m += speed * step;
+    }
+    electrical.end = state;
+    run.electrical = Some(electrical);
+}

@@ -1,0 +1,82 @@
+//! The through-the-road hybrid's controls, assembled: the supervisor
+//! (control::hybrid), the regenerative-braking controller (control::regen)
+//! and what they need of the engine's map. Its methods turn the engine's
+//! driveline into the supervisor's limits: the band of ground forces its
+//! BSFC allows in a gear (eq. 6.2), and the motor's into what it can drive
+//! and regenerate now.
+//!
+//! Forces at the ground, N; a gear's force is T·i·η/r at the engine speed
+//! the gear gives the road speed (idle at least).
+
+use super::{EngineDrive, MotorDrive};
+use crate::control::hybrid::{EngineWindow, HybridController};
+use crate::control::regen::RegenController;
+use crate::electric::BusLimits;
+
+/// The hybrid's controllers and their constants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HybridControls {
+    pub supervisor: HybridController,
+    pub regen: RegenController,
+    /// BSFC_min of eq. 6.2: the map's best, kg/J.
+    pub best_bsfc_kg_per_j: f64,
+    /// Fuel a start costs, kg.
+    pub engine_start_fuel_kg: f64,
+}
+
+impl HybridControls {
+    /// The engine's window in `gear` at `speed_mps` for a tolerated BSFC of
+    /// `bsfc_ratio`·BSFC_min.
+    pub fn engine_window(&self, drive: &EngineDrive, gear: usize, speed_mps: f64, bsfc_ratio: f64) -> EngineWindow {
+        let (engine, transmission) = (&drive.engine, &drive.transmission);
+        let ratio = transmission.overall_ratio(gear);
+        let engine_radps = (speed_mps / drive.rolling_radius_m * ratio).max(engine.idle_speed_radps);
+        let to_force = ratio * transmission.efficiency / drive.rolling_radius_m;
+        if engine_radps > engine.redline_radps {
+            return EngineWindow { acceptable_min_n: f64::INFINITY, acceptable_max_n: 0.0, full_load_n: 0.0 };
+        }
+        let full_load_n = engine.full_load_torque_nm(engine_radps) * to_force;
+        match engine.torque_band_within_bsfc_nm(engine_radps, bsfc_ratio * self.best_bsfc_kg_per_j) {
+            Some((low, high)) => {
+                EngineWindow { acceptable_min_n: low * to_force, acceptable_max_n: high * to_force, full_load_n }
+            }
+            None => EngineWindow { acceptable_min_n: f64::INFINITY, acceptable_max_n: 0.0, full_load_n },
+        }
+    }
+}
+
+/// The most the motor can drive with and regenerate at the ground now, N,
+/// both ≥ 0 (regeneration 0 below its minimum speed or switched off).
+pub fn motor_force_range_n(drive: &MotorDrive, speed_mps: f64, wheel_radps: f64, limits: &BusLimits) -> (f64, f64) {
+    let speed_radps = drive.motor_speed_radps(wheel_radps);
+    let (most_braking, most_driving) = drive.torque_range_nm(speed_radps, limits);
+    let radius = drive.rolling_radius_m;
+    let drive_n = (drive.wheel_torque_nm(most_driving, speed_radps) / radius).max(0.0);
+    let regenerate_n = if drive.may_regenerate(speed_mps) {
+        (-drive.wheel_torque_nm(most_braking, speed_radps) / radius).max(0.0)
+    } else {
+        0.0
+    };
+    (drive_n, regenerate_n)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::vehicle::{Powertrain, Vehicle};
+
+    #[test]
+    fn the_window_narrows_to_nothing_at_full_charge_and_widens_as_the_tolerance_grows() {
+        let vehicle = Vehicle::builtin("pacifica-phev").expect("builds");
+        let Powertrain::ThroughTheRoad { engine, controls, .. } = &vehicle.powertrain else { panic!("a hybrid") };
+        // 3rd gear at 20 m/s: about 1900 rpm, short of the best point's speed.
+        let strict = controls.engine_window(engine, 3, 20.0, 1.0);
+        assert!(strict.acceptable_min_n.is_infinite(), "{strict:?}");
+        let loose = controls.engine_window(engine, 3, 20.0, 1.3);
+        let looser = controls.engine_window(engine, 3, 20.0, 2.0);
+        assert!(loose.acceptable_min_n.is_finite() && looser.acceptable_min_n < loose.acceptable_min_n);
+        assert_eq!(loose.acceptable_max_n, loose.full_load_n);
+        // Past the redline in 1st: no window and no force.
+        let over = controls.engine_window(engine, 1, 40.0, 2.0);
+        assert_eq!(over.full_load_n, 0.0);
+    }
+}
