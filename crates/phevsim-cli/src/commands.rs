@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use phevsim::chassis::VehicleModel;
 use phevsim::config::scenario::Scenario;
-use phevsim::config::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
+use phevsim::config::vehicle::{HybridMode, VehicleSpec, DEFAULT_VEHICLE};
 use phevsim::cycle::{self, CycleReport, ReportConvention};
 use phevsim::results::StagedOutput;
 use phevsim::solver::RunProgress;
@@ -66,6 +66,10 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = DriveFormat::Table)]
         format: DriveFormat,
+        /// A hybrid's operating mode, in place of its spec's
+        /// `control.hybrid.mode` (the forward run drives `ev` only).
+        #[arg(long, value_enum)]
+        hybrid_mode: Option<HybridModeArg>,
     },
     /// Drive cycles: list the built-ins, print statistics.
     Cycle {
@@ -170,6 +174,23 @@ enum Mode {
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
+enum HybridModeArg {
+    Ev,
+    Blend,
+    ChargeSustaining,
+}
+
+impl From<HybridModeArg> for HybridMode {
+    fn from(mode: HybridModeArg) -> Self {
+        match mode {
+            HybridModeArg::Ev => HybridMode::Ev,
+            HybridModeArg::Blend => HybridMode::Blend,
+            HybridModeArg::ChargeSustaining => HybridMode::ChargeSustaining,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
 enum Model {
     Ers,
     Longitudinal,
@@ -237,7 +258,7 @@ fn with_progress<T>(message: &str, work: impl FnOnce(Arc<RunProgress>) -> T) -> 
 
 pub fn run(cli: Cli) -> Result<ExitCode> {
     let text = match cli.command {
-        Command::Drive { vehicle, cycle, mode, model, out, force, format } => {
+        Command::Drive { vehicle, cycle, mode, model, out, force, format, hybrid_mode } => {
             let model = match model {
                 Model::Ers => VehicleModel::Ers,
                 Model::Longitudinal => VehicleModel::Longitudinal,
@@ -247,7 +268,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 Mode::Forward => RunMode::Forward(model),
             };
             with_progress(&format!("{vehicle} over {cycle}"), |progress| {
-                drive(&vehicle, &cycle, mode, out, force, format, progress)
+                drive(&vehicle, &cycle, (mode, hybrid_mode.map(HybridMode::from)), out, force, format, progress)
             })?
         }
         Command::Cycle { command } => match command {
@@ -293,13 +314,17 @@ fn print_all(text: &str) -> Result<()> {
 fn drive(
     vehicle: &str,
     cycle_name: &str,
-    mode: RunMode,
+    (mode, hybrid_mode): (RunMode, Option<HybridMode>),
     out: Option<PathBuf>,
     force: bool,
     format: DriveFormat,
     progress: Arc<RunProgress>,
 ) -> Result<String> {
     let spec = VehicleSpec::resolve(vehicle)?;
+    let spec = match hybrid_mode {
+        Some(hybrid_mode) => spec.with_hybrid_mode(hybrid_mode),
+        None => spec,
+    };
     let drive_cycle = cycle::resolve(cycle_name)?;
     let staged = out.as_deref().map(|out| StagedOutput::begin(out, force)).transpose()?;
     let outcome = study::drive(&spec, &drive_cycle, mode, Some(progress))?;

@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::vehicle::{VehicleSpec, DEFAULT_VEHICLE};
+use super::vehicle::{HybridMode, VehicleSpec, DEFAULT_VEHICLE};
 use crate::chassis::VehicleModel;
 use crate::control::prescribed::TorqueSchedule;
 use crate::control::steer::SteerInput;
@@ -71,6 +71,10 @@ pub struct ScenarioSpec {
     /// makes the tolerance absolute.
     #[serde(default)]
     pub analytic: BTreeMap<String, EmpiricalValue>,
+}
+
+fn default_hybrid_mode() -> HybridMode {
+    HybridMode::Blend
 }
 
 fn default_vehicle() -> String {
@@ -295,6 +299,17 @@ pub enum AnalysisSpec {
         #[serde(default = "default_acceleration_model")]
         model: ModelSpec,
     },
+    /// The through-the-road hybrid under its controls over the input cycle,
+    /// backward, in `mode`, from `[initial]`'s SOCs (default full): fuel,
+    /// engine-on time, electricity, the braking energy's split, battery
+    /// currents; beside `compare_vehicle`'s fuel (section 7.2).
+    HybridCycle {
+        #[serde(default = "default_hybrid_mode")]
+        mode: HybridMode,
+        /// A built-in vehicle whose backward fuel is reported beside.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        compare_vehicle: Option<String>,
+    },
     /// The input cycle driven forward by the PID driver through the
     /// conventional driveline, brakes and ABS (Tables 4.2–4.10).
     CycleForward {
@@ -354,6 +369,7 @@ impl AnalysisSpec {
             AnalysisSpec::CycleForward { .. } => "cycle-forward",
             AnalysisSpec::ElectricRange { .. } => "electric-range",
             AnalysisSpec::EvCycle { .. } => "ev-cycle",
+            AnalysisSpec::HybridCycle { .. } => "hybrid-cycle",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -393,6 +409,7 @@ impl AnalysisSpec {
                 | AnalysisSpec::CycleForward { .. }
                 | AnalysisSpec::ElectricRange { .. }
                 | AnalysisSpec::EvCycle { .. }
+                | AnalysisSpec::HybridCycle { .. }
         )
     }
 }
@@ -568,11 +585,11 @@ impl ScenarioSpec {
         {
             if let Some(soc) = soc {
                 initial.within(key, soc, 0.0, 1.0)?;
-                if !matches!(self.analysis, AnalysisSpec::EvCycle { .. }) {
+                if !matches!(self.analysis, AnalysisSpec::EvCycle { .. } | AnalysisSpec::HybridCycle { .. }) {
                     return Err(initial.fail(
                         key,
                         soc,
-                        &format!("only the ev-cycle analysis reads it, not {}", self.analysis.kind()),
+                        &format!("only the ev-cycle and hybrid-cycle analyses read it, not {}", self.analysis.kind()),
                     ));
                 }
             }
@@ -697,7 +714,8 @@ impl ScenarioSpec {
             | AnalysisSpec::MotorMap {}
             | AnalysisSpec::CycleFuel {}
             | AnalysisSpec::CycleForward { .. }
-            | AnalysisSpec::EvCycle { .. } => {}
+            | AnalysisSpec::EvCycle { .. }
+            | AnalysisSpec::HybridCycle { .. } => {}
             AnalysisSpec::ElectricRange { max_repeats } => {
                 if !(1..=1000).contains(max_repeats) {
                     return Err(section.fail("max_repeats", max_repeats, "must be in [1, 1000]"));
@@ -822,7 +840,10 @@ distance_km = { value = 11.99, tolerance = 0.005 }
         let message = parse(&format!("{VALID}[initial]\nspeed_mps = 10.0\n")).unwrap_err().to_string();
         assert!(message.starts_with("initial.speed_mps = 10: no analysis reads it"), "{message}");
         let message = parse(&format!("{VALID}[initial]\nbattery_soc = 0.7\n")).unwrap_err().to_string();
-        assert!(message.contains("only the ev-cycle analysis reads it, not cycle-statistics"), "{message}");
+        assert!(
+            message.contains("only the ev-cycle and hybrid-cycle analyses read it, not cycle-statistics"),
+            "{message}"
+        );
         let ev = VALID.replace("kind = \"cycle-statistics\"\nconvention = \"thesis\"", "kind = \"ev-cycle\"");
         let ev = ev.replace("[thesis]\ndistance_km = { value = 11.99, tolerance = 0.005 }\n", "");
         parse(&format!("{ev}[initial]\nbattery_soc = 0.7\n")).expect("ev-cycle reads the SOC");

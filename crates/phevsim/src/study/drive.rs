@@ -96,7 +96,15 @@ pub fn drive(
                 ("fuel_energy_kwh".into(), units::kwh_from_j(run.fuel_kg * spec.fuel_lower_heating_value_j_per_kg())),
                 ("friction_brake_energy_kwh".into(), units::kwh_from_j(run.friction_brake_energy_j)),
             ]);
+            if matches!(vehicle.powertrain, crate::vehicle::Powertrain::ThroughTheRoad { .. }) {
+                metrics.extend([
+                    ("engine_on_time_s".into(), run.engine_on_time_s),
+                    ("engine_starts_count".into(), f64::from(run.engine_starts_count)),
+                ]);
+            }
             if let Some(electrical) = &run.electrical {
+                metrics
+                    .push(("regenerative_brake_energy_kwh".into(), units::kwh_from_j(run.regenerative_brake_energy_j)));
                 electrical_metrics(&vehicle, electrical, run.distance_m, &mut metrics);
             }
             DriveRun::Backward(Box::new(run))

@@ -17,6 +17,7 @@ mod energy_balance;
 mod engine_map;
 mod ev_cycle;
 mod forward_cycle;
+mod hybrid_cycle;
 mod lane_change;
 mod motor_map;
 mod report;
@@ -39,7 +40,7 @@ pub use validation::{Tolerance, ValidationRow};
 use common::Outcome;
 
 use crate::config::scenario::{AnalysisSpec, Scenario};
-use crate::config::vehicle::VehicleSpec;
+use crate::config::vehicle::{HybridMode, VehicleSpec};
 use crate::error::{Error, Result};
 use crate::results::{write_json, History, Metrics};
 
@@ -67,6 +68,7 @@ pub fn declared_metrics(analysis: &AnalysisSpec) -> Vec<String> {
         AnalysisSpec::CycleFuel {} => cycle_fuel::METRICS.map(String::from).to_vec(),
         AnalysisSpec::ElectricRange { .. } => electric_range::METRICS.map(String::from).to_vec(),
         AnalysisSpec::EvCycle { .. } => ev_cycle::METRICS.map(String::from).to_vec(),
+        AnalysisSpec::HybridCycle { compare_vehicle, .. } => hybrid_cycle::metrics(compare_vehicle.is_some()),
         AnalysisSpec::TireCurves { loads_n, .. } => tire_curves::metrics(loads_n),
         AnalysisSpec::CoastDown { .. } => dynamic(&coast_down::METRICS),
         AnalysisSpec::SteadyCornering { .. } => dynamic(&steady_cornering::METRICS),
@@ -134,7 +136,12 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
         AnalysisSpec::BatteryTables {} => battery_tables::run(scenario, vehicle, out_dir),
         AnalysisSpec::MotorMap {} => motor_map::run(scenario, vehicle, out_dir),
         AnalysisSpec::CycleFuel {} => cycle_fuel::run(scenario, vehicle, out_dir),
-        AnalysisSpec::ElectricRange { max_repeats } => electric_range::run(scenario, vehicle, *max_repeats, out_dir),
+        AnalysisSpec::HybridCycle { mode, compare_vehicle } => {
+            hybrid_cycle::run(scenario, &vehicle.with_hybrid_mode(*mode), compare_vehicle.as_deref(), out_dir)
+        }
+        AnalysisSpec::ElectricRange { max_repeats } => {
+            electric_range::run(scenario, &vehicle.with_hybrid_mode(HybridMode::Ev), *max_repeats, out_dir)
+        }
         AnalysisSpec::TireCurves { loads_n, longitudinal_coefficients } => {
             tire_curves::tire_curves(scenario, vehicle, loads_n, longitudinal_coefficients.as_deref(), out_dir)
         }
@@ -156,7 +163,9 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
         }
         AnalysisSpec::DoubleLaneChange { .. } => lane_change::run(scenario, vehicle, out_dir),
         AnalysisSpec::CycleForward { model } => forward_cycle::run(scenario, vehicle, (*model).into(), out_dir),
-        AnalysisSpec::EvCycle { model } => ev_cycle::run(scenario, vehicle, (*model).into(), out_dir),
+        AnalysisSpec::EvCycle { model } => {
+            ev_cycle::run(scenario, &vehicle.with_hybrid_mode(HybridMode::Ev), (*model).into(), out_dir)
+        }
         AnalysisSpec::StoppingDistance { model, initial_speed_mps, duration_s, abs } => {
             stopping::run(scenario, vehicle, (*model).into(), *initial_speed_mps, *duration_s, *abs, out_dir)
         }

@@ -222,6 +222,16 @@ impl VehicleSpec {
 
     /// The fuel's density, kg/L (isooctane's for a vehicle without an engine,
     /// which burns none).
+    /// This spec with its hybrid supervisor in `mode` (unchanged without
+    /// one): the analyses that define a mode, such as EV driving, use it.
+    pub fn with_hybrid_mode(&self, mode: HybridMode) -> Self {
+        let mut spec = self.clone();
+        if let Some(hybrid) = spec.control.hybrid.as_mut() {
+            hybrid.mode = mode;
+        }
+        spec
+    }
+
     pub fn fuel_density_kg_per_l(&self) -> f64 {
         self.engine.as_ref().map_or(crate::units::ISOOCTANE_DENSITY_KG_PER_L, |engine| engine.fuel_density_kg_per_l)
     }
