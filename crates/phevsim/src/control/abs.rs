@@ -58,16 +58,21 @@ impl Abs {
         &self,
         wheels: [AbsWheel; 4],
         period_s: f64,
-        demand_pa: f64,
+        demand_pa: &[f64; 4],
         slip_ratio: &[f64; 4],
         pressure_pa: &[f64; 4],
         vehicle_speed_mps: f64,
     ) -> [AbsWheel; 4] {
         if !self.enabled || vehicle_speed_mps < self.min_speed_mps {
-            return [AbsWheel { phase: AbsPhase::Apply, command_pa: demand_pa, lock_pressure_pa: 0.0 }; 4];
+            return demand_pa.map(|demand| AbsWheel {
+                phase: AbsPhase::Apply,
+                command_pa: demand,
+                lock_pressure_pa: 0.0,
+            });
         }
         let mut next = wheels;
         for (wheel, state) in next.iter_mut().enumerate() {
+            let demand_pa = demand_pa[wheel];
             let locking = slip_ratio[wheel] < -self.release_slip;
             match state.phase {
                 AbsPhase::Apply if locking => {
@@ -103,21 +108,21 @@ mod tests {
     fn a_locking_wheel_drops_to_part_of_its_lock_pressure_holds_then_ramps_back() {
         let line = [6.0e6; 4];
         let wheels = [AbsWheel::default(); 4];
-        let wheels = ABS.tick(wheels, 0.01, 8.0e6, &[-0.05; 4], &line, 20.0);
+        let wheels = ABS.tick(wheels, 0.01, &[8.0e6; 4], &[-0.05; 4], &line, 20.0);
         assert!(wheels.iter().all(|w| w.command_pa == 8.0e6), "demand passes before any lock");
-        let wheels = ABS.tick(wheels, 0.01, 8.0e6, &[-0.05, -0.2, -0.1, 0.0], &line, 20.0);
+        let wheels = ABS.tick(wheels, 0.01, &[8.0e6; 4], &[-0.05, -0.2, -0.1, 0.0], &line, 20.0);
         assert_eq!(wheels[1].phase, AbsPhase::Release);
         assert_eq!(wheels[1].command_pa, 0.7 * 6.0e6, "70 % of the line pressure it locked at");
         assert_eq!(wheels[0].command_pa, 8.0e6);
         // Still locking: it keeps dropping with the line pressure.
-        let wheels = ABS.tick(wheels, 0.01, 8.0e6, &[-0.05, -0.2, -0.1, 0.0], &[5.0e6; 4], 20.0);
+        let wheels = ABS.tick(wheels, 0.01, &[8.0e6; 4], &[-0.05, -0.2, -0.1, 0.0], &[5.0e6; 4], 20.0);
         assert_eq!(wheels[1].command_pa, 0.7 * 5.0e6);
         // In the hysteresis band the release holds...
-        let wheels = ABS.tick(wheels, 0.01, 8.0e6, &[-0.05, -0.1, -0.1, 0.0], &line, 20.0);
+        let wheels = ABS.tick(wheels, 0.01, &[8.0e6; 4], &[-0.05, -0.1, -0.1, 0.0], &line, 20.0);
         assert_eq!((wheels[1].phase, wheels[1].command_pa), (AbsPhase::Release, 0.7 * 5.0e6));
         // ...and past the re-apply slip the pressure ramps at 200 bar/s.
-        let wheels = ABS.tick(wheels, 0.01, 8.0e6, &[-0.05, -0.05, -0.1, 0.0], &line, 20.0);
-        let wheels = ABS.tick(wheels, 0.01, 8.0e6, &[-0.05, -0.05, -0.1, 0.0], &line, 20.0);
+        let wheels = ABS.tick(wheels, 0.01, &[8.0e6; 4], &[-0.05, -0.05, -0.1, 0.0], &line, 20.0);
+        let wheels = ABS.tick(wheels, 0.01, &[8.0e6; 4], &[-0.05, -0.05, -0.1, 0.0], &line, 20.0);
         assert_eq!(wheels[1].phase, AbsPhase::Apply);
         assert!((wheels[1].command_pa - (0.7 * 5.0e6 + 2.0e5)).abs() < 1e-6, "{}", wheels[1].command_pa);
     }
@@ -125,10 +130,10 @@ mod tests {
     #[test]
     fn below_its_speed_or_disabled_it_passes_the_demand_through() {
         let released = [AbsWheel { phase: AbsPhase::Release, command_pa: 1.0, lock_pressure_pa: 5.0 }; 4];
-        let wheels = ABS.tick(released, 0.01, 8.0e6, &[-0.9; 4], &[1.0e6; 4], 1.0);
+        let wheels = ABS.tick(released, 0.01, &[8.0e6; 4], &[-0.9; 4], &[1.0e6; 4], 1.0);
         assert!(wheels.iter().all(|w| w.command_pa == 8.0e6));
         let off = Abs { enabled: false, ..ABS };
-        let wheels = off.tick([AbsWheel::default(); 4], 0.01, 8.0e6, &[-0.9; 4], &[1.0e6; 4], 20.0);
+        let wheels = off.tick([AbsWheel::default(); 4], 0.01, &[8.0e6; 4], &[-0.9; 4], &[1.0e6; 4], 20.0);
         assert!(wheels.iter().all(|w| w.command_pa == 8.0e6));
     }
 }

@@ -124,7 +124,6 @@ pub struct BackwardRun {
 /// Runs `vehicle` backward over `drive_cycle`. `charge` sets where a
 /// hybrid's stored energy starts (default: full).
 pub fn run_backward(vehicle: &Vehicle, drive_cycle: &DriveCycle, charge: Option<InitialCharge>) -> Result<BackwardRun> {
-    vehicle.powertrain.check_supported(&vehicle.name, "backward")?;
     // One row per interval: record every one.
     let records = Recorder::new(drive_cycle.duration_s(), drive_cycle.shortest_step_s(), "cycle time step")?;
     let mut run = BackwardRun {

@@ -43,6 +43,8 @@ crate::record! {
         pub ultracapacitor_current_a: f64,
         /// Brake torque capacity over all four wheels.
         pub friction_brake_torque_nm: f64,
+        /// 1 while the engine runs (always, for a conventional car).
+        pub engine_on_flag: f64,
     }
 }
 
@@ -125,6 +127,9 @@ pub struct ForwardRun {
     pub powertrain: Recorder<PowertrainRecord>,
     pub fuel_kg: f64,
     pub abs_releases_count: u32,
+    /// Time the engine ran and its starts (hybrids; 0 otherwise).
+    pub engine_on_time_s: f64,
+    pub engine_starts_count: u32,
     /// Times of the up-shifts, s, in order.
     pub upshift_times_s: Vec<f64>,
     /// Σ brake torque capacity·|ω_wheel| over the run, J.
@@ -142,7 +147,51 @@ struct Workspace {
     brakes: BrakeSystem,
     upshift_times_s: Vec<f64>,
     friction_brake_energy_j: f64,
+    /// The hybrid supervisor's state and accounts.
+    hybrid: hybrid::HybridWork,
     row: PowertrainRecord,
+}
+
+/// Commands the motor's torque for one tick: the inverter holds the lagged
+/// torque inside the range; the bus meets its power over the tick.
+fn drive_motor(
+    work: &mut Workspace,
+    motor: &crate::vehicle::MotorDrive,
+    bus: &crate::electric::BusParams,
+    command_nm: f64,
+    speed_radps: f64,
+    limits: &crate::electric::BusLimits,
+    period_s: f64,
+) -> crate::vehicle::MotorOperatingPoint {
+    let (Some(bus_state), Some(electrical)) = (&mut work.bus, &mut work.electrical) else {
+        unreachable!("a vehicle with a motor has a bus")
+    };
+    let (lowest, highest) = motor.torque_range_nm(speed_radps, limits);
+    let lagged = motor.lagged(work.motor, command_nm, period_s).torque_nm.clamp(lowest, highest);
+    work.motor = MotorState { torque_nm: lagged };
+    let point = crate::vehicle::MotorOperatingPoint {
+        speed_radps,
+        torque_nm: lagged,
+        wheel_torque_nm: motor.wheel_torque_nm(lagged, speed_radps),
+        electrical_power_w: motor.motor.electrical_power_w(lagged, speed_radps),
+    };
+    let flow = if point.electrical_power_w == 0.0 {
+        crate::electric::BusFlow::default()
+    } else {
+        bus.split(bus_state, limits, point.electrical_power_w)
+    };
+    super::backward::account_motor(electrical, &point, &flow, period_s);
+    *bus_state = bus.advance(bus_state, &flow, period_s, &mut electrical.accounts);
+    electrical.end = *bus_state;
+    let row = &mut work.row;
+    row.motor_speed_radps = speed_radps;
+    row.motor_torque_nm = lagged;
+    row.motor_electrical_power_w = point.electrical_power_w;
+    row.battery_soc = bus_state.battery.soc;
+    row.ultracapacitor_soc = bus_state.ultracapacitor_soc(bus);
+    row.battery_current_a = flow.battery_current_a;
+    row.ultracapacitor_current_a = flow.ultracapacitor_current_a;
+    point
 }
 
 /// Drives `vehicle` on `model` under `driver` for the options' duration.
@@ -156,7 +205,6 @@ pub fn run_forward(
     initial_speed_mps: f64,
     charge: Option<InitialCharge>,
 ) -> Result<ForwardRun> {
-    vehicle.powertrain.check_supported(&vehicle.name, "forward")?;
     let mut plant = VehiclePlant::new(vehicle.chassis.clone(), vehicle.tire.clone(), model);
     let initial = plant.initial_state(initial_speed_mps);
     let period = options.control_period_s;
@@ -176,6 +224,7 @@ pub fn run_forward(
         brakes: BrakeSystem::new(&vehicle.brakes, vehicle.abs),
         upshift_times_s: Vec::with_capacity(engine.map_or(0, |drive| drive.transmission.gear_count())),
         friction_brake_energy_j: 0.0,
+        hybrid: hybrid::HybridWork::default(),
         row: PowertrainRecord::default(),
     };
     let full_brake_nm: f64 =
@@ -189,7 +238,7 @@ pub fn run_forward(
         let slip = [0, 1, 2, 3].map(|wheel| state[S::SLIP_RATIO + wheel]);
         let wheel_speeds = [0, 1, 2, 3].map(|wheel| state[S::WHEEL_SPEED + wheel]);
         let (drive_torque_nm, driveline_inertia_kgm2, friction_pedal) = match &vehicle.powertrain {
-            Powertrain::Conventional { .. } if command.neutral => ([0.0; 4], [0.0; 4], (-pedal).max(0.0)),
+            Powertrain::Conventional { .. } if command.neutral => ([0.0; 4], [0.0; 4], [(-pedal).max(0.0); 4]),
             Powertrain::Conventional { engine } => {
                 let driveline = work.driveline.as_mut().expect("a conventional vehicle has an engine");
                 let gear = driveline.state.shift.gear;
@@ -198,54 +247,33 @@ pub fn run_forward(
                     work.upshift_times_s.push(time_s);
                 }
                 work.row.gear_index = driveline.state.shift.gear as f64;
+                work.row.engine_on_flag = 1.0;
                 work.row.engine_speed_radps = driveline.state.engine.speed_radps;
                 work.row.engine_torque_nm = output.engine_torque_nm;
                 work.row.fuel_used_kg = driveline.state.fuel_kg;
                 (
                     engine.wheels.split(output.wheel_torque_nm),
                     engine.wheels.split(output.reflected_inertia_kgm2),
-                    (-pedal).max(0.0),
+                    [(-pedal).max(0.0); 4],
                 )
             }
-            Powertrain::Electric { motor, bus } | Powertrain::ThroughTheRoad { motor, bus, .. } => {
-                let (Some(bus_state), Some(electrical)) = (&mut work.bus, &mut work.electrical) else {
-                    unreachable!("a vehicle with a motor has a bus")
-                };
+            Powertrain::Electric { motor, bus } => {
                 let speed_radps = motor.motor_speed_radps(motor.wheels.speed_radps(state));
-                let limits = bus.limits(bus_state, period);
+                let limits = bus.limits(work.bus.as_ref().expect("a vehicle with a motor has a bus"), period);
                 let rear_abs = work.brakes.wheels[2..].iter().any(|wheel| wheel.phase == AbsPhase::Release);
                 let ev = if command.neutral {
                     crate::vehicle::EvCommand { torque_nm: 0.0, friction_pedal: (-pedal).max(0.0) }
                 } else {
                     motor.ev_command(pedal, speed_mps, speed_radps, &limits, full_brake_nm, rear_abs)
                 };
-                // The inverter holds the lagged torque inside the range.
-                let (lowest, highest) = motor.torque_range_nm(speed_radps, &limits);
-                let lagged = motor.lagged(work.motor, ev.torque_nm, period).torque_nm.clamp(lowest, highest);
-                work.motor = MotorState { torque_nm: lagged };
-                let point = crate::vehicle::MotorOperatingPoint {
-                    speed_radps,
-                    torque_nm: lagged,
-                    wheel_torque_nm: motor.wheel_torque_nm(lagged, speed_radps),
-                    electrical_power_w: motor.motor.electrical_power_w(lagged, speed_radps),
-                };
-                let flow = if point.electrical_power_w == 0.0 {
-                    crate::electric::BusFlow::default()
-                } else {
-                    bus.split(bus_state, &limits, point.electrical_power_w)
-                };
-                super::backward::account_motor(electrical, &point, &flow, period);
-                *bus_state = bus.advance(bus_state, &flow, period, &mut electrical.accounts);
-                electrical.end = *bus_state;
-                work.row.motor_speed_radps = speed_radps;
-                work.row.motor_torque_nm = lagged;
-                work.row.motor_electrical_power_w = point.electrical_power_w;
-                work.row.battery_soc = bus_state.battery.soc;
-                work.row.ultracapacitor_soc = bus_state.ultracapacitor_soc(bus);
-                work.row.battery_current_a = flow.battery_current_a;
-                work.row.ultracapacitor_current_a = flow.ultracapacitor_current_a;
+                let point = drive_motor(&mut work, motor, bus, ev.torque_nm, speed_radps, &limits, period);
                 let inertia = motor.reflected_inertia_kgm2();
-                (motor.wheels.split(point.wheel_torque_nm), motor.wheels.split(inertia), ev.friction_pedal)
+                (motor.wheels.split(point.wheel_torque_nm), motor.wheels.split(inertia), [ev.friction_pedal; 4])
+            }
+            Powertrain::ThroughTheRoad { engine, motor, bus, controls } => {
+                let parts = hybrid::Parts { vehicle, engine, motor, bus, controls, full_brake_nm };
+                let tick = hybrid::Tick { period_s: period, time_s, pedal, neutral: command.neutral, speed_mps, state };
+                hybrid::tick(&parts, &mut work, &tick)
             }
         };
         let brake_torque_nm = work.brakes.tick(period, friction_pedal, &slip, speed_mps);
@@ -265,7 +293,9 @@ pub fn run_forward(
     Ok(ForwardRun {
         run,
         powertrain: records,
-        fuel_kg: work.driveline.as_ref().map_or(0.0, |driveline| driveline.state.fuel_kg),
+        fuel_kg: work.driveline.as_ref().map_or(0.0, |driveline| driveline.state.fuel_kg) + work.hybrid.start_fuel_kg,
+        engine_on_time_s: work.hybrid.engine_on_time_s,
+        engine_starts_count: work.hybrid.engine_starts_count,
         abs_releases_count: work.brakes.releases_count,
         upshift_times_s: work.upshift_times_s,
         friction_brake_energy_j: work.friction_brake_energy_j,
@@ -285,6 +315,8 @@ pub fn run_forward_cycle(
     let mut driver = CycleDriver::new(vehicle, drive_cycle);
     run_forward(vehicle, &mut driver, model, options, drive_cycle.speed_mps()[0], charge)
 }
+
+mod hybrid;
 
 #[cfg(test)]
 mod tests;

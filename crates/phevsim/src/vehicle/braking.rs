@@ -26,12 +26,14 @@ impl BrakeSystem {
         }
     }
 
-    /// One tick: the brake torque capacity at each wheel, N·m, for a pedal
-    /// in [0, 1] (the share of the full line pressure). The torque over the
-    /// tick is that of the pressure its end reaches; the lag is five ticks.
-    pub fn tick(&mut self, period_s: f64, pedal: f64, slip_ratio: &[f64; 4], speed_mps: f64) -> [f64; 4] {
-        let demand = pedal.clamp(0.0, 1.0) * self.brakes.max_pressure_pa;
-        let next = self.abs.tick(self.wheels, period_s, demand, slip_ratio, &self.pressure.pressure_pa, speed_mps);
+    /// One tick: the brake torque capacity at each wheel, N·m, for each
+    /// wheel's pedal in [0, 1] (its share of the full line pressure; a
+    /// driver's pedal is the same at every wheel, a brake controller's may
+    /// differ by axle). The torque over the tick is that of the pressure
+    /// its end reaches; the lag is five ticks.
+    pub fn tick(&mut self, period_s: f64, pedal: [f64; 4], slip_ratio: &[f64; 4], speed_mps: f64) -> [f64; 4] {
+        let demand = pedal.map(|share| share.clamp(0.0, 1.0) * self.brakes.max_pressure_pa);
+        let next = self.abs.tick(self.wheels, period_s, &demand, slip_ratio, &self.pressure.pressure_pa, speed_mps);
         self.releases_count += next
             .iter()
             .zip(&self.wheels)

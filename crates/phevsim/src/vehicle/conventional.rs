@@ -100,6 +100,38 @@ impl ConventionalDriveline {
         }
     }
 
+    /// The engine started: it turns at idle (the starter's work is the
+    /// start's fuel, vehicle::HybridControls), the gear engaged as scheduled.
+    pub fn start(&mut self) {
+        self.state.engine.speed_radps = self.drive.engine.idle_speed_radps;
+        self.state.shift_remaining_s = 0.0;
+    }
+
+    /// A tick with the engine off and declutched: the shift logic follows
+    /// the road speed (so the gear is ready for a start), nothing turns
+    /// with the wheels, and no fuel burns.
+    pub fn tick_off(&mut self, period_s: f64, wheel_radps: f64, vehicle_speed_mps: f64) -> DriveOutput {
+        self.state.shift = self.drive.schedule.tick(self.state.shift, period_s, vehicle_speed_mps, 0.0);
+        self.state.engine.speed_radps = 0.0;
+        self.state.shift_remaining_s = 0.0;
+        self.state.turbine_speed_radps =
+            wheel_radps.max(0.0) * self.drive.transmission.overall_ratio(self.state.shift.gear);
+        DriveOutput::default()
+    }
+
+    /// The throttle that asks the engine, at its present speed, for the
+    /// torque that puts `wheel_force_n` on the road in the present gear
+    /// through a coupled converter (the inverse of
+    /// `EngineParams::torque_at_throttle_nm`), in [0, 1].
+    pub fn throttle_for_force(&self, wheel_force_n: f64) -> f64 {
+        let drive = &self.drive;
+        let ratio = drive.transmission.overall_ratio(self.state.shift.gear);
+        let torque = wheel_force_n * drive.rolling_radius_m / (ratio * drive.transmission.efficiency);
+        let speed = self.state.engine.speed_radps.max(drive.engine.idle_speed_radps);
+        let friction = drive.engine.friction_torque_nm(speed);
+        ((torque + friction) / (drive.engine.full_load_torque_nm(speed) + friction)).clamp(0.0, 1.0)
+    }
+
     /// Advances one control tick of `period_s`.
     pub fn tick(&mut self, period_s: f64, throttle: f64, wheel_radps: f64, vehicle_speed_mps: f64) -> DriveOutput {
         let previous_gear = self.state.shift.gear;

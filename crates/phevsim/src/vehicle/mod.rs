@@ -30,10 +30,9 @@ use crate::chassis::{ChassisParams, StateIndex as S};
 use crate::config::vehicle::{DrivelineLayout, VehicleSpec};
 use crate::control::abs::Abs;
 use crate::control::driver::SpeedTracker;
-use crate::control::hybrid::OperatingMode;
 use crate::cycle::RoadLoad;
 use crate::electric::BusParams;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::tire::TireParams;
 
 /// The wheels one machine drives, each with its share of the machine's
@@ -113,31 +112,6 @@ impl Powertrain {
         match self {
             Powertrain::Conventional { engine } | Powertrain::ThroughTheRoad { engine, .. } => Some(engine),
             Powertrain::Electric { .. } => None,
-        }
-    }
-
-    /// Refuses a hybrid operating mode the forward run cannot drive yet: a
-    /// spec is never run silently as another vehicle. The backward run
-    /// drives every mode.
-    pub fn check_supported(&self, vehicle: &str, analysis: &str) -> Result<()> {
-        match self {
-            Powertrain::ThroughTheRoad { controls, .. }
-                if analysis == "forward" && controls.supervisor.mode != OperatingMode::Ev =>
-            {
-                let mode = match controls.supervisor.mode {
-                    OperatingMode::Blend => "blend",
-                    _ => "charge-sustaining",
-                };
-                Err(Error::invalid(
-                    "control.hybrid.mode",
-                    format!("\"{mode}\""),
-                    format!(
-                        "vehicle {vehicle}: the {analysis} run drives a through-the-road hybrid in \"ev\" mode only \
-                         (the backward run drives every mode)"
-                    ),
-                ))
-            }
-            _ => Ok(()),
         }
     }
 }

@@ -94,14 +94,25 @@ fn a_run_reports_its_simulated_time_to_its_observer() {
     }
 }
 
+/// The forward run drives the hybrid's controls: charge sustaining holds
+/// the battery inside its band over UDDS, burning fuel, and EV mode burns
+/// none.
 #[test]
-fn a_hybrid_mode_the_forward_run_cannot_drive_is_refused_not_run_as_another() {
-    let mut spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
-    spec.control.hybrid.as_mut().expect("hybrid").mode = crate::config::vehicle::HybridMode::Blend;
-    let vehicle = Vehicle::from_spec(&spec).expect("valid");
-    let cycle = DriveCycle::new("cruise", vec![0.0, 1.0], vec![10.0, 10.0], None).expect("valid");
-    let error = run_forward_cycle(&vehicle, &cycle, VehicleModel::Ers, &options(1.0), None).expect_err("refused");
-    let message = error.to_string();
-    assert!(message.contains("control.hybrid.mode") && message.contains("pacifica-phev"), "{message}");
-    assert!(error.is_input_error());
+fn the_forward_run_drives_charge_sustaining_within_its_band_and_ev_mode_without_fuel() {
+    use crate::config::vehicle::{HybridMode, VehicleSpec};
+    let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    let hybrid = spec.control.hybrid.clone().expect("a hybrid");
+    let (target, band) = (hybrid.charge_sustaining_soc, hybrid.charge_sustaining_band);
+    let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
+    let sustaining = Vehicle::from_spec(&spec.with_hybrid_mode(HybridMode::ChargeSustaining)).expect("valid");
+    let charge = InitialCharge { battery_soc: target, ultracapacitor_soc: 1.0 };
+    let run = run_forward_cycle(&sustaining, &udds, VehicleModel::Ers, &options(udds.duration_s()), Some(charge))
+        .expect("runs");
+    let soc = run.powertrain.series(|row| row.battery_soc);
+    let (lowest, highest) = soc.iter().fold((1.0_f64, 0.0_f64), |(low, high), s| (low.min(*s), high.max(*s)));
+    assert!(lowest >= target - band && highest <= target + band, "{lowest}..{highest}");
+    assert!(run.fuel_kg > 0.0 && run.engine_starts_count > 0 && run.engine_on_time_s > 0.0);
+    let ev = Vehicle::from_spec(&spec.with_hybrid_mode(HybridMode::Ev)).expect("valid");
+    let run = run_forward_cycle(&ev, &udds, VehicleModel::Ers, &options(300.0), None).expect("runs");
+    assert_eq!((run.fuel_kg, run.engine_starts_count), (0.0, 0));
 }
