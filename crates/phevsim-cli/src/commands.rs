@@ -67,7 +67,7 @@ enum Command {
         #[arg(long, value_enum, default_value_t = DriveFormat::Table)]
         format: DriveFormat,
         /// A hybrid's operating mode, in place of its spec's
-        /// `control.hybrid.mode` (the forward run drives `ev` only).
+        /// `control.hybrid.mode`.
         #[arg(long, value_enum)]
         hybrid_mode: Option<HybridModeArg>,
     },

@@ -85,14 +85,8 @@ impl Vehicle {
     fn with_values_json(&self, values: &str) -> PyResult<Self> {
         let values: serde_json::Map<String, serde_json::Value> =
             serde_json::from_str(values).map_err(|error| input_error(format!("values: {error}")))?;
-        let mut tree = serde_json::to_value(&self.spec).map_err(|error| PyRuntimeError::new_err(error.to_string()))?;
-        for (path, value) in values {
-            set_path(&mut tree, &path, value)?;
-        }
-        let spec: VehicleSpec =
-            serde_json::from_value(tree).map_err(|error| input_error(format!("{}: {error}", self.spec.name)))?;
-        spec.validate().map_err(python_error)?;
-        Ok(Vehicle { spec })
+        let spec = self.spec.with_values(values.iter().map(|(path, value)| (path.as_str(), value.clone())));
+        Ok(Vehicle { spec: spec.map_err(python_error)? })
     }
 
     #[getter]
@@ -103,30 +97,6 @@ impl Vehicle {
     fn __repr__(&self) -> String {
         format!("Vehicle({:?})", self.spec.name)
     }
-}
-
-/// Sets `tree[a][b]… = value` for the path `a.b…`; every key but the last
-/// must exist, and the last must exist unless its table is optional.
-fn set_path(tree: &mut serde_json::Value, path: &str, value: serde_json::Value) -> PyResult<()> {
-    let keys: Vec<&str> = path.split('.').collect();
-    let mut node = tree;
-    for (depth, key) in keys.iter().enumerate() {
-        let known = node.as_object().map(|table| table.keys().cloned().collect::<Vec<_>>().join(", "));
-        let Some(table) = node.as_object_mut() else {
-            return Err(input_error(format!("{path}: `{}` is a value, not a table", keys[..depth].join("."))));
-        };
-        if depth + 1 == keys.len() {
-            if !table.contains_key(*key) {
-                return Err(input_error(format!("{path}: no key `{key}` here (known: {})", known.unwrap_or_default())));
-            }
-            table.insert((*key).to_string(), value);
-            return Ok(());
-        }
-        node = table.get_mut(*key).ok_or_else(|| {
-            input_error(format!("{path}: no table `{key}` here (known: {})", known.unwrap_or_default()))
-        })?;
-    }
-    Err(input_error(format!("{path}: an empty key path")))
 }
 
 /// A validated drive cycle.

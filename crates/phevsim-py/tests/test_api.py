@@ -44,9 +44,12 @@ def test_cycles_from_names_files_and_arrays():
 
 
 def test_a_run_gives_its_summary_history_and_frame():
-    result = phevsim.run(phevsim.Vehicle.builtin("pacifica-phev"), phevsim.Cycle.builtin("udds"))
+    phev, udds = phevsim.Vehicle.builtin("pacifica-phev"), phevsim.Cycle.builtin("udds")
+    result = phevsim.run(phev, udds, strategy="ev")
     assert result.summary["fuel_used_kg"] == 0.0
     assert 100 < result.summary["electricity_wh_per_km"] < 250
+    blend = phevsim.run(phev, udds).summary
+    assert blend["fuel_used_kg"] > 0.0 and blend["engine_on_time_s"] > 0.0
     history = result.history
     assert list(history)[0] == "time_s" and len(history["battery_soc"]) == len(history["time_s"])
     frame = result.to_pandas()
@@ -129,4 +132,6 @@ def test_a_dask_sweep_equals_the_serial_one_and_records_a_bad_design():
     bad = serial[serial["battery.capacity_ah"] == -5.0]
     assert len(bad) == 2 and bad["error"].str.contains("battery.capacity_ah = -5").all()
     good = serial[serial["error"].isna()]
-    assert len(good) == 2 * (len(grid) - 1) and (good["fuel_used_kg"] == 0.0).all()
+    assert len(good) == 2 * (len(grid) - 1) and (good["fuel_used_kg"] >= 0.0).all()
+    # Blend mode: US06's hard accelerations start the engine in every design.
+    assert (good[good["cycle"] == "us06"]["fuel_used_kg"] > 0.0).all()

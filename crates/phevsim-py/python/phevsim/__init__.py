@@ -186,8 +186,8 @@ def run(
     ``mode`` is ``"backward"`` (quasi-static, the cycle met where the
     powertrain can) or ``"forward"`` (the PID driver on the plant, ``model``
     ``"ers"`` or ``"longitudinal"``). ``strategy`` sets a hybrid's
-    ``control.hybrid.mode`` (``"ev"``; blend and charge-sustaining are
-    refused until they are built). The GIL is released while it runs.
+    ``control.hybrid.mode``: ``"ev"``, ``"blend"`` (the built-in hybrid's)
+    or ``"charge-sustaining"``. The GIL is released while it runs.
     """
     if strategy is not None:
         vehicle = vehicle.with_values({"control.hybrid.mode": strategy})

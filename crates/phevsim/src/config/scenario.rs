@@ -49,6 +49,15 @@ pub struct ScenarioSpec {
     pub chapter: String,
     #[serde(default = "default_vehicle")]
     pub vehicle: String,
+    /// The hybrid's operating mode for this scenario, in place of the
+    /// vehicle's `control.hybrid.mode`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hybrid_mode: Option<HybridMode>,
+    /// Values set in the vehicle's spec by key path for this scenario,
+    /// e.g. `"control.pps.strategy" = "rule-table"`; the changed spec is
+    /// validated as a loaded one is.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub vehicle_values: BTreeMap<String, toml::Value>,
     /// A drive cycle, for the cycle analyses; the dynamic analyses define
     /// their maneuver in `[analysis]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -71,10 +80,6 @@ pub struct ScenarioSpec {
     /// makes the tolerance absolute.
     #[serde(default)]
     pub analytic: BTreeMap<String, EmpiricalValue>,
-}
-
-fn default_hybrid_mode() -> HybridMode {
-    HybridMode::Blend
 }
 
 fn default_vehicle() -> String {
@@ -304,8 +309,10 @@ pub enum AnalysisSpec {
     /// engine-on time, electricity, the braking energy's split, battery
     /// currents; beside `compare_vehicle`'s fuel (section 7.2).
     HybridCycle {
-        #[serde(default = "default_hybrid_mode")]
-        mode: HybridMode,
+        /// Drive it forward on this body model (the thesis's runs), with
+        /// the backward run as the cross-check; backward alone without.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        model: Option<ModelSpec>,
         /// A built-in vehicle whose backward fuel is reported beside.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         compare_vehicle: Option<String>,
@@ -388,6 +395,7 @@ impl AnalysisSpec {
                 | AnalysisSpec::StoppingDistance { .. }
                 | AnalysisSpec::CycleForward { .. }
                 | AnalysisSpec::EvCycle { .. }
+                | AnalysisSpec::HybridCycle { model: Some(_), .. }
                 | AnalysisSpec::VehicleDynamics { .. }
         )
     }
@@ -570,6 +578,17 @@ impl ScenarioSpec {
         }
         if self.chapter.trim().is_empty() {
             return Err(top.fail("chapter", "\"\"", "must not be empty"));
+        }
+        if let (Some(mode), AnalysisSpec::EvCycle { .. } | AnalysisSpec::ElectricRange { .. }) =
+            (self.hybrid_mode, &self.analysis)
+        {
+            if mode != HybridMode::Ev {
+                return Err(top.fail(
+                    "hybrid_mode",
+                    format!("\"{}\"", mode.name()),
+                    &format!("the {} analysis drives EV mode", self.analysis.kind()),
+                ));
+            }
         }
         let initial = Section::new("initial");
         if self.initial.speed_mps != 0.0 {

@@ -14,6 +14,8 @@
 //!   hysteresis and a hold time;
 //! - [`hybrid`]: the integrated hybrid controller, eqs. 6.1–6.2, with
 //!   engine on/off and the operating modes;
+//! - [`pps`]: the peaking-power-source control of section 6.3 (Table 6.1,
+//!   eq. 6.14, recharging and the section 8.2 transfer);
 //! - [`regen`]: the regenerative-braking controller of Fig. 6.11;
 //! - [`prescribed`]: drive and brake torques at each wheel as functions of
 //!   time.
@@ -24,6 +26,7 @@ pub mod driver;
 pub mod hybrid;
 pub mod path;
 pub mod path_planner;
+pub mod pps;
 pub mod prescribed;
 pub mod reference_path;
 pub mod regen;

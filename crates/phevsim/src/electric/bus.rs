@@ -189,19 +189,31 @@ impl BusParams {
     /// regeneration fills the ultracapacitor first, then the battery, and
     /// the resistor bank burns the surplus. `limits` are this state's.
     pub fn split(&self, state: &BusState, limits: &BusLimits, demand_w: f64) -> BusFlow {
-        let mut flow = BusFlow { demand_w, ..BusFlow::default() };
-        let (battery_bus_w, peaking_bus_w) = if demand_w >= 0.0 {
+        let (battery_bus_w, peaking_bus_w, resistor_w, unmet_w) = if demand_w >= 0.0 {
             let battery = demand_w.min(limits.battery_discharge_w);
             let peaking = (demand_w - battery).min(limits.ultracapacitor_discharge_w);
-            flow.unmet_power_w = demand_w - battery - peaking;
-            (battery, peaking)
+            (battery, peaking, 0.0, demand_w - battery - peaking)
         } else {
             let accepted = -demand_w;
             let peaking = accepted.min(limits.ultracapacitor_charge_w);
             let battery = (accepted - peaking).min(limits.battery_charge_w);
-            flow.resistor_power_w = accepted - peaking - battery;
-            (-battery, -peaking)
+            (-battery, -peaking, accepted - peaking - battery, 0.0)
         };
+        self.flow(state, demand_w, battery_bus_w, peaking_bus_w, (resistor_w, unmet_w))
+    }
+
+    /// The currents and losses of a split chosen elsewhere (a PPS
+    /// controller's): each source's bus-side power (positive out of it)
+    /// and what goes to the resistor bank and is left unmet, W.
+    pub fn flow(
+        &self,
+        state: &BusState,
+        demand_w: f64,
+        battery_bus_w: f64,
+        peaking_bus_w: f64,
+        (resistor_w, unmet_w): (f64, f64),
+    ) -> BusFlow {
+        let mut flow = BusFlow { demand_w, resistor_power_w: resistor_w, unmet_power_w: unmet_w, ..BusFlow::default() };
         let soc = state.battery.soc;
         if battery_bus_w != 0.0 {
             // Within the limits the current always exists; the fallback is the

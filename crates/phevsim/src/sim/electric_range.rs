@@ -61,6 +61,8 @@ pub struct ElectricRangeRun {
 /// Runs `vehicle` in EV mode over `drive_cycle`, repeated up to
 /// `max_repeats` times, from both sources full.
 pub fn run_electric_range(vehicle: &Vehicle, drive_cycle: &DriveCycle, max_repeats: u32) -> Result<ElectricRangeRun> {
+    // The all-electric range is EV mode's by definition.
+    let vehicle = &vehicle.in_ev_mode();
     let Some(bus) = vehicle.powertrain.bus() else {
         return Err(Error::invalid(
             "driveline.layout",

@@ -134,6 +134,8 @@ pub struct ForwardRun {
     pub upshift_times_s: Vec<f64>,
     /// Σ brake torque capacity·|ω_wheel| over the run, J.
     pub friction_brake_energy_j: f64,
+    /// The motor's braking work at the wheels while it generates, J.
+    pub regenerative_brake_energy_j: f64,
     pub electrical: Option<ElectricalRun>,
 }
 
@@ -147,6 +149,7 @@ struct Workspace {
     brakes: BrakeSystem,
     upshift_times_s: Vec<f64>,
     friction_brake_energy_j: f64,
+    regenerative_brake_energy_j: f64,
     /// The hybrid supervisor's state and accounts.
     hybrid: hybrid::HybridWork,
     row: PowertrainRecord,
@@ -154,10 +157,18 @@ struct Workspace {
 
 /// Commands the motor's torque for one tick: the inverter holds the lagged
 /// torque inside the range; the bus meets its power over the tick.
+/// `pps` shares the power between the sources within their physical limits
+/// (battery first without one); `limits` hold the motor.
+#[allow(clippy::too_many_arguments)] // one tick's whole electrical context
 fn drive_motor(
     work: &mut Workspace,
     motor: &crate::vehicle::MotorDrive,
     bus: &crate::electric::BusParams,
+    pps: Option<(
+        &crate::control::pps::PpsController,
+        crate::control::pps::PpsObservation,
+        &crate::electric::BusLimits,
+    )>,
     command_nm: f64,
     speed_radps: f64,
     limits: &crate::electric::BusLimits,
@@ -175,10 +186,18 @@ fn drive_motor(
         wheel_torque_nm: motor.wheel_torque_nm(lagged, speed_radps),
         electrical_power_w: motor.motor.electrical_power_w(lagged, speed_radps),
     };
-    let flow = if point.electrical_power_w == 0.0 {
-        crate::electric::BusFlow::default()
-    } else {
-        bus.split(bus_state, limits, point.electrical_power_w)
+    if lagged < 0.0 {
+        let wheel_radps = speed_radps / motor.motor.gear_ratio;
+        work.regenerative_brake_energy_j += (-point.wheel_torque_nm * wheel_radps).max(0.0) * period_s;
+    }
+    let demand_w = point.electrical_power_w;
+    let flow = match pps {
+        Some((pps, sources, physical)) => {
+            let plan = pps.plan(physical, &crate::control::pps::PpsObservation { demand_w, ..sources });
+            bus.flow(bus_state, demand_w, plan.battery_w, plan.ultracapacitor_w, (plan.resistor_w, plan.unmet_w))
+        }
+        None if demand_w == 0.0 => crate::electric::BusFlow::default(),
+        None => bus.split(bus_state, limits, demand_w),
     };
     super::backward::account_motor(electrical, &point, &flow, period_s);
     *bus_state = bus.advance(bus_state, &flow, period_s, &mut electrical.accounts);
@@ -224,6 +243,7 @@ pub fn run_forward(
         brakes: BrakeSystem::new(&vehicle.brakes, vehicle.abs),
         upshift_times_s: Vec::with_capacity(engine.map_or(0, |drive| drive.transmission.gear_count())),
         friction_brake_energy_j: 0.0,
+        regenerative_brake_energy_j: 0.0,
         hybrid: hybrid::HybridWork::default(),
         row: PowertrainRecord::default(),
     };
@@ -266,7 +286,7 @@ pub fn run_forward(
                 } else {
                     motor.ev_command(pedal, speed_mps, speed_radps, &limits, full_brake_nm, rear_abs)
                 };
-                let point = drive_motor(&mut work, motor, bus, ev.torque_nm, speed_radps, &limits, period);
+                let point = drive_motor(&mut work, motor, bus, None, ev.torque_nm, speed_radps, &limits, period);
                 let inertia = motor.reflected_inertia_kgm2();
                 (motor.wheels.split(point.wheel_torque_nm), motor.wheels.split(inertia), [ev.friction_pedal; 4])
             }
@@ -299,6 +319,7 @@ pub fn run_forward(
         abs_releases_count: work.brakes.releases_count,
         upshift_times_s: work.upshift_times_s,
         friction_brake_energy_j: work.friction_brake_energy_j,
+        regenerative_brake_energy_j: work.regenerative_brake_energy_j,
         electrical: work.electrical,
     })
 }

@@ -134,7 +134,15 @@ pub fn drive(
                 ("fuel_energy_kwh".into(), units::kwh_from_j(run.fuel_kg * spec.fuel_lower_heating_value_j_per_kg())),
                 ("friction_brake_energy_kwh".into(), units::kwh_from_j(run.friction_brake_energy_j)),
             ]);
+            if matches!(vehicle.powertrain, crate::vehicle::Powertrain::ThroughTheRoad { .. }) {
+                metrics.extend([
+                    ("engine_on_time_s".into(), run.engine_on_time_s),
+                    ("engine_starts_count".into(), f64::from(run.engine_starts_count)),
+                ]);
+            }
             if let Some(electrical) = &run.electrical {
+                metrics
+                    .push(("regenerative_brake_energy_kwh".into(), units::kwh_from_j(run.regenerative_brake_energy_j)));
                 electrical_metrics(&vehicle, electrical, distance, &mut metrics);
             }
             DriveRun::Forward(Box::new(run))
@@ -257,7 +265,10 @@ mod tests {
 
     #[test]
     fn the_phev_on_udds_uses_no_fuel_and_reports_its_electricity_and_balance() {
-        let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        let spec = VehicleSpec::builtin("pacifica-phev")
+            .expect("built-in")
+            .expect("valid")
+            .with_hybrid_mode(crate::config::vehicle::HybridMode::Ev);
         let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
         let outcome = drive(&spec, &udds, RunMode::Backward, None).expect("runs");
         assert_eq!(metric(&outcome, "fuel_used_kg"), 0.0);
@@ -282,7 +293,10 @@ mod tests {
         assert!(metric(&outcome, "energy_balance_error_fraction") < 0.01);
         // Same chassis, motor and bus as the PHEV in EV mode, whose engine
         // side is declutched: the electricity per km must agree closely.
-        let phev = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        let phev = VehicleSpec::builtin("pacifica-phev")
+            .expect("built-in")
+            .expect("valid")
+            .with_hybrid_mode(crate::config::vehicle::HybridMode::Ev);
         let phev_outcome = drive(&phev, &udds, RunMode::Backward, None).expect("runs");
         let (electric_wh, phev_wh) =
             (metric(&outcome, "electricity_wh_per_km"), metric(&phev_outcome, "electricity_wh_per_km"));

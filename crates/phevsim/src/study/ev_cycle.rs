@@ -283,7 +283,10 @@ model = "longitudinal"
         let spec = crate::config::scenario::ScenarioSpec::from_toml("s.toml", text).expect("valid");
         let mut scenario = Scenario { spec, path: "s.toml".into(), progress: None };
         scenario.spec.outputs.figures = false;
-        let phev = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        let phev = VehicleSpec::builtin("pacifica-phev")
+            .expect("built-in")
+            .expect("valid")
+            .with_hybrid_mode(crate::config::vehicle::HybridMode::Ev);
         let electric = super::super::common::electric_pacifica();
         let out = tempfile::tempdir().expect("temp dir");
         let metric = |metrics: &Metrics, name: &str| metrics.iter().find(|(key, _)| key == name).expect("reported").1;

@@ -1,6 +1,7 @@
 //! The through-the-road hybrid under its controls over one cycle (thesis
-//! section 7.2, Figs. 7.12–7.22), by the backward run in the scenario's
-//! mode from `[initial]`'s SOCs (both full by default).
+//! section 7.2, Figs. 7.12–7.22), in the scenario's `hybrid_mode` from
+//! `[initial]`'s SOCs (both full by default): forward on `model` with the
+//! backward run as its cross-check, or backward alone.
 //!
 //! Reported: fuel and engine-on time, starts, the electricity per km, the
 //! final SOCs and whether charge depletion ended, the braking energy at the
@@ -11,18 +12,19 @@
 
 use std::path::Path;
 
-use super::common::{write_figure, Figure, FigureKind};
+use super::common::{options, write_figure, Figure, FigureKind};
 use super::ev_cycle::{energy_balance_error_fraction, stored_energy_out_j};
+use crate::chassis::VehicleModel;
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
-use crate::sim::{run_backward, InitialCharge};
+use crate::sim::{run_backward, run_forward_cycle, ElectricalRun, InitialCharge};
 use crate::units;
 use crate::vehicle::{Powertrain, Vehicle};
 
-const METRICS: [&str; 19] = [
+const METRICS: [&str; 18] = [
     "distance_km",
     "fuel_used_kg",
     "fuel_l_per_100km",
@@ -40,21 +42,47 @@ const METRICS: [&str; 19] = [
     "regenerated_into_storage_kwh",
     "peak_battery_current_a",
     "rms_battery_current_a",
-    "unmet_demand_time_s",
     "energy_balance_error_fraction",
 ];
 
+const BACKWARD: [&str; 1] = ["unmet_demand_time_s"];
+const FORWARD: [&str; 5] = [
+    "max_speed_error_mps",
+    "mean_speed_variation_mps",
+    "backward_fuel_l_per_100km",
+    "backward_final_battery_soc",
+    "backward_engine_on_time_s",
+];
 const COMPARED: [&str; 2] = ["compared_fuel_l_per_100km", "fuel_ratio_to_compared"];
 
 /// The metrics of the hybrid-cycle analysis.
-pub(super) fn metrics(compared: bool) -> Vec<String> {
+pub(super) fn metrics(forward: bool, compared: bool) -> Vec<String> {
+    let run: &[&str] = if forward { &FORWARD } else { &BACKWARD };
     let extra: &[&str] = if compared { &COMPARED } else { &[] };
-    METRICS.iter().chain(extra).map(|name| name.to_string()).collect()
+    METRICS.iter().chain(run).chain(extra).map(|name| name.to_string()).collect()
+}
+
+/// What the metrics need of either run.
+struct Summary<'a> {
+    distance_m: f64,
+    fuel_kg: f64,
+    engine_on_time_s: f64,
+    engine_starts_count: u32,
+    regenerative_brake_energy_j: f64,
+    friction_brake_energy_j: f64,
+    electrical: &'a ElectricalRun,
+    /// Recorded (time s, battery current A, battery SOC).
+    samples: Vec<(f64, f64, f64)>,
+}
+
+fn fuel_l_per_100km(spec: &VehicleSpec, fuel_kg: f64, distance_m: f64) -> f64 {
+    units::l_per_100km_from_volume(fuel_kg / spec.fuel_density_kg_per_l(), distance_m)
 }
 
 pub(super) fn run(
     scenario: &Scenario,
     spec: &VehicleSpec,
+    model: Option<VehicleModel>,
     compare_vehicle: Option<&str>,
     out_dir: &Path,
 ) -> Result<(Metrics, Option<History>, Vec<Figure>)> {
@@ -77,87 +105,173 @@ pub(super) fn run(
         battery_soc: initial.battery_soc.unwrap_or(full.battery_soc),
         ultracapacitor_soc: initial.ultracapacitor_soc.unwrap_or(full.ultracapacitor_soc),
     };
-    let run = run_backward(&vehicle, &drive_cycle, Some(charge))?;
-    let electrical = run.electrical.as_ref().expect("a hybrid's run has a bus");
-    let records = &run.records;
-    let fuel_per_100km =
-        |kg: f64, density: f64, distance_m: f64| units::l_per_100km_from_volume(kg / density, distance_m);
-    let fuel_l_per_100km = fuel_per_100km(run.fuel_kg, spec.fuel_density_kg_per_l(), run.distance_m);
-    let (time, rows) = (records.time_s(), records.rows());
-    let steps: Vec<f64> = time.windows(2).map(|pair| pair[1] - pair[0]).chain([0.0]).collect();
-    let current_squared: f64 = rows.iter().zip(&steps).map(|(row, dt)| row.battery_current_a.powi(2) * dt).sum();
-    let duration = drive_cycle.duration_s();
-    let peak_current = rows.iter().fold(0.0_f64, |peak, row| peak.max(row.battery_current_a.abs()));
-    let lowest_soc = rows.iter().fold(charge.battery_soc, |low, row| low.min(row.battery_soc));
+    let backward = run_backward(&vehicle, &drive_cycle, Some(charge))?;
+    let forward = match model {
+        Some(model) => {
+            let options = options(scenario, spec, drive_cycle.duration_s());
+            Some(run_forward_cycle(&vehicle, &drive_cycle, model, &options, Some(charge))?)
+        }
+        None => None,
+    };
+    let no_bus = || Error::invalid("driveline.layout", format!("vehicle {}", spec.name), "the run has no bus");
+    let summary = match &forward {
+        Some(run) => {
+            let position = run.run.history.series(|row| row.position_x_m);
+            let records = &run.powertrain;
+            Summary {
+                distance_m: position.last().copied().unwrap_or(0.0) - position.first().copied().unwrap_or(0.0),
+                fuel_kg: run.fuel_kg,
+                engine_on_time_s: run.engine_on_time_s,
+                engine_starts_count: run.engine_starts_count,
+                regenerative_brake_energy_j: run.regenerative_brake_energy_j,
+                friction_brake_energy_j: run.friction_brake_energy_j,
+                electrical: run.electrical.as_ref().ok_or_else(no_bus)?,
+                samples: records
+                    .time_s()
+                    .iter()
+                    .zip(records.rows())
+                    .map(|(t, row)| (*t, row.battery_current_a, row.battery_soc))
+                    .collect(),
+            }
+        }
+        None => {
+            let records = &backward.records;
+            Summary {
+                distance_m: backward.distance_m,
+                fuel_kg: backward.fuel_kg,
+                engine_on_time_s: backward.engine_on_time_s,
+                engine_starts_count: backward.engine_starts_count,
+                regenerative_brake_energy_j: backward.regenerative_brake_energy_j,
+                friction_brake_energy_j: backward.friction_brake_energy_j,
+                electrical: backward.electrical.as_ref().ok_or_else(no_bus)?,
+                samples: records
+                    .time_s()
+                    .iter()
+                    .zip(records.rows())
+                    .map(|(t, row)| (*t, row.battery_current_a, row.battery_soc))
+                    .collect(),
+            }
+        }
+    };
+    let electrical = summary.electrical;
+    let steps: Vec<f64> = summary.samples.windows(2).map(|pair| pair[1].0 - pair[0].0).chain([0.0]).collect();
+    let current_squared: f64 = summary.samples.iter().zip(&steps).map(|(sample, dt)| sample.1.powi(2) * dt).sum();
+    let peak_current = summary.samples.iter().fold(0.0_f64, |peak, sample| peak.max(sample.1.abs()));
+    let lowest_soc = summary.samples.iter().fold(charge.battery_soc, |low, sample| low.min(sample.2));
     let sustaining_soc = match controls.supervisor.mode {
         crate::control::hybrid::OperatingMode::Ev => controls.supervisor.ev_depletion_soc,
         _ => controls.supervisor.charge_sustaining_soc,
     };
-    let braking_j = run.regenerative_brake_energy_j + run.friction_brake_energy_j;
+    let braking_j = summary.regenerative_brake_energy_j + summary.friction_brake_energy_j;
     let accounts = &electrical.accounts;
     let kwh = units::kwh_from_j;
+    let fuel_per_100km = fuel_l_per_100km(spec, summary.fuel_kg, summary.distance_m);
     let mut metrics: Metrics = vec![
-        ("distance_km".into(), units::km_from_m(run.distance_m)),
-        ("fuel_used_kg".into(), run.fuel_kg),
-        ("fuel_l_per_100km".into(), fuel_l_per_100km),
-        ("engine_on_time_s".into(), run.engine_on_time_s),
-        ("engine_starts_count".into(), f64::from(run.engine_starts_count)),
+        ("distance_km".into(), units::km_from_m(summary.distance_m)),
+        ("fuel_used_kg".into(), summary.fuel_kg),
+        ("fuel_l_per_100km".into(), fuel_per_100km),
+        ("engine_on_time_s".into(), summary.engine_on_time_s),
+        ("engine_starts_count".into(), f64::from(summary.engine_starts_count)),
         (
             "electricity_wh_per_km".into(),
-            stored_energy_out_j(&vehicle, electrical) / units::HOUR_S / units::km_from_m(run.distance_m),
+            stored_energy_out_j(&vehicle, electrical) / units::HOUR_S / units::km_from_m(summary.distance_m),
         ),
         ("final_battery_soc".into(), electrical.end.battery.soc),
         ("final_ultracapacitor_soc".into(), electrical.end.ultracapacitor_soc(bus)),
         ("reached_charge_sustaining_flag".into(), f64::from(u8::from(lowest_soc <= sustaining_soc + 1e-9))),
         ("braking_energy_kwh".into(), kwh(braking_j)),
-        ("regenerative_brake_energy_kwh".into(), kwh(run.regenerative_brake_energy_j)),
-        ("friction_brake_energy_kwh".into(), kwh(run.friction_brake_energy_j)),
+        ("regenerative_brake_energy_kwh".into(), kwh(summary.regenerative_brake_energy_j)),
+        ("friction_brake_energy_kwh".into(), kwh(summary.friction_brake_energy_j)),
         ("resistor_energy_kwh".into(), kwh(accounts.resistor_energy_j)),
         (
             "regenerated_braking_fraction".into(),
-            if braking_j > 0.0 { run.regenerative_brake_energy_j / braking_j } else { 0.0 },
+            if braking_j > 0.0 { summary.regenerative_brake_energy_j / braking_j } else { 0.0 },
         ),
         ("regenerated_into_storage_kwh".into(), kwh(accounts.regenerated_energy_j - accounts.resistor_energy_j)),
         ("peak_battery_current_a".into(), peak_current),
-        ("rms_battery_current_a".into(), (current_squared / duration).sqrt()),
-        ("unmet_demand_time_s".into(), run.unmet_time_s),
+        ("rms_battery_current_a".into(), (current_squared / drive_cycle.duration_s()).sqrt()),
         ("energy_balance_error_fraction".into(), energy_balance_error_fraction(&vehicle, electrical)),
     ];
+    match &forward {
+        Some(run) => {
+            let history = &run.run.history;
+            let (time, speed) = (history.time_s(), history.series(|row| row.speed_x_mps));
+            let variation: Vec<f64> = time.iter().zip(&speed).map(|(t, v)| drive_cycle.sample_at(*t).0 - v).collect();
+            let backward_end = backward.electrical.as_ref().ok_or_else(no_bus)?.end;
+            metrics.extend([
+                ("max_speed_error_mps".into(), variation.iter().fold(0.0_f64, |worst, e| worst.max(e.abs()))),
+                ("mean_speed_variation_mps".into(), variation.iter().sum::<f64>() / variation.len().max(1) as f64),
+                ("backward_fuel_l_per_100km".into(), fuel_l_per_100km(spec, backward.fuel_kg, backward.distance_m)),
+                ("backward_final_battery_soc".into(), backward_end.battery.soc),
+                ("backward_engine_on_time_s".into(), backward.engine_on_time_s),
+            ]);
+        }
+        None => metrics.push(("unmet_demand_time_s".into(), backward.unmet_time_s)),
+    }
     if let Some(name) = compare_vehicle {
         let other_spec = VehicleSpec::resolve(name)
             .map_err(|error| Error::invalid("analysis.compare_vehicle", format!("\"{name}\""), error.to_string()))?;
         let other = run_backward(&Vehicle::from_spec(&other_spec)?, &drive_cycle, None)?;
-        let compared = fuel_per_100km(other.fuel_kg, other_spec.fuel_density_kg_per_l(), other.distance_m);
+        let compared = fuel_l_per_100km(&other_spec, other.fuel_kg, other.distance_m);
         metrics.push(("compared_fuel_l_per_100km".into(), compared));
-        metrics.push(("fuel_ratio_to_compared".into(), fuel_l_per_100km / compared));
+        metrics.push(("fuel_ratio_to_compared".into(), fuel_per_100km / compared));
     }
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
-        let speed_kmph = records.series(|row| units::kmph_from_mps(row.speed_mps));
-        let battery = records.series(|row| row.battery_soc);
-        let ultracapacitor = records.series(|row| row.ultracapacitor_soc);
-        let engine = records.series(|row| row.engine_torque_nm);
-        let motor = records.series(|row| row.motor_torque_nm);
+        let run_name = if forward.is_some() { "forward" } else { "backward" };
         let title = format!(
-            "{}: {} in {} mode from battery SOC {:.2}, backward",
+            "{}: {} in {} mode from battery SOC {:.2}, {run_name}",
             drive_cycle.name().to_uppercase(),
             spec.name,
             spec.control.hybrid.as_ref().map_or("?", |hybrid| hybrid.mode.name()),
             charge.battery_soc
         );
+        let series = match &forward {
+            Some(run) => {
+                let records = &run.powertrain;
+                let history = &run.run.history;
+                let speed = history.series(|row| units::kmph_from_mps(row.speed_x_mps));
+                [
+                    speed,
+                    records.series(|row| row.battery_soc),
+                    records.series(|row| row.ultracapacitor_soc),
+                    records.series(|row| row.engine_torque_nm * row.engine_on_flag),
+                    records.series(|row| row.motor_torque_nm),
+                ]
+            }
+            None => {
+                let records = &backward.records;
+                [
+                    records.series(|row| units::kmph_from_mps(row.speed_mps)),
+                    records.series(|row| row.battery_soc),
+                    records.series(|row| row.ultracapacitor_soc),
+                    records.series(|row| row.engine_torque_nm),
+                    records.series(|row| row.motor_torque_nm),
+                ]
+            }
+        };
+        let time = match &forward {
+            Some(run) => run.powertrain.time_s(),
+            None => backward.records.time_s(),
+        };
+        let [speed_kmph, battery, ultracapacitor, engine, motor] = &series;
         let panels = [
-            Panel { y_label: "speed (km/h)", series: vec![Series { label: "cycle speed", x: time, y: &speed_kmph }] },
+            Panel { y_label: "speed (km/h)", series: vec![Series { label: "vehicle speed", x: time, y: speed_kmph }] },
             Panel {
                 y_label: "SOC (-)",
                 series: vec![
-                    Series { label: "battery", x: time, y: &battery },
-                    Series { label: "ultracapacitor", x: time, y: &ultracapacitor },
+                    Series { label: "battery", x: time, y: battery },
+                    Series { label: "ultracapacitor", x: time, y: ultracapacitor },
                 ],
             },
-            Panel { y_label: "engine torque (N m)", series: vec![Series { label: "engine", x: time, y: &engine }] },
-            Panel { y_label: "motor torque (N m)", series: vec![Series { label: "motor", x: time, y: &motor }] },
+            Panel { y_label: "engine torque (N m)", series: vec![Series { label: "engine", x: time, y: engine }] },
+            Panel { y_label: "motor torque (N m)", series: vec![Series { label: "motor", x: time, y: motor }] },
         ];
         figures.extend(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
     }
-    Ok((metrics, Some(records.to_history()?), figures))
+    let history = match &forward {
+        Some(run) => run.run.history.to_history()?,
+        None => backward.records.to_history()?,
+    };
+    Ok((metrics, Some(history), figures))
 }

@@ -68,7 +68,9 @@ pub fn declared_metrics(analysis: &AnalysisSpec) -> Vec<String> {
         AnalysisSpec::CycleFuel {} => cycle_fuel::METRICS.map(String::from).to_vec(),
         AnalysisSpec::ElectricRange { .. } => electric_range::METRICS.map(String::from).to_vec(),
         AnalysisSpec::EvCycle { .. } => ev_cycle::METRICS.map(String::from).to_vec(),
-        AnalysisSpec::HybridCycle { compare_vehicle, .. } => hybrid_cycle::metrics(compare_vehicle.is_some()),
+        AnalysisSpec::HybridCycle { model, compare_vehicle } => {
+            hybrid_cycle::metrics(model.is_some(), compare_vehicle.is_some())
+        }
         AnalysisSpec::TireCurves { loads_n, .. } => tire_curves::metrics(loads_n),
         AnalysisSpec::CoastDown { .. } => dynamic(&coast_down::METRICS),
         AnalysisSpec::SteadyCornering { .. } => dynamic(&steady_cornering::METRICS),
@@ -136,8 +138,8 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
         AnalysisSpec::BatteryTables {} => battery_tables::run(scenario, vehicle, out_dir),
         AnalysisSpec::MotorMap {} => motor_map::run(scenario, vehicle, out_dir),
         AnalysisSpec::CycleFuel {} => cycle_fuel::run(scenario, vehicle, out_dir),
-        AnalysisSpec::HybridCycle { mode, compare_vehicle } => {
-            hybrid_cycle::run(scenario, &vehicle.with_hybrid_mode(*mode), compare_vehicle.as_deref(), out_dir)
+        AnalysisSpec::HybridCycle { model, compare_vehicle } => {
+            hybrid_cycle::run(scenario, vehicle, model.map(Into::into), compare_vehicle.as_deref(), out_dir)
         }
         AnalysisSpec::ElectricRange { max_repeats } => {
             electric_range::run(scenario, &vehicle.with_hybrid_mode(HybridMode::Ev), *max_repeats, out_dir)
@@ -195,6 +197,30 @@ struct Summary<'a> {
 pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
     check_references(scenario)?;
     let vehicle = scenario.vehicle()?;
+    let vehicle = match scenario.spec.hybrid_mode {
+        Some(mode) if vehicle.control.hybrid.is_none() => {
+            return Err(Error::invalid(
+                "hybrid_mode",
+                format!("\"{}\"", mode.name()),
+                format!("vehicle {} has no [control.hybrid] to run in a mode", vehicle.name),
+            ))
+        }
+        Some(mode) => vehicle.with_hybrid_mode(mode),
+        None => vehicle,
+    };
+    let vehicle = if scenario.spec.vehicle_values.is_empty() {
+        vehicle
+    } else {
+        let values: Vec<(&str, serde_json::Value)> = scenario
+            .spec
+            .vehicle_values
+            .iter()
+            .map(|(path, value)| (path.as_str(), serde_json::to_value(value).unwrap_or(serde_json::Value::Null)))
+            .collect();
+        vehicle
+            .with_values(values)
+            .map_err(|error| Error::invalid("vehicle_values", &scenario.spec.experiment, error.to_string()))?
+    };
     let (metrics, history, figures) = run_analysis(scenario, &vehicle, out_dir)?;
     check_produced(scenario, &declared_metrics(&scenario.spec.analysis), &metrics)?;
     if let (Some(history), true) = (&history, scenario.spec.outputs.time_series) {

@@ -10,6 +10,7 @@
 
 use super::{EngineDrive, MotorDrive};
 use crate::control::hybrid::{EngineWindow, HybridController};
+use crate::control::pps::PpsController;
 use crate::control::regen::RegenController;
 use crate::electric::BusLimits;
 
@@ -18,6 +19,7 @@ use crate::electric::BusLimits;
 pub struct HybridControls {
     pub supervisor: HybridController,
     pub regen: RegenController,
+    pub pps: PpsController,
     /// BSFC_min of eq. 6.2: the map's best, kg/J.
     pub best_bsfc_kg_per_j: f64,
     /// Fuel a start costs, kg.

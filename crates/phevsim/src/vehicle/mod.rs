@@ -169,6 +169,16 @@ impl Vehicle {
             .sum()
     }
 
+    /// This vehicle with a hybrid's supervisor in EV mode (itself
+    /// otherwise): the all-electric range and EV analyses drive it so.
+    pub fn in_ev_mode(&self) -> Self {
+        let mut vehicle = self.clone();
+        if let Powertrain::ThroughTheRoad { controls, .. } = &mut vehicle.powertrain {
+            controls.supervisor.mode = crate::control::hybrid::OperatingMode::Ev;
+        }
+        vehicle
+    }
+
     /// A built-in vehicle, built (for tests and examples).
     pub fn builtin(name: &str) -> Result<Self> {
         let spec = VehicleSpec::resolve(name)?;

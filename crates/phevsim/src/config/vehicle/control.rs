@@ -140,8 +140,14 @@ pub struct PpsSpec {
     pub ultracapacitor_soc_min: f64,
     /// Battery SOC above which the battery counts as HIGH in Table 6.1.
     pub battery_soc_high: f64,
-    /// Largest current the battery sends to recharge the ultracapacitor, A.
+    /// Largest current the battery sends to recharge the ultracapacitor, A
+    /// (and the ultracapacitor back to the battery, with the option below).
     pub max_recharge_current_a: f64,
+    /// Section 8.2's option: at or above this speed the ultracapacitor sends
+    /// its charge above eq. 6.14's desired SOC to the battery, m/s (absent:
+    /// never).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ultracapacitor_to_battery_min_speed_mps: Option<f64>,
 }
 
 impl ControlSpec {
@@ -198,7 +204,10 @@ impl ControlSpec {
             pps_section.plausible("full_regeneration_speed_mps", pps.full_regeneration_speed_mps, 1.0, 100.0)?;
             pps_section.within("ultracapacitor_soc_min", pps.ultracapacitor_soc_min, 0.0, 1.0)?;
             pps_section.within("battery_soc_high", pps.battery_soc_high, 0.0, 1.0)?;
-            pps_section.non_negative("max_recharge_current_a", pps.max_recharge_current_a)?;
+            pps_section.plausible("max_recharge_current_a", pps.max_recharge_current_a, 0.0, 2000.0)?;
+            if let Some(speed) = pps.ultracapacitor_to_battery_min_speed_mps {
+                pps_section.plausible("ultracapacitor_to_battery_min_speed_mps", speed, 0.0, 100.0)?;
+            }
         }
         Ok(())
     }

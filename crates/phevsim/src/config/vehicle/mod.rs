@@ -9,6 +9,7 @@ mod chassis;
 mod control;
 mod electric;
 mod powertrain;
+mod values;
 
 use std::path::Path;
 

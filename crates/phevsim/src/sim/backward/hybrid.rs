@@ -17,9 +17,10 @@
 
 use super::{account_motor, driving_with_kick_down, BackwardRecord, BackwardRun, ElectricalRun};
 use crate::control::hybrid::{HybridObservation, HybridState};
+use crate::control::pps::PpsObservation;
 use crate::control::shift_logic::ShiftState;
 use crate::cycle::{self, DriveCycle};
-use crate::electric::{BusAccounts, BusFlow, BusParams, BusState};
+use crate::electric::{BusAccounts, BusParams, BusState};
 use crate::vehicle::{motor_force_range_n, EngineDrive, HybridControls, MotorDrive, Vehicle};
 
 /// The hybrid's powertrain, borrowed from its vehicle.
@@ -53,11 +54,13 @@ pub(super) fn through_the_road(
         let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
         let request_n = if speed > 0.0 { interval.wheel_power_w / speed } else { 0.0 };
         let wheel_radps = speed / radius;
-        let limits = bus.limits(&state, step);
+        let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
+        let mut sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
+        let physical = bus.limits(&state, step);
+        let limits = controls.pps.limits(&physical, &sources);
         let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, wheel_radps, &limits);
         let pedal = (interval.wheel_power_w / engine.available_wheel_power_w(speed)).clamp(0.0, 1.0);
         shift = engine.schedule.tick(shift, step, speed, pedal);
-        let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
         let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
         let observation = HybridObservation {
             speed_mps: speed,
@@ -105,11 +108,10 @@ pub(super) fn through_the_road(
                 run.fuel_energy_j += fuel_rate * step * engine.engine.lower_heating_value_j_per_kg;
             }
         }
-        let flow = if motor_point.electrical_power_w == 0.0 {
-            BusFlow::default()
-        } else {
-            bus.split(&state, &limits, motor_point.electrical_power_w)
-        };
+        sources.demand_w = motor_point.electrical_power_w;
+        let plan = controls.pps.plan(&physical, &sources);
+        let flow =
+            bus.flow(&state, sources.demand_w, plan.battery_w, plan.ultracapacitor_w, (plan.resistor_w, plan.unmet_w));
         // Braking the motor does not take goes to the friction brakes.
         let braking_n = (-request_n).max(0.0);
         let regenerative_n = (-motor_n).clamp(0.0, braking_n);

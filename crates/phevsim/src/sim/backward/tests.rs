@@ -4,8 +4,9 @@ use crate::cycle::builtin;
 use crate::electric::UltracapacitorState;
 use approx::assert_relative_eq;
 
+/// A built-in vehicle, a hybrid in EV mode.
 fn vehicle(name: &str) -> Vehicle {
-    Vehicle::builtin(name).expect("built-in")
+    Vehicle::builtin(name).expect("built-in").in_ev_mode()
 }
 
 fn cruise(speed_mps: f64, duration_s: u32) -> DriveCycle {
@@ -117,7 +118,8 @@ fn ev_energy_out_of_storage_is_the_air_gap_work_plus_every_loss_on_every_built_i
 fn ev_regeneration_raises_the_final_soc_and_off_leaves_it_to_the_friction_brakes() {
     let udds = builtin("udds").expect("built-in").expect("valid");
     let with = run_backward(&vehicle("pacifica-phev"), &udds, None).expect("runs");
-    let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    let mut spec =
+        VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid").with_hybrid_mode(HybridMode::Ev);
     spec.control.regen.as_mut().expect("regen").strategy = crate::config::vehicle::RegenStrategy::Off;
     let without = run_backward(&Vehicle::from_spec(&spec).expect("valid"), &udds, None).expect("runs");
     let soc = |run: &BackwardRun| run.electrical.expect("bus").end.battery.soc;
@@ -137,7 +139,8 @@ fn blend_runs_backward() {
 
 #[test]
 fn an_empty_ultracapacitor_and_a_weak_battery_leave_a_hard_launch_unmet() {
-    let mut spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    let mut spec =
+        VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid").with_hybrid_mode(HybridMode::Ev);
     spec.battery.as_mut().expect("battery").max_power_w = 5000.0;
     let vehicle = Vehicle::from_spec(&spec).expect("valid");
     let bus = vehicle.powertrain.bus().expect("bus");

@@ -20,6 +20,7 @@
 use super::{drive_motor, Workspace};
 use crate::control::abs::AbsPhase;
 use crate::control::hybrid::{HybridObservation, HybridState, OperatingMode};
+use crate::control::pps::PpsObservation;
 use crate::electric::BusParams;
 use crate::vehicle::{motor_force_range_n, EngineDrive, HybridControls, MotorDrive, Vehicle};
 
@@ -65,13 +66,15 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
     let front_wheel_radps = engine.wheels.speed_radps(tick.state);
     let motor_radps = motor.motor_speed_radps(rear_wheel_radps);
     let bus_state = work.bus.expect("a hybrid has a bus");
-    let limits = bus.limits(&bus_state, period);
+    let (battery_soc, ultracapacitor_soc) = (bus_state.battery.soc, bus_state.ultracapacitor_soc(bus));
+    let sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
+    let physical = bus.limits(&bus_state, period);
+    let limits = controls.pps.limits(&physical, &sources);
     let rear_abs = work.brakes.wheels[2..].iter().any(|wheel| wheel.phase == AbsPhase::Release);
     let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, rear_wheel_radps, &limits);
     let motor_regenerate_n = if rear_abs || tick.neutral { 0.0 } else { motor_regenerate_n };
     let driveline = work.driveline.as_mut().expect("a hybrid has an engine");
     let supervisor = &controls.supervisor;
-    let (battery_soc, ultracapacitor_soc) = (bus_state.battery.soc, bus_state.ultracapacitor_soc(bus));
     let ratio = supervisor.bsfc_ratio(&work.hybrid.supervisor, battery_soc, ultracapacitor_soc);
     let window = controls.engine_window(engine, driveline.state.shift.gear, speed, ratio);
     let motor_most_n = motor.wheel_torque_nm(motor.motor.max_torque_nm(motor_radps), motor_radps) / radius;
@@ -112,7 +115,16 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
     } else {
         motor.torque_for_wheel_nm(motor_force_n * radius, motor_radps)
     };
-    let point = drive_motor(work, motor, bus, motor_command_nm, motor_radps, &limits, period);
+    let point = drive_motor(
+        work,
+        motor,
+        bus,
+        Some((&controls.pps, sources, &physical)),
+        motor_command_nm,
+        motor_radps,
+        &limits,
+        period,
+    );
     let driveline = work.driveline.as_mut().expect("a hybrid has an engine");
     if command.started && engine_on {
         driveline.start();

@@ -15,6 +15,7 @@ use crate::config::vehicle::{DrivelineLayout, HybridMode, HybridSpec, RegenStrat
 use crate::control::abs::Abs;
 use crate::control::driver::SpeedTracker;
 use crate::control::hybrid::{HybridController, OperatingMode};
+use crate::control::pps::{PpsController, PpsStrategy as PpsRule};
 use crate::control::regen::{RegenController, RegenMode};
 use crate::cycle::RoadLoad;
 use crate::electric::{BusParams, PeakingSource};
@@ -241,7 +242,42 @@ fn hybrid_controls(spec: &VehicleSpec, hybrid: &HybridSpec, engine: &EngineDrive
             on_off_hysteresis: hybrid.engine_on_off_hysteresis,
         },
         regen: regen_controller(spec),
+        pps: pps_controller(spec, bus),
         best_bsfc_kg_per_j: engine.engine.best_efficiency_point().2,
         engine_start_fuel_kg: idle_fuel * hybrid.engine_start_idle_equivalent_s,
+    }
+}
+
+/// The PPS controller of the spec's `[control.pps]`, battery first without
+/// one. Its recharge current becomes a power at the battery's open-circuit
+/// voltage halfway through its SOC window.
+pub fn pps_controller(spec: &VehicleSpec, bus: &BusParams) -> PpsController {
+    let battery = &bus.battery;
+    let volts = battery.open_circuit_voltage_v(0.5 * (battery.soc_min + battery.soc_max));
+    let floor = bus.peaking.as_ref().map_or(0.6, |peaking| peaking.ultracapacitor.min_voltage_fraction);
+    match &spec.control.pps {
+        Some(pps) => PpsController {
+            strategy: match pps.strategy {
+                crate::config::vehicle::PpsStrategy::RuleTable => PpsRule::RuleTable,
+                crate::config::vehicle::PpsStrategy::BatteryFirst => PpsRule::BatteryFirst,
+            },
+            battery_share: pps.battery_share,
+            ultracapacitor_share: pps.ultracapacitor_share,
+            full_regeneration_speed_mps: pps.full_regeneration_speed_mps,
+            ultracapacitor_soc_min: pps.ultracapacitor_soc_min,
+            battery_soc_high: pps.battery_soc_high,
+            max_transfer_power_w: pps.max_recharge_current_a * volts,
+            transfer_min_speed_mps: pps.ultracapacitor_to_battery_min_speed_mps.unwrap_or(f64::INFINITY),
+        },
+        None => PpsController {
+            strategy: PpsRule::BatteryFirst,
+            battery_share: 1.0,
+            ultracapacitor_share: 0.0,
+            full_regeneration_speed_mps: 35.0,
+            ultracapacitor_soc_min: floor,
+            battery_soc_high: 0.5,
+            max_transfer_power_w: 0.0,
+            transfer_min_speed_mps: f64::INFINITY,
+        },
     }
 }

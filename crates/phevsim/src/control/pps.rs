@@ -1,0 +1,293 @@
+//! The peaking-power-source (PPS) controller (thesis section 6.3): it
+//! shares the motor's demand on the bus between the battery and the
+//! ultracapacitor behind its DC/DC converter. Stateless: each tick is a
+//! pure function of the SOCs, the vehicle speed, the demand and what each
+//! source can give and take now (electric::BusLimits).
+//!
+//! - **The desired ultracapacitor SOC** is eq. 6.14,
+//!   SOC_des = 1 − v·(1 − SOC_min)/v_max: full at rest for the next
+//!   launch, down to SOC_min at v_max so that braking from there can fill
+//!   it. The ultracapacitor is HIGH at or above it, LOW below.
+//! - **The battery** is HIGH at or above `battery_soc_high`, LOW below.
+//! - **Table 6.1** gives each source's share of the load current (m, n for
+//!   the rows that share). A source short of its share leaves the rest to
+//!   the other (the table is silent; D47). The row "both HIGH,
+//!   regenerating" gives both 0: the bus accepts nothing, so the motor does
+//!   not regenerate and the friction brakes take the stop ([`Self::limits`]).
+//! - **Recharging** (section 6.3.2): with the ultracapacitor LOW and the
+//!   battery HIGH, the battery also sends up to `max_recharge_current_a`
+//!   to the ultracapacitor, within what both can give and take.
+//! - **The section 8.2 option**: at or above `transfer_min_speed_mps`, with
+//!   the ultracapacitor above its desired SOC, it sends its surplus to the
+//!   battery at the same current, so that braking from speed finds room.
+//! - **Battery first** is the thesis's "optimal" strategy of section 6.3.3
+//!   (D27): the battery up to its limits, the ultracapacitor the rest.
+//!
+//! Signs: bus-side powers, positive out of a source into the bus; the
+//! demand is positive when the motor draws. Bus-side shares of current
+//! are shares of power, since both meet at the bus voltage.
+
+use crate::electric::BusLimits;
+
+/// Which rule shares the demand.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PpsStrategy {
+    RuleTable,
+    BatteryFirst,
+}
+
+/// The controller's parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PpsController {
+    pub strategy: PpsStrategy,
+    /// m and n of Table 6.1.
+    pub battery_share: f64,
+    pub ultracapacitor_share: f64,
+    /// v_max of eq. 6.14, m/s.
+    pub full_regeneration_speed_mps: f64,
+    /// SOC_min of eq. 6.14 (the ultracapacitor's V/V_max floor).
+    pub ultracapacitor_soc_min: f64,
+    pub battery_soc_high: f64,
+    /// The largest recharge or transfer power between the sources, W (the
+    /// current limit at the bus voltage).
+    pub max_transfer_power_w: f64,
+    /// The section 8.2 transfer from the ultracapacitor to the battery
+    /// happens at or above this speed, m/s (∞: never).
+    pub transfer_min_speed_mps: f64,
+}
+
+/// What the controller reads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PpsObservation {
+    pub speed_mps: f64,
+    pub battery_soc: f64,
+    /// V/V_max.
+    pub ultracapacitor_soc: f64,
+    /// The motor's demand at the bus, W.
+    pub demand_w: f64,
+}
+
+/// The bus-side powers each source gives (negative: takes), W, and what
+/// neither may take (the resistor bank's) or give (unmet).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PowerPlan {
+    pub battery_w: f64,
+    pub ultracapacitor_w: f64,
+    pub resistor_w: f64,
+    pub unmet_w: f64,
+}
+
+impl PpsController {
+    /// Eq. 6.14, clamped to [SOC_min, 1].
+    pub fn desired_ultracapacitor_soc(&self, speed_mps: f64) -> f64 {
+        let floor = self.ultracapacitor_soc_min;
+        (1.0 - speed_mps.max(0.0) * (1.0 - floor) / self.full_regeneration_speed_mps).clamp(floor, 1.0)
+    }
+
+    fn levels(&self, observation: &PpsObservation) -> (bool, bool) {
+        let battery_high = observation.battery_soc >= self.battery_soc_high;
+        let ultracapacitor_high =
+            observation.ultracapacitor_soc >= self.desired_ultracapacitor_soc(observation.speed_mps);
+        (battery_high, ultracapacitor_high)
+    }
+
+    /// What the bus gives and takes under this strategy: Table 6.1's
+    /// "both HIGH, regenerating" row accepts nothing.
+    pub fn limits(&self, physical: &BusLimits, observation: &PpsObservation) -> BusLimits {
+        match (self.strategy, self.levels(observation)) {
+            (PpsStrategy::RuleTable, (true, true)) => {
+                BusLimits { battery_charge_w: 0.0, ultracapacitor_charge_w: 0.0, ..*physical }
+            }
+            _ => *physical,
+        }
+    }
+
+    /// The shares (battery, ultracapacitor) of the demand, by Table 6.1.
+    fn table_shares(&self, battery_high: bool, ultracapacitor_high: bool, driving: bool) -> (f64, f64) {
+        let (m, n) = (self.battery_share, self.ultracapacitor_share);
+        match (battery_high, ultracapacitor_high, driving) {
+            (true, true, true) | (false, false, true) => (m, n),
+            (true, true, false) => (0.0, 0.0),
+            (true, false, true) => (1.0, 0.0),
+            (true, false, false) | (false, false, false) => (0.0, 1.0),
+            (false, true, true) => (0.0, 1.0),
+            (false, true, false) => (1.0, 0.0),
+        }
+    }
+
+    /// Shares the demand within the sources' physical `limits` (the motor
+    /// was held to [`Self::limits`], so a regenerating demand in Table
+    /// 6.1's "both HIGH" row does not arise but is burnt if it does).
+    pub fn plan(&self, limits: &BusLimits, observation: &PpsObservation) -> PowerPlan {
+        let demand = observation.demand_w;
+        let (battery_high, ultracapacitor_high) = self.levels(observation);
+        let (battery_share, ultracapacitor_share) = match self.strategy {
+            PpsStrategy::BatteryFirst => {
+                if demand >= 0.0 {
+                    (1.0, 0.0)
+                } else {
+                    (0.0, 1.0)
+                }
+            }
+            PpsStrategy::RuleTable => self.table_shares(battery_high, ultracapacitor_high, demand >= 0.0),
+        };
+        let mut plan = if demand >= 0.0 {
+            let wanted_battery = battery_share * demand;
+            let battery = wanted_battery.min(limits.battery_discharge_w);
+            let ultracapacitor = (demand - battery).min(limits.ultracapacitor_discharge_w);
+            // The ultracapacitor's shortfall falls back on the battery.
+            let battery = (demand - ultracapacitor).min(limits.battery_discharge_w).max(battery);
+            PowerPlan {
+                battery_w: battery,
+                ultracapacitor_w: ultracapacitor,
+                unmet_w: (demand - battery - ultracapacitor).max(0.0),
+                ..PowerPlan::default()
+            }
+        } else if battery_share + ultracapacitor_share == 0.0 {
+            // Table 6.1's "both HIGH, regenerating": neither takes it.
+            PowerPlan { resistor_w: -demand, ..PowerPlan::default() }
+        } else {
+            let accepted = -demand;
+            let wanted_ultracapacitor = ultracapacitor_share * accepted;
+            let ultracapacitor = wanted_ultracapacitor.min(limits.ultracapacitor_charge_w);
+            let battery = (accepted - ultracapacitor).min(limits.battery_charge_w);
+            let ultracapacitor = (accepted - battery).min(limits.ultracapacitor_charge_w).max(ultracapacitor);
+            PowerPlan {
+                battery_w: -battery,
+                ultracapacitor_w: -ultracapacitor,
+                resistor_w: (accepted - battery - ultracapacitor).max(0.0),
+                ..PowerPlan::default()
+            }
+        };
+        if self.strategy == PpsStrategy::RuleTable {
+            self.transfer(&mut plan, limits, observation, battery_high, ultracapacitor_high);
+        }
+        plan
+    }
+
+    /// Recharging (battery → ultracapacitor) or the section 8.2 transfer
+    /// (ultracapacitor → battery), within what the plan leaves of the limits.
+    fn transfer(
+        &self,
+        plan: &mut PowerPlan,
+        limits: &BusLimits,
+        observation: &PpsObservation,
+        battery_high: bool,
+        ultracapacitor_high: bool,
+    ) {
+        let most = self.max_transfer_power_w;
+        if battery_high && !ultracapacitor_high {
+            let battery_room = (limits.battery_discharge_w - plan.battery_w).max(0.0);
+            let ultracapacitor_room = (limits.ultracapacitor_charge_w + plan.ultracapacitor_w).max(0.0);
+            let power = most.min(battery_room).min(ultracapacitor_room);
+            plan.battery_w += power;
+            plan.ultracapacitor_w -= power;
+        } else if ultracapacitor_high
+            && observation.speed_mps >= self.transfer_min_speed_mps
+            && observation.ultracapacitor_soc > self.desired_ultracapacitor_soc(observation.speed_mps)
+        {
+            let ultracapacitor_room = (limits.ultracapacitor_discharge_w - plan.ultracapacitor_w).max(0.0);
+            let battery_room = (limits.battery_charge_w + plan.battery_w).max(0.0);
+            let power = most.min(ultracapacitor_room).min(battery_room);
+            plan.ultracapacitor_w += power;
+            plan.battery_w -= power;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn controller(strategy: PpsStrategy) -> PpsController {
+        PpsController {
+            strategy,
+            battery_share: 0.3,
+            ultracapacitor_share: 0.7,
+            full_regeneration_speed_mps: 35.0,
+            ultracapacitor_soc_min: 0.6,
+            battery_soc_high: 0.5,
+            max_transfer_power_w: 0.0,
+            transfer_min_speed_mps: f64::INFINITY,
+        }
+    }
+
+    const OPEN: BusLimits = BusLimits {
+        battery_discharge_w: 1.0e6,
+        battery_charge_w: 1.0e6,
+        ultracapacitor_discharge_w: 1.0e6,
+        ultracapacitor_charge_w: 1.0e6,
+    };
+
+    fn observe(battery_soc: f64, ultracapacitor_soc: f64, demand_w: f64) -> PpsObservation {
+        // At rest the desired ultracapacitor SOC is 1: only 1.0 is HIGH.
+        PpsObservation { speed_mps: 0.0, battery_soc, ultracapacitor_soc, demand_w }
+    }
+
+    #[test]
+    fn eq_6_14_the_desired_soc_falls_linearly_to_soc_min_at_v_max() {
+        let pps = controller(PpsStrategy::RuleTable);
+        assert_relative_eq!(pps.desired_ultracapacitor_soc(0.0), 1.0);
+        assert_relative_eq!(pps.desired_ultracapacitor_soc(17.5), 0.8, max_relative = 1e-12);
+        assert_relative_eq!(pps.desired_ultracapacitor_soc(35.0), 0.6, max_relative = 1e-12);
+        assert_relative_eq!(pps.desired_ultracapacitor_soc(50.0), 0.6, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn every_row_of_table_6_1() {
+        let pps = controller(PpsStrategy::RuleTable);
+        // (battery SOC, ultracapacitor SOC, load) → (battery, ultracapacitor) share of the load.
+        let rows = [
+            ((0.8, 1.0, 10_000.0), (0.3, 0.7)),
+            ((0.8, 0.9, 10_000.0), (1.0, 0.0)),
+            ((0.8, 0.9, -10_000.0), (0.0, 1.0)),
+            ((0.3, 1.0, 10_000.0), (0.0, 1.0)),
+            ((0.3, 1.0, -10_000.0), (1.0, 0.0)),
+            ((0.3, 0.9, 10_000.0), (0.3, 0.7)),
+            ((0.3, 0.9, -10_000.0), (0.0, 1.0)),
+        ];
+        for ((battery_soc, ultracapacitor_soc, load), (battery, ultracapacitor)) in rows {
+            let observation = observe(battery_soc, ultracapacitor_soc, load);
+            let plan = pps.plan(&OPEN, &observation);
+            assert_relative_eq!(plan.battery_w, battery * load, epsilon = 1e-9);
+            assert_relative_eq!(plan.ultracapacitor_w, ultracapacitor * load, epsilon = 1e-9);
+        }
+        // Both HIGH and regenerating: the bus accepts nothing.
+        let both_high = observe(0.8, 1.0, -10_000.0);
+        assert_eq!(pps.limits(&OPEN, &both_high).charge_w(), 0.0);
+        let plan = pps.plan(&OPEN, &both_high);
+        assert_eq!((plan.battery_w, plan.ultracapacitor_w, plan.resistor_w), (0.0, 0.0, 10_000.0));
+    }
+
+    #[test]
+    fn a_source_short_of_its_share_leaves_the_rest_to_the_other() {
+        let pps = controller(PpsStrategy::RuleTable);
+        let tight = BusLimits { ultracapacitor_discharge_w: 2000.0, ..OPEN };
+        let plan = pps.plan(&tight, &observe(0.8, 1.0, 10_000.0));
+        assert_relative_eq!(plan.ultracapacitor_w, 2000.0);
+        assert_relative_eq!(plan.battery_w, 8000.0);
+        assert_eq!(plan.unmet_w, 0.0);
+    }
+
+    #[test]
+    fn a_low_ultracapacitor_is_recharged_from_a_high_battery_and_a_full_one_feeds_it_back_at_speed() {
+        let pps = PpsController {
+            max_transfer_power_w: 3000.0,
+            transfer_min_speed_mps: 20.0,
+            ..controller(PpsStrategy::RuleTable)
+        };
+        let plan = pps.plan(&OPEN, &observe(0.8, 0.7, 1000.0));
+        assert_relative_eq!(plan.battery_w, 4000.0);
+        assert_relative_eq!(plan.ultracapacitor_w, -3000.0);
+        // At 30 m/s the desired SOC is 0.657; at 0.9 the surplus goes to the battery.
+        let fast = PpsObservation { speed_mps: 30.0, battery_soc: 0.8, ultracapacitor_soc: 0.9, demand_w: 0.0 };
+        let plan = pps.plan(&OPEN, &fast);
+        assert_relative_eq!(plan.ultracapacitor_w, 3000.0);
+        assert_relative_eq!(plan.battery_w, -3000.0);
+        // Battery first never transfers.
+        let first = PpsController { strategy: PpsStrategy::BatteryFirst, ..pps };
+        let plan = first.plan(&OPEN, &observe(0.8, 0.7, 1000.0));
+        assert_eq!((plan.battery_w, plan.ultracapacitor_w), (1000.0, 0.0));
+    }
+}
