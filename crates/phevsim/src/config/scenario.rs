@@ -317,6 +317,21 @@ pub enum AnalysisSpec {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         compare_vehicle: Option<String>,
     },
+    /// A held brake pedal asking `deceleration_g` of the friction brakes,
+    /// after `brake_delay_s` and under a steer input, once per
+    /// regenerative-braking strategy (section 6.2.3, Figs. 6.12–6.15; the
+    /// emergency stops).
+    RegenBraking {
+        #[serde(default = "default_acceleration_model")]
+        model: ModelSpec,
+        initial_speed_mps: f64,
+        deceleration_g: f64,
+        duration_s: f64,
+        #[serde(default)]
+        brake_delay_s: f64,
+        #[serde(default)]
+        steer: SteerInput,
+    },
     /// The input cycle driven forward by the PID driver through the
     /// conventional driveline, brakes and ABS (Tables 4.2–4.10).
     CycleForward {
@@ -377,6 +392,7 @@ impl AnalysisSpec {
             AnalysisSpec::ElectricRange { .. } => "electric-range",
             AnalysisSpec::EvCycle { .. } => "ev-cycle",
             AnalysisSpec::HybridCycle { .. } => "hybrid-cycle",
+            AnalysisSpec::RegenBraking { .. } => "regen-braking",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -396,6 +412,7 @@ impl AnalysisSpec {
                 | AnalysisSpec::CycleForward { .. }
                 | AnalysisSpec::EvCycle { .. }
                 | AnalysisSpec::HybridCycle { model: Some(_), .. }
+                | AnalysisSpec::RegenBraking { .. }
                 | AnalysisSpec::VehicleDynamics { .. }
         )
     }
@@ -604,11 +621,18 @@ impl ScenarioSpec {
         {
             if let Some(soc) = soc {
                 initial.within(key, soc, 0.0, 1.0)?;
-                if !matches!(self.analysis, AnalysisSpec::EvCycle { .. } | AnalysisSpec::HybridCycle { .. }) {
+                let reads = matches!(
+                    self.analysis,
+                    AnalysisSpec::EvCycle { .. } | AnalysisSpec::HybridCycle { .. } | AnalysisSpec::RegenBraking { .. }
+                );
+                if !reads {
                     return Err(initial.fail(
                         key,
                         soc,
-                        &format!("only the ev-cycle and hybrid-cycle analyses read it, not {}", self.analysis.kind()),
+                        &format!(
+                            "only the ev-cycle, hybrid-cycle and regen-braking analyses read it, not {}",
+                            self.analysis.kind()
+                        ),
                     ));
                 }
             }
@@ -735,6 +759,15 @@ impl ScenarioSpec {
             | AnalysisSpec::CycleForward { .. }
             | AnalysisSpec::EvCycle { .. }
             | AnalysisSpec::HybridCycle { .. } => {}
+            AnalysisSpec::RegenBraking {
+                initial_speed_mps, deceleration_g, duration_s, brake_delay_s, steer, ..
+            } => {
+                section.within("initial_speed_mps", *initial_speed_mps, 1.0, 70.0)?;
+                section.within("deceleration_g", *deceleration_g, 0.01, 1.5)?;
+                section.within("duration_s", *duration_s, 0.1, 600.0)?;
+                section.within("brake_delay_s", *brake_delay_s, 0.0, *duration_s)?;
+                steer.validate("analysis.steer")?;
+            }
             AnalysisSpec::ElectricRange { max_repeats } => {
                 if !(1..=1000).contains(max_repeats) {
                     return Err(section.fail("max_repeats", max_repeats, "must be in [1, 1000]"));
@@ -860,7 +893,8 @@ distance_km = { value = 11.99, tolerance = 0.005 }
         assert!(message.starts_with("initial.speed_mps = 10: no analysis reads it"), "{message}");
         let message = parse(&format!("{VALID}[initial]\nbattery_soc = 0.7\n")).unwrap_err().to_string();
         assert!(
-            message.contains("only the ev-cycle and hybrid-cycle analyses read it, not cycle-statistics"),
+            message
+                .contains("only the ev-cycle, hybrid-cycle and regen-braking analyses read it, not cycle-statistics"),
             "{message}"
         );
         let ev = VALID.replace("kind = \"cycle-statistics\"\nconvention = \"thesis\"", "kind = \"ev-cycle\"");

@@ -20,6 +20,7 @@ mod forward_cycle;
 mod hybrid_cycle;
 mod lane_change;
 mod motor_map;
+mod regen_braking;
 mod report;
 mod reproduce;
 mod steady_cornering;
@@ -71,6 +72,7 @@ pub fn declared_metrics(analysis: &AnalysisSpec) -> Vec<String> {
         AnalysisSpec::HybridCycle { model, compare_vehicle } => {
             hybrid_cycle::metrics(model.is_some(), compare_vehicle.is_some())
         }
+        AnalysisSpec::RegenBraking { .. } => regen_braking::metrics(),
         AnalysisSpec::TireCurves { loads_n, .. } => tire_curves::metrics(loads_n),
         AnalysisSpec::CoastDown { .. } => dynamic(&coast_down::METRICS),
         AnalysisSpec::SteadyCornering { .. } => dynamic(&steady_cornering::METRICS),
@@ -138,6 +140,17 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
         AnalysisSpec::BatteryTables {} => battery_tables::run(scenario, vehicle, out_dir),
         AnalysisSpec::MotorMap {} => motor_map::run(scenario, vehicle, out_dir),
         AnalysisSpec::CycleFuel {} => cycle_fuel::run(scenario, vehicle, out_dir),
+        AnalysisSpec::RegenBraking { model, initial_speed_mps, deceleration_g, duration_s, brake_delay_s, steer } => {
+            let maneuver = regen_braking::Maneuver {
+                model: (*model).into(),
+                initial_speed_mps: *initial_speed_mps,
+                deceleration_g: *deceleration_g,
+                duration_s: *duration_s,
+                brake_delay_s: *brake_delay_s,
+                steer,
+            };
+            regen_braking::run(scenario, vehicle, &maneuver, out_dir)
+        }
         AnalysisSpec::HybridCycle { model, compare_vehicle } => {
             hybrid_cycle::run(scenario, vehicle, model.map(Into::into), compare_vehicle.as_deref(), out_dir)
         }
