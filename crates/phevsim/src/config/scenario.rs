@@ -316,6 +316,10 @@ pub enum AnalysisSpec {
         /// A built-in vehicle whose backward fuel is reported beside.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         compare_vehicle: Option<String>,
+        /// Also run the same car backward without its ultracapacitor and
+        /// report the battery currents of both.
+        #[serde(default)]
+        compare_battery_alone: bool,
     },
     /// A held brake pedal asking `deceleration_g` of the friction brakes,
     /// after `brake_delay_s` and under a steer input, once per

@@ -54,12 +54,22 @@ const FORWARD: [&str; 5] = [
     "backward_engine_on_time_s",
 ];
 const COMPARED: [&str; 2] = ["compared_fuel_l_per_100km", "fuel_ratio_to_compared"];
+/// The backward run's battery currents against the same car's without its
+/// ultracapacitor.
+const BATTERY_ALONE: [&str; 5] = [
+    "battery_alone_peak_battery_current_a",
+    "battery_alone_rms_battery_current_a",
+    "battery_alone_unmet_demand_time_s",
+    "peak_current_reduction_fraction",
+    "rms_current_reduction_fraction",
+];
 
 /// The metrics of the hybrid-cycle analysis.
-pub(super) fn metrics(forward: bool, compared: bool) -> Vec<String> {
+pub(super) fn metrics(forward: bool, compared: bool, battery_alone: bool) -> Vec<String> {
     let run: &[&str] = if forward { &FORWARD } else { &BACKWARD };
+    let alone: &[&str] = if battery_alone { &BATTERY_ALONE } else { &[] };
     let extra: &[&str] = if compared { &COMPARED } else { &[] };
-    METRICS.iter().chain(run).chain(extra).map(|name| name.to_string()).collect()
+    METRICS.iter().chain(run).chain(alone).chain(extra).map(|name| name.to_string()).collect()
 }
 
 /// What the metrics need of either run.
@@ -75,6 +85,15 @@ struct Summary<'a> {
     samples: Vec<(f64, f64, f64)>,
 }
 
+/// The peak |I| and the RMS current over `duration_s` of (time, current,
+/// SOC) samples, each held to the next, A.
+fn current_statistics(samples: &[(f64, f64, f64)], duration_s: f64) -> (f64, f64) {
+    let steps = samples.windows(2).map(|pair| pair[1].0 - pair[0].0).chain([0.0]);
+    let squared: f64 = samples.iter().zip(steps).map(|(sample, dt)| sample.1 * sample.1 * dt).sum();
+    let peak = samples.iter().fold(0.0_f64, |peak, sample| peak.max(sample.1.abs()));
+    (peak, (squared / duration_s).sqrt())
+}
+
 fn fuel_l_per_100km(spec: &VehicleSpec, fuel_kg: f64, distance_m: f64) -> f64 {
     units::l_per_100km_from_volume(fuel_kg / spec.fuel_density_kg_per_l(), distance_m)
 }
@@ -83,7 +102,7 @@ pub(super) fn run(
     scenario: &Scenario,
     spec: &VehicleSpec,
     model: Option<VehicleModel>,
-    compare_vehicle: Option<&str>,
+    (compare_vehicle, battery_alone): (Option<&str>, bool),
     out_dir: &Path,
 ) -> Result<(Metrics, Option<History>, Vec<Figure>)> {
     let vehicle = Vehicle::from_spec(spec)?;
@@ -154,9 +173,7 @@ pub(super) fn run(
         }
     };
     let electrical = summary.electrical;
-    let steps: Vec<f64> = summary.samples.windows(2).map(|pair| pair[1].0 - pair[0].0).chain([0.0]).collect();
-    let current_squared: f64 = summary.samples.iter().zip(&steps).map(|(sample, dt)| sample.1.powi(2) * dt).sum();
-    let peak_current = summary.samples.iter().fold(0.0_f64, |peak, sample| peak.max(sample.1.abs()));
+    let (peak_current, rms_current) = current_statistics(&summary.samples, drive_cycle.duration_s());
     let lowest_soc = summary.samples.iter().fold(charge.battery_soc, |low, sample| low.min(sample.2));
     let sustaining_soc = match controls.supervisor.mode {
         crate::control::hybrid::OperatingMode::Ev => controls.supervisor.ev_depletion_soc,
@@ -189,7 +206,7 @@ pub(super) fn run(
         ),
         ("regenerated_into_storage_kwh".into(), kwh(accounts.regenerated_energy_j - accounts.resistor_energy_j)),
         ("peak_battery_current_a".into(), peak_current),
-        ("rms_battery_current_a".into(), (current_squared / drive_cycle.duration_s()).sqrt()),
+        ("rms_battery_current_a".into(), rms_current),
         ("energy_balance_error_fraction".into(), energy_balance_error_fraction(&vehicle, electrical)),
     ];
     match &forward {
@@ -207,6 +224,39 @@ pub(super) fn run(
             ]);
         }
         None => metrics.push(("unmet_demand_time_s".into(), backward.unmet_time_s)),
+    }
+    if battery_alone {
+        // The same car without its ultracapacitor and converter: eq. 6.2's
+        // power ratios become c1 = 1, c2 = 0.
+        let mut alone = spec.clone();
+        (alone.ultracapacitor, alone.dcdc) = (None, None);
+        if let Some(hybrid) = alone.control.hybrid.as_mut() {
+            (hybrid.bsfc_battery_weight, hybrid.bsfc_ultracapacitor_weight) = (1.0, 0.0);
+        }
+        let alone_run = run_backward(&Vehicle::from_spec(&alone)?, &drive_cycle, Some(charge))?;
+        let records = &alone_run.records;
+        let samples: Vec<(f64, f64, f64)> = records
+            .time_s()
+            .iter()
+            .zip(records.rows())
+            .map(|(t, row)| (*t, row.battery_current_a, row.battery_soc))
+            .collect();
+        let (alone_peak, alone_rms) = current_statistics(&samples, drive_cycle.duration_s());
+        let backward_samples: Vec<(f64, f64, f64)> = backward
+            .records
+            .time_s()
+            .iter()
+            .zip(backward.records.rows())
+            .map(|(t, row)| (*t, row.battery_current_a, row.battery_soc))
+            .collect();
+        let (peak, rms) = current_statistics(&backward_samples, drive_cycle.duration_s());
+        metrics.extend([
+            ("battery_alone_peak_battery_current_a".into(), alone_peak),
+            ("battery_alone_rms_battery_current_a".into(), alone_rms),
+            ("battery_alone_unmet_demand_time_s".into(), alone_run.unmet_time_s),
+            ("peak_current_reduction_fraction".into(), 1.0 - peak / alone_peak),
+            ("rms_current_reduction_fraction".into(), 1.0 - rms / alone_rms),
+        ]);
     }
     if let Some(name) = compare_vehicle {
         let other_spec = VehicleSpec::resolve(name)

@@ -69,8 +69,8 @@ pub fn declared_metrics(analysis: &AnalysisSpec) -> Vec<String> {
         AnalysisSpec::CycleFuel {} => cycle_fuel::METRICS.map(String::from).to_vec(),
         AnalysisSpec::ElectricRange { .. } => electric_range::METRICS.map(String::from).to_vec(),
         AnalysisSpec::EvCycle { .. } => ev_cycle::METRICS.map(String::from).to_vec(),
-        AnalysisSpec::HybridCycle { model, compare_vehicle } => {
-            hybrid_cycle::metrics(model.is_some(), compare_vehicle.is_some())
+        AnalysisSpec::HybridCycle { model, compare_vehicle, compare_battery_alone } => {
+            hybrid_cycle::metrics(model.is_some(), compare_vehicle.is_some(), *compare_battery_alone)
         }
         AnalysisSpec::RegenBraking { .. } => regen_braking::metrics(),
         AnalysisSpec::TireCurves { loads_n, .. } => tire_curves::metrics(loads_n),
@@ -151,8 +151,9 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
             };
             regen_braking::run(scenario, vehicle, &maneuver, out_dir)
         }
-        AnalysisSpec::HybridCycle { model, compare_vehicle } => {
-            hybrid_cycle::run(scenario, vehicle, model.map(Into::into), compare_vehicle.as_deref(), out_dir)
+        AnalysisSpec::HybridCycle { model, compare_vehicle, compare_battery_alone } => {
+            let comparisons = (compare_vehicle.as_deref(), *compare_battery_alone);
+            hybrid_cycle::run(scenario, vehicle, model.map(Into::into), comparisons, out_dir)
         }
         AnalysisSpec::ElectricRange { max_repeats } => {
             electric_range::run(scenario, &vehicle.with_hybrid_mode(HybridMode::Ev), *max_repeats, out_dir)
