@@ -1,5 +1,6 @@
 //! One benchmark for each run mode on UDDS (1369 s): the backward
-//! quasi-static run of the stock Pacifica and of the PHEV in EV mode, and
+//! quasi-static run of the stock Pacifica and of the PHEV in EV and in
+//! blend mode (its built-in mode, under every hybrid controller), and
 //! the forward run with the PID driver, powertrain, brakes and ABS on the
 //! 5-mass longitudinal model and on the ERS model (adaptive Dormand–Prince
 //! 5(4) at its defaults, outputs every 1 s).
@@ -16,14 +17,18 @@ use phevsim::vehicle::Vehicle;
 
 fn benchmarks(c: &mut Criterion) {
     let stock = Vehicle::builtin("pacifica-stock").expect("built-in");
-    let phev = Vehicle::builtin("pacifica-phev").expect("built-in");
+    let blend = Vehicle::builtin("pacifica-phev").expect("built-in");
+    let phev = blend.in_ev_mode();
     let udds = cycle::builtin("udds").expect("built-in").expect("valid");
     c.bench_function("UDDS backward quasi-static", |b| {
         b.iter(|| run_backward(&stock, &udds, None).expect("runs").fuel_kg)
     });
     // What one Python `phevsim.run` does natively: build the vehicle, run,
     // and report the metrics (docs/PERFORMANCE.md compares the two).
-    let phev_spec = phevsim::config::vehicle::VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    let phev_spec = phevsim::config::vehicle::VehicleSpec::builtin("pacifica-phev")
+        .expect("built-in")
+        .expect("valid")
+        .with_hybrid_mode(phevsim::config::vehicle::HybridMode::Ev);
     c.bench_function("UDDS drive (spec to metrics), PHEV in EV mode", |b| {
         b.iter(|| {
             phevsim::study::drive(&phev_spec, &udds, phevsim::study::RunMode::Backward, None)
@@ -34,6 +39,9 @@ fn benchmarks(c: &mut Criterion) {
     });
     c.bench_function("UDDS backward quasi-static, PHEV in EV mode", |b| {
         b.iter(|| run_backward(&phev, &udds, None).expect("runs").distance_m)
+    });
+    c.bench_function("UDDS backward quasi-static, PHEV in blend mode", |b| {
+        b.iter(|| run_backward(&blend, &udds, None).expect("runs").fuel_kg)
     });
     let options = DynamicOptions {
         method: SolverSpec::default().method(),
@@ -52,6 +60,9 @@ fn benchmarks(c: &mut Criterion) {
     }
     group.bench_function("ERS, PHEV in EV mode", |b| {
         b.iter(|| run_forward_cycle(&phev, &udds, VehicleModel::Ers, &options, None).expect("runs").fuel_kg)
+    });
+    group.bench_function("ERS, PHEV in blend mode", |b| {
+        b.iter(|| run_forward_cycle(&blend, &udds, VehicleModel::Ers, &options, None).expect("runs").fuel_kg)
     });
     group.finish();
 }

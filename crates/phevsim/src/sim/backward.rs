@@ -99,6 +99,19 @@ pub struct ElectricalRun {
     pub motor_loss_j: f64,
 }
 
+impl ElectricalRun {
+    /// Nothing yet drawn from `start`.
+    pub fn starting(start: BusState) -> Self {
+        ElectricalRun {
+            start,
+            end: start,
+            accounts: BusAccounts::default(),
+            motor_air_gap_work_j: 0.0,
+            motor_loss_j: 0.0,
+        }
+    }
+}
+
 /// What a backward run found.
 #[derive(Debug, Clone)]
 pub struct BackwardRun {
@@ -243,13 +256,7 @@ fn electric(
 ) {
     let radius = drive.rolling_radius_m;
     let mut state = start;
-    let mut electrical = ElectricalRun {
-        start,
-        end: start,
-        accounts: BusAccounts::default(),
-        motor_air_gap_work_j: 0.0,
-        motor_loss_j: 0.0,
-    };
+    let mut electrical = ElectricalRun::starting(start);
     for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
         let speed = interval.mean_speed_mps;
         let step = interval.step_s;

@@ -20,7 +20,7 @@ use crate::chassis::{StateIndex as S, VehicleModel, VehiclePlant, WheelCommand};
 use crate::control::abs::AbsPhase;
 use crate::control::driver::TrackerState;
 use crate::cycle::DriveCycle;
-use crate::electric::{BusAccounts, BusState};
+use crate::electric::BusState;
 use crate::error::Result;
 use crate::results::Recorder;
 use crate::vehicle::{BrakeSystem, ConventionalDriveline, MotorState, Powertrain, Vehicle};
@@ -233,13 +233,7 @@ pub fn run_forward(
         driveline: engine.map(ConventionalDriveline::new),
         motor: MotorState::default(),
         bus: bus_start,
-        electrical: bus_start.map(|start| ElectricalRun {
-            start,
-            end: start,
-            accounts: BusAccounts::default(),
-            motor_air_gap_work_j: 0.0,
-            motor_loss_j: 0.0,
-        }),
+        electrical: bus_start.map(ElectricalRun::starting),
         brakes: BrakeSystem::new(&vehicle.brakes, vehicle.abs),
         upshift_times_s: Vec::with_capacity(engine.map_or(0, |drive| drive.transmission.gear_count())),
         friction_brake_energy_j: 0.0,

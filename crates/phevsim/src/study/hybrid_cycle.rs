@@ -85,6 +85,12 @@ struct Summary<'a> {
     samples: Vec<(f64, f64, f64)>,
 }
 
+/// A backward run's (time s, battery current A, battery SOC) rows.
+fn backward_samples(run: &crate::sim::BackwardRun) -> Vec<(f64, f64, f64)> {
+    let records = &run.records;
+    records.time_s().iter().zip(records.rows()).map(|(t, row)| (*t, row.battery_current_a, row.battery_soc)).collect()
+}
+
 /// The peak |I| and the RMS current over `duration_s` of (time, current,
 /// SOC) samples, each held to the next, A.
 fn current_statistics(samples: &[(f64, f64, f64)], duration_s: f64) -> (f64, f64) {
@@ -153,24 +159,16 @@ pub(super) fn run(
                     .collect(),
             }
         }
-        None => {
-            let records = &backward.records;
-            Summary {
-                distance_m: backward.distance_m,
-                fuel_kg: backward.fuel_kg,
-                engine_on_time_s: backward.engine_on_time_s,
-                engine_starts_count: backward.engine_starts_count,
-                regenerative_brake_energy_j: backward.regenerative_brake_energy_j,
-                friction_brake_energy_j: backward.friction_brake_energy_j,
-                electrical: backward.electrical.as_ref().ok_or_else(no_bus)?,
-                samples: records
-                    .time_s()
-                    .iter()
-                    .zip(records.rows())
-                    .map(|(t, row)| (*t, row.battery_current_a, row.battery_soc))
-                    .collect(),
-            }
-        }
+        None => Summary {
+            distance_m: backward.distance_m,
+            fuel_kg: backward.fuel_kg,
+            engine_on_time_s: backward.engine_on_time_s,
+            engine_starts_count: backward.engine_starts_count,
+            regenerative_brake_energy_j: backward.regenerative_brake_energy_j,
+            friction_brake_energy_j: backward.friction_brake_energy_j,
+            electrical: backward.electrical.as_ref().ok_or_else(no_bus)?,
+            samples: backward_samples(&backward),
+        },
     };
     let electrical = summary.electrical;
     let (peak_current, rms_current) = current_statistics(&summary.samples, drive_cycle.duration_s());
@@ -234,22 +232,8 @@ pub(super) fn run(
             (hybrid.bsfc_battery_weight, hybrid.bsfc_ultracapacitor_weight) = (1.0, 0.0);
         }
         let alone_run = run_backward(&Vehicle::from_spec(&alone)?, &drive_cycle, Some(charge))?;
-        let records = &alone_run.records;
-        let samples: Vec<(f64, f64, f64)> = records
-            .time_s()
-            .iter()
-            .zip(records.rows())
-            .map(|(t, row)| (*t, row.battery_current_a, row.battery_soc))
-            .collect();
-        let (alone_peak, alone_rms) = current_statistics(&samples, drive_cycle.duration_s());
-        let backward_samples: Vec<(f64, f64, f64)> = backward
-            .records
-            .time_s()
-            .iter()
-            .zip(backward.records.rows())
-            .map(|(t, row)| (*t, row.battery_current_a, row.battery_soc))
-            .collect();
-        let (peak, rms) = current_statistics(&backward_samples, drive_cycle.duration_s());
+        let (alone_peak, alone_rms) = current_statistics(&backward_samples(&alone_run), drive_cycle.duration_s());
+        let (peak, rms) = current_statistics(&backward_samples(&backward), drive_cycle.duration_s());
         metrics.extend([
             ("battery_alone_peak_battery_current_a".into(), alone_peak),
             ("battery_alone_rms_battery_current_a".into(), alone_rms),

@@ -20,7 +20,7 @@ use crate::control::hybrid::{HybridObservation, HybridState};
 use crate::control::pps::PpsObservation;
 use crate::control::shift_logic::ShiftState;
 use crate::cycle::{self, DriveCycle};
-use crate::electric::{BusAccounts, BusParams, BusState};
+use crate::electric::{BusParams, BusState};
 use crate::vehicle::{motor_force_range_n, EngineDrive, HybridControls, MotorDrive, Vehicle};
 
 /// The hybrid's powertrain, borrowed from its vehicle.
@@ -43,13 +43,7 @@ pub(super) fn through_the_road(
     let mut state = start;
     let mut shift = ShiftState::default();
     let mut supervisor = HybridState::default();
-    let mut electrical = ElectricalRun {
-        start,
-        end: start,
-        accounts: BusAccounts::default(),
-        motor_air_gap_work_j: 0.0,
-        motor_loss_j: 0.0,
-    };
+    let mut electrical = ElectricalRun::starting(start);
     for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
         let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
         let request_n = if speed > 0.0 { interval.wheel_power_w / speed } else { 0.0 };

@@ -35,13 +35,7 @@ fn a_graded_cycle_is_driven_uphill() {
 
 #[test]
 fn ev_mode_burns_no_fuel_and_drives_the_rear_wheels_only() {
-    let vehicle = Vehicle::from_spec(
-        &crate::config::vehicle::VehicleSpec::builtin("pacifica-phev")
-            .expect("built-in")
-            .expect("valid")
-            .with_hybrid_mode(crate::config::vehicle::HybridMode::Ev),
-    )
-    .expect("valid");
+    let vehicle = Vehicle::builtin("pacifica-phev").expect("built-in").in_ev_mode();
     let mut driver = HeldPedal { pedal_fraction: 1.0, neutral: false };
     let run = run_forward(&vehicle, &mut driver, VehicleModel::Longitudinal, &options(10.0), 0.0, None).expect("runs");
     assert_eq!(run.fuel_kg, 0.0);
@@ -60,13 +54,7 @@ fn ev_mode_burns_no_fuel_and_drives_the_rear_wheels_only() {
 
 #[test]
 fn ev_udds_forward_closes_its_energy_balance_and_agrees_with_the_backward_run() {
-    let vehicle = Vehicle::from_spec(
-        &crate::config::vehicle::VehicleSpec::builtin("pacifica-phev")
-            .expect("built-in")
-            .expect("valid")
-            .with_hybrid_mode(crate::config::vehicle::HybridMode::Ev),
-    )
-    .expect("valid");
+    let vehicle = Vehicle::builtin("pacifica-phev").expect("built-in").in_ev_mode();
     let udds = crate::cycle::builtin("udds").expect("built-in").expect("valid");
     let forward = run_forward_cycle(&vehicle, &udds, VehicleModel::Longitudinal, &options(udds.duration_s()), None)
         .expect("runs");
