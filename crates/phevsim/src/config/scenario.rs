@@ -283,6 +283,11 @@ pub enum AnalysisSpec {
         /// Clearance the planned path keeps from every cone, m.
         #[serde(default = "default_path_margin_m")]
         path_margin_m: f64,
+        /// Hold the speed through the vehicle's own powertrain, brakes and
+        /// controls with its PID driver (false: the ideal wheel-torque hold
+        /// of the model checks).
+        #[serde(default)]
+        through_powertrain: bool,
     },
     /// The engine's full-load curve and fuel map: best BSFC, peak torque
     /// and power, idle fuel.

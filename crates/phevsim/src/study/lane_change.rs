@@ -16,7 +16,8 @@ use crate::control::path_planner::{min_peak_curvature_per_m, plan_path, PlanGrid
 use crate::control::reference_path::ReferencePath;
 use crate::error::Result;
 use crate::plot::Series;
-use crate::sim::run_dynamic;
+use crate::sim::{run_dynamic, run_forward, Driver, DriverCommand, Observation};
+use crate::vehicle::Vehicle;
 
 /// The analysis's own metrics, after the dynamic ones.
 pub(super) const METRICS: [&str; 5] = [
@@ -49,6 +50,7 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
         feed_forward_preview_s,
         reference_path,
         path_margin_m,
+        through_powertrain,
     } = &scenario.spec.analysis
     else {
         unreachable!("dispatched on the analysis kind")
@@ -64,13 +66,45 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
         ReferencePathSpec::Planned => PathChoice::Planned { margin_m: *path_margin_m },
         ReferencePathSpec::LaneCentres => PathChoice::LaneCentres,
     };
-    double_lane_change(scenario, vehicle, *speed_mps, follower, path, out_dir)
+    double_lane_change(scenario, vehicle, (*speed_mps, *through_powertrain), follower, path, out_dir)
+}
+
+/// The follower's steer and the vehicle's PID driver holding the speed,
+/// through the vehicle's powertrain (sim::run_forward, which starts at
+/// x = 0: the course is `offset_m` further on).
+struct PathDriver {
+    follower: PathFollower,
+    path: ReferencePath,
+    wheelbase_m: f64,
+    offset_m: f64,
+    target_speed_mps: f64,
+    tracker: crate::control::driver::SpeedTracker,
+    state: crate::control::driver::TrackerState,
+}
+
+impl Driver for PathDriver {
+    fn tick(&mut self, period_s: f64, observation: &Observation<'_>) -> DriverCommand {
+        let state = observation.state;
+        let course_angle = state[S::HEADING] + state[S::SPEED_Y].atan2(state[S::SPEED_X].max(0.1));
+        let cg = (state[S::POSITION_X] + self.offset_m, state[S::POSITION_Y]);
+        let steer = self.follower.steer_rad(
+            &self.path,
+            cg,
+            course_angle,
+            state[S::YAW_RATE],
+            state[S::SPEED_X],
+            self.wheelbase_m,
+        );
+        let (pedal, next) = self.tracker.tick(self.state, period_s, self.target_speed_mps, observation.speed_mps);
+        self.state = next;
+        DriverCommand { pedal_fraction: pedal, steer_angle_rad: steer, neutral: false }
+    }
 }
 
 fn double_lane_change(
     scenario: &Scenario,
     vehicle: &VehicleSpec,
-    speed_mps: f64,
+    (speed_mps, through_powertrain): (f64, bool),
     mut follower: PathFollower,
     choice: PathChoice,
     out_dir: &Path,
@@ -95,15 +129,30 @@ fn double_lane_change(
     let duration = (APPROACH_M + RUN_END_M) / speed_mps;
     let wheelbase = plant.chassis.wheelbase_m();
     let steering_path = path.clone();
-    let driver = speed_holding_driver(vehicle, speed_mps, move |_, state, _| {
-        let course_angle = state[S::HEADING] + state[S::SPEED_Y].atan2(state[S::SPEED_X].max(0.1));
-        let cg = (state[S::POSITION_X], state[S::POSITION_Y]);
-        follower.steer_rad(&steering_path, cg, course_angle, state[S::YAW_RATE], state[S::SPEED_X], wheelbase)
-    });
-    let run = run_dynamic(&mut plant, initial, &options(scenario, vehicle, duration), driver)?;
+    let (run, offset_m) = if through_powertrain {
+        let built = Vehicle::from_spec(vehicle)?;
+        let mut driver = PathDriver {
+            follower,
+            path: steering_path,
+            wheelbase_m: wheelbase,
+            offset_m: -APPROACH_M,
+            target_speed_mps: speed_mps,
+            tracker: built.driver,
+            state: crate::control::driver::TrackerState::default(),
+        };
+        let options = options(scenario, vehicle, duration);
+        (run_forward(&built, &mut driver, VehicleModel::Ers, &options, speed_mps, None)?.run, -APPROACH_M)
+    } else {
+        let driver = speed_holding_driver(vehicle, speed_mps, move |_, state, _| {
+            let course_angle = state[S::HEADING] + state[S::SPEED_Y].atan2(state[S::SPEED_X].max(0.1));
+            let cg = (state[S::POSITION_X], state[S::POSITION_Y]);
+            follower.steer_rad(&steering_path, cg, course_angle, state[S::YAW_RATE], state[S::SPEED_X], wheelbase)
+        });
+        (run_dynamic(&mut plant, initial, &options(scenario, vehicle, duration), driver)?, 0.0)
+    };
     let history = &run.history;
     let (xs, ys, headings) = (
-        &history.series(|row| row.position_x_m),
+        &history.series(|row| row.position_x_m + offset_m),
         &history.series(|row| row.position_y_m),
         &history.series(|row| row.heading_rad),
     );
