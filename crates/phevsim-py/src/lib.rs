@@ -262,6 +262,15 @@ fn run_scenario_json(py: Python<'_>, path: PathBuf, out_dir: PathBuf) -> PyResul
     serde_json::to_string(&outcome.rows).map_err(|error| PyRuntimeError::new_err(error.to_string()))
 }
 
+/// Panics on purpose, with the GIL released as in a run: the tests check
+/// that a panic crosses the boundary as `PanicException`, not as an abort
+/// (which a `panic = "abort"` profile would make it). Not part of the API.
+#[pyfunction]
+fn _panic_for_tests(py: Python<'_>) {
+    #[allow(clippy::panic)] // the point of the function
+    py.allow_threads(|| panic!("a deliberate panic, to test the boundary"));
+}
+
 #[pymodule]
 fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<Vehicle>()?;
@@ -269,6 +278,7 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<RunOutcome>()?;
     module.add_function(wrap_pyfunction!(run, module)?)?;
     module.add_function(wrap_pyfunction!(run_scenario_json, module)?)?;
+    module.add_function(wrap_pyfunction!(_panic_for_tests, module)?)?;
     module.add("InputError", module.py().get_type_bound::<InputError>())?;
     module.add("SolverError", module.py().get_type_bound::<SolverError>())?;
     Ok(())

@@ -56,6 +56,16 @@ def test_a_run_gives_its_summary_history_and_frame():
     assert frame.shape == (len(history["time_s"]), len(history))
 
 
+def test_a_rust_panic_is_a_python_exception_not_an_abort():
+    from phevsim import _native
+
+    with pytest.raises(BaseException, match="a deliberate panic") as caught:
+        _native._panic_for_tests()
+    assert type(caught.value).__name__ == "PanicException"
+    # The interpreter goes on: a run after it still works.
+    assert phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), phevsim.Cycle.builtin("udds")).summary["fuel_used_kg"] > 0
+
+
 def test_errors_map_to_their_exception_types(tmp_path):
     with pytest.raises(phevsim.InputError, match="unknown vehicle"):
         phevsim.Vehicle.builtin("no-such-car")
