@@ -341,6 +341,9 @@ pub enum AnalysisSpec {
         #[serde(default)]
         steer: SteerInput,
     },
+    /// A step of load power on the bus at a held speed, under the rule-table
+    /// and battery-first PPS controls (section 6.3.2, Fig. 6.16).
+    PpsStep { speed_mps: f64, load_power_w: f64, duration_s: f64 },
     /// The input cycle driven forward by the PID driver through the
     /// conventional driveline, brakes and ABS (Tables 4.2–4.10).
     CycleForward {
@@ -402,6 +405,7 @@ impl AnalysisSpec {
             AnalysisSpec::EvCycle { .. } => "ev-cycle",
             AnalysisSpec::HybridCycle { .. } => "hybrid-cycle",
             AnalysisSpec::RegenBraking { .. } => "regen-braking",
+            AnalysisSpec::PpsStep { .. } => "pps-step",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -632,14 +636,17 @@ impl ScenarioSpec {
                 initial.within(key, soc, 0.0, 1.0)?;
                 let reads = matches!(
                     self.analysis,
-                    AnalysisSpec::EvCycle { .. } | AnalysisSpec::HybridCycle { .. } | AnalysisSpec::RegenBraking { .. }
+                    AnalysisSpec::EvCycle { .. }
+                        | AnalysisSpec::HybridCycle { .. }
+                        | AnalysisSpec::RegenBraking { .. }
+                        | AnalysisSpec::PpsStep { .. }
                 );
                 if !reads {
                     return Err(initial.fail(
                         key,
                         soc,
                         &format!(
-                            "only the ev-cycle, hybrid-cycle and regen-braking analyses read it, not {}",
+                            "only the ev-cycle, hybrid-cycle, regen-braking and pps-step analyses read it, not {}",
                             self.analysis.kind()
                         ),
                     ));
@@ -768,6 +775,14 @@ impl ScenarioSpec {
             | AnalysisSpec::CycleForward { .. }
             | AnalysisSpec::EvCycle { .. }
             | AnalysisSpec::HybridCycle { .. } => {}
+            AnalysisSpec::PpsStep { speed_mps, load_power_w, duration_s } => {
+                section.within("speed_mps", *speed_mps, 0.0, 70.0)?;
+                section.within("load_power_w", *load_power_w, -500_000.0, 500_000.0)?;
+                if *load_power_w == 0.0 {
+                    return Err(section.fail("load_power_w", load_power_w, "must not be 0: a step of nothing"));
+                }
+                section.within("duration_s", *duration_s, 0.01, 3600.0)?;
+            }
             AnalysisSpec::RegenBraking {
                 initial_speed_mps, deceleration_g, duration_s, brake_delay_s, steer, ..
             } => {
@@ -902,8 +917,9 @@ distance_km = { value = 11.99, tolerance = 0.005 }
         assert!(message.starts_with("initial.speed_mps = 10: no analysis reads it"), "{message}");
         let message = parse(&format!("{VALID}[initial]\nbattery_soc = 0.7\n")).unwrap_err().to_string();
         assert!(
-            message
-                .contains("only the ev-cycle, hybrid-cycle and regen-braking analyses read it, not cycle-statistics"),
+            message.contains(
+                "only the ev-cycle, hybrid-cycle, regen-braking and pps-step analyses read it, not cycle-statistics"
+            ),
             "{message}"
         );
         let ev = VALID.replace("kind = \"cycle-statistics\"\nconvention = \"thesis\"", "kind = \"ev-cycle\"");

@@ -1,14 +1,20 @@
 //! The peaking-power-source (PPS) controller (thesis section 6.3): it
 //! shares the motor's demand on the bus between the battery and the
-//! ultracapacitor behind its DC/DC converter. Stateless: each tick is a
-//! pure function of the SOCs, the vehicle speed, the demand and what each
-//! source can give and take now (electric::BusLimits).
+//! ultracapacitor behind its DC/DC converter. A pure tick:
+//! [`PpsController::levels`] updates the HIGH/LOW state from the SOCs and
+//! the speed, then [`PpsController::limits`] and [`PpsController::plan`]
+//! share the demand within what each source can give and take now
+//! (electric::BusLimits).
 //!
 //! - **The desired ultracapacitor SOC** is eq. 6.14,
 //!   SOC_des = 1 − v·(1 − SOC_min)/v_max: full at rest for the next
 //!   launch, down to SOC_min at v_max so that braking from there can fill
 //!   it. The ultracapacitor is HIGH at or above it, LOW below.
 //! - **The battery** is HIGH at or above `battery_soc_high`, LOW below.
+//! - **Hysteresis** (D47): a source turns HIGH at its threshold and LOW
+//!   only `level_hysteresis` below it, so that a source sitting at its
+//!   threshold does not switch rows every tick. The levels are the
+//!   controller's explicit state ([`PpsLevels`]).
 //! - **Table 6.1** gives each source's share of the load current (m, n for
 //!   the rows that share). A source short of its share leaves the rest to
 //!   the other (the table is silent; D47). The row "both HIGH,
@@ -48,6 +54,8 @@ pub struct PpsController {
     /// SOC_min of eq. 6.14 (the ultracapacitor's V/V_max floor).
     pub ultracapacitor_soc_min: f64,
     pub battery_soc_high: f64,
+    /// How far below its threshold a HIGH source must fall to be LOW, SOC.
+    pub level_hysteresis: f64,
     /// The largest recharge or transfer power between the sources, W (the
     /// current limit at the bus voltage).
     pub max_transfer_power_w: f64,
@@ -67,6 +75,13 @@ pub struct PpsObservation {
     pub demand_w: f64,
 }
 
+/// Table 6.1's HIGH (true) or LOW of each source: the controller's state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PpsLevels {
+    pub battery_high: bool,
+    pub ultracapacitor_high: bool,
+}
+
 /// The bus-side powers each source gives (negative: takes), W, and what
 /// neither may take (the resistor bank's) or give (unmet).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -84,18 +99,29 @@ impl PpsController {
         (1.0 - speed_mps.max(0.0) * (1.0 - floor) / self.full_regeneration_speed_mps).clamp(floor, 1.0)
     }
 
-    fn levels(&self, observation: &PpsObservation) -> (bool, bool) {
-        let battery_high = observation.battery_soc >= self.battery_soc_high;
-        let ultracapacitor_high =
-            observation.ultracapacitor_soc >= self.desired_ultracapacitor_soc(observation.speed_mps);
-        (battery_high, ultracapacitor_high)
+    /// This tick's levels from the last (`None` at the start: no
+    /// hysteresis yet).
+    pub fn levels(&self, previous: Option<PpsLevels>, observation: &PpsObservation) -> PpsLevels {
+        let level = |was_high: Option<bool>, soc: f64, threshold: f64| match was_high {
+            Some(true) => soc >= threshold - self.level_hysteresis,
+            _ => soc >= threshold,
+        };
+        let desired = self.desired_ultracapacitor_soc(observation.speed_mps);
+        PpsLevels {
+            battery_high: level(previous.map(|p| p.battery_high), observation.battery_soc, self.battery_soc_high),
+            ultracapacitor_high: level(
+                previous.map(|p| p.ultracapacitor_high),
+                observation.ultracapacitor_soc,
+                desired,
+            ),
+        }
     }
 
     /// What the bus gives and takes under this strategy: Table 6.1's
     /// "both HIGH, regenerating" row accepts nothing.
-    pub fn limits(&self, physical: &BusLimits, observation: &PpsObservation) -> BusLimits {
-        match (self.strategy, self.levels(observation)) {
-            (PpsStrategy::RuleTable, (true, true)) => {
+    pub fn limits(&self, physical: &BusLimits, levels: PpsLevels) -> BusLimits {
+        match (self.strategy, levels.battery_high && levels.ultracapacitor_high) {
+            (PpsStrategy::RuleTable, true) => {
                 BusLimits { battery_charge_w: 0.0, ultracapacitor_charge_w: 0.0, ..*physical }
             }
             _ => *physical,
@@ -118,9 +144,9 @@ impl PpsController {
     /// Shares the demand within the sources' physical `limits` (the motor
     /// was held to [`Self::limits`], so a regenerating demand in Table
     /// 6.1's "both HIGH" row does not arise but is burnt if it does).
-    pub fn plan(&self, limits: &BusLimits, observation: &PpsObservation) -> PowerPlan {
+    pub fn plan(&self, limits: &BusLimits, levels: PpsLevels, observation: &PpsObservation) -> PowerPlan {
         let demand = observation.demand_w;
-        let (battery_high, ultracapacitor_high) = self.levels(observation);
+        let PpsLevels { battery_high, ultracapacitor_high } = levels;
         let (battery_share, ultracapacitor_share) = match self.strategy {
             PpsStrategy::BatteryFirst => {
                 if demand >= 0.0 {
@@ -208,6 +234,7 @@ mod tests {
             full_regeneration_speed_mps: 35.0,
             ultracapacitor_soc_min: 0.6,
             battery_soc_high: 0.5,
+            level_hysteresis: 0.02,
             max_transfer_power_w: 0.0,
             transfer_min_speed_mps: f64::INFINITY,
         }
@@ -249,14 +276,15 @@ mod tests {
         ];
         for ((battery_soc, ultracapacitor_soc, load), (battery, ultracapacitor)) in rows {
             let observation = observe(battery_soc, ultracapacitor_soc, load);
-            let plan = pps.plan(&OPEN, &observation);
+            let plan = pps.plan(&OPEN, pps.levels(None, &observation), &observation);
             assert_relative_eq!(plan.battery_w, battery * load, epsilon = 1e-9);
             assert_relative_eq!(plan.ultracapacitor_w, ultracapacitor * load, epsilon = 1e-9);
         }
         // Both HIGH and regenerating: the bus accepts nothing.
         let both_high = observe(0.8, 1.0, -10_000.0);
-        assert_eq!(pps.limits(&OPEN, &both_high).charge_w(), 0.0);
-        let plan = pps.plan(&OPEN, &both_high);
+        let levels = pps.levels(None, &both_high);
+        assert_eq!(pps.limits(&OPEN, levels).charge_w(), 0.0);
+        let plan = pps.plan(&OPEN, levels, &both_high);
         assert_eq!((plan.battery_w, plan.ultracapacitor_w, plan.resistor_w), (0.0, 0.0, 10_000.0));
     }
 
@@ -264,7 +292,8 @@ mod tests {
     fn a_source_short_of_its_share_leaves_the_rest_to_the_other() {
         let pps = controller(PpsStrategy::RuleTable);
         let tight = BusLimits { ultracapacitor_discharge_w: 2000.0, ..OPEN };
-        let plan = pps.plan(&tight, &observe(0.8, 1.0, 10_000.0));
+        let step = observe(0.8, 1.0, 10_000.0);
+        let plan = pps.plan(&tight, pps.levels(None, &step), &step);
         assert_relative_eq!(plan.ultracapacitor_w, 2000.0);
         assert_relative_eq!(plan.battery_w, 8000.0);
         assert_eq!(plan.unmet_w, 0.0);
@@ -277,17 +306,36 @@ mod tests {
             transfer_min_speed_mps: 20.0,
             ..controller(PpsStrategy::RuleTable)
         };
-        let plan = pps.plan(&OPEN, &observe(0.8, 0.7, 1000.0));
+        let low = observe(0.8, 0.7, 1000.0);
+        let plan = pps.plan(&OPEN, pps.levels(None, &low), &low);
         assert_relative_eq!(plan.battery_w, 4000.0);
         assert_relative_eq!(plan.ultracapacitor_w, -3000.0);
         // At 30 m/s the desired SOC is 0.657; at 0.9 the surplus goes to the battery.
         let fast = PpsObservation { speed_mps: 30.0, battery_soc: 0.8, ultracapacitor_soc: 0.9, demand_w: 0.0 };
-        let plan = pps.plan(&OPEN, &fast);
+        let plan = pps.plan(&OPEN, pps.levels(None, &fast), &fast);
         assert_relative_eq!(plan.ultracapacitor_w, 3000.0);
         assert_relative_eq!(plan.battery_w, -3000.0);
         // Battery first never transfers.
         let first = PpsController { strategy: PpsStrategy::BatteryFirst, ..pps };
-        let plan = first.plan(&OPEN, &observe(0.8, 0.7, 1000.0));
+        let plan = first.plan(&OPEN, first.levels(None, &low), &low);
         assert_eq!((plan.battery_w, plan.ultracapacitor_w), (1000.0, 0.0));
+    }
+
+    #[test]
+    fn a_source_at_its_threshold_does_not_switch_rows_every_tick() {
+        // Regression: without hysteresis the ultracapacitor at its desired
+        // SOC flipped between HIGH and LOW every 10 ms tick (Fig. 6.16).
+        let pps = controller(PpsStrategy::RuleTable);
+        let at =
+            |soc: f64| PpsObservation { speed_mps: 17.5, battery_soc: 0.8, ultracapacitor_soc: soc, demand_w: 1000.0 };
+        let high = pps.levels(None, &at(0.80));
+        assert!(high.ultracapacitor_high);
+        // Just below the desired 0.8 it stays HIGH, until 0.02 below.
+        assert!(pps.levels(Some(high), &at(0.79)).ultracapacitor_high);
+        let low = pps.levels(Some(high), &at(0.779));
+        assert!(!low.ultracapacitor_high);
+        // LOW, it turns HIGH again only at the threshold itself.
+        assert!(!pps.levels(Some(low), &at(0.799)).ultracapacitor_high);
+        assert!(pps.levels(Some(low), &at(0.80)).ultracapacitor_high);
     }
 }

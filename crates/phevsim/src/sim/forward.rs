@@ -157,6 +157,15 @@ struct Workspace {
 
 /// Commands the motor's torque for one tick: the inverter holds the lagged
 /// torque inside the range; the bus meets its power over the tick.
+/// A tick's PPS control: the controller, what it read, the sources'
+/// physical limits and its levels.
+struct PpsTick<'a> {
+    controller: &'a crate::control::pps::PpsController,
+    sources: crate::control::pps::PpsObservation,
+    physical: &'a crate::electric::BusLimits,
+    levels: crate::control::pps::PpsLevels,
+}
+
 /// `pps` shares the power between the sources within their physical limits
 /// (battery first without one); `limits` hold the motor.
 #[allow(clippy::too_many_arguments)] // one tick's whole electrical context
@@ -164,11 +173,7 @@ fn drive_motor(
     work: &mut Workspace,
     motor: &crate::vehicle::MotorDrive,
     bus: &crate::electric::BusParams,
-    pps: Option<(
-        &crate::control::pps::PpsController,
-        crate::control::pps::PpsObservation,
-        &crate::electric::BusLimits,
-    )>,
+    pps: Option<PpsTick<'_>>,
     command_nm: f64,
     speed_radps: f64,
     limits: &crate::electric::BusLimits,
@@ -192,8 +197,8 @@ fn drive_motor(
     }
     let demand_w = point.electrical_power_w;
     let flow = match pps {
-        Some((pps, sources, physical)) => {
-            let plan = pps.plan(physical, &crate::control::pps::PpsObservation { demand_w, ..sources });
+        Some(PpsTick { controller, sources, physical, levels }) => {
+            let plan = controller.plan(physical, levels, &crate::control::pps::PpsObservation { demand_w, ..sources });
             bus.flow(bus_state, demand_w, plan.battery_w, plan.ultracapacitor_w, (plan.resistor_w, plan.unmet_w))
         }
         None if demand_w == 0.0 => crate::electric::BusFlow::default(),

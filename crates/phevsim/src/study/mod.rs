@@ -20,6 +20,7 @@ mod forward_cycle;
 mod hybrid_cycle;
 mod lane_change;
 mod motor_map;
+mod pps_step;
 mod regen_braking;
 mod report;
 mod reproduce;
@@ -73,6 +74,7 @@ pub fn declared_metrics(analysis: &AnalysisSpec) -> Vec<String> {
             hybrid_cycle::metrics(model.is_some(), compare_vehicle.is_some(), *compare_battery_alone)
         }
         AnalysisSpec::RegenBraking { .. } => regen_braking::metrics(),
+        AnalysisSpec::PpsStep { .. } => pps_step::metrics(),
         AnalysisSpec::TireCurves { loads_n, .. } => tire_curves::metrics(loads_n),
         AnalysisSpec::CoastDown { .. } => dynamic(&coast_down::METRICS),
         AnalysisSpec::SteadyCornering { .. } => dynamic(&steady_cornering::METRICS),
@@ -150,6 +152,10 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
                 steer,
             };
             regen_braking::run(scenario, vehicle, &maneuver, out_dir)
+        }
+        AnalysisSpec::PpsStep { speed_mps, load_power_w, duration_s } => {
+            let step = pps_step::Step { speed_mps: *speed_mps, load_power_w: *load_power_w, duration_s: *duration_s };
+            pps_step::run(scenario, vehicle, &step, out_dir)
         }
         AnalysisSpec::HybridCycle { model, compare_vehicle, compare_battery_alone } => {
             let comparisons = (compare_vehicle.as_deref(), *compare_battery_alone);

@@ -140,6 +140,8 @@ pub struct PpsSpec {
     pub ultracapacitor_soc_min: f64,
     /// Battery SOC above which the battery counts as HIGH in Table 6.1.
     pub battery_soc_high: f64,
+    /// How far below its threshold a HIGH source must fall to count as LOW.
+    pub level_hysteresis: f64,
     /// Largest current the battery sends to recharge the ultracapacitor, A
     /// (and the ultracapacitor back to the battery, with the option below).
     pub max_recharge_current_a: f64,
@@ -204,6 +206,7 @@ impl ControlSpec {
             pps_section.plausible("full_regeneration_speed_mps", pps.full_regeneration_speed_mps, 1.0, 100.0)?;
             pps_section.within("ultracapacitor_soc_min", pps.ultracapacitor_soc_min, 0.0, 1.0)?;
             pps_section.within("battery_soc_high", pps.battery_soc_high, 0.0, 1.0)?;
+            pps_section.within("level_hysteresis", pps.level_hysteresis, 0.0, 0.5)?;
             pps_section.plausible("max_recharge_current_a", pps.max_recharge_current_a, 0.0, 2000.0)?;
             if let Some(speed) = pps.ultracapacitor_to_battery_min_speed_mps {
                 pps_section.plausible("ultracapacitor_to_battery_min_speed_mps", speed, 0.0, 100.0)?;

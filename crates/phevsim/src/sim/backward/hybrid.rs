@@ -43,6 +43,7 @@ pub(super) fn through_the_road(
     let mut state = start;
     let mut shift = ShiftState::default();
     let mut supervisor = HybridState::default();
+    let mut pps_levels = None;
     let mut electrical = ElectricalRun::starting(start);
     for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
         let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
@@ -51,7 +52,9 @@ pub(super) fn through_the_road(
         let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
         let mut sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
         let physical = bus.limits(&state, step);
-        let limits = controls.pps.limits(&physical, &sources);
+        let levels = controls.pps.levels(pps_levels, &sources);
+        pps_levels = Some(levels);
+        let limits = controls.pps.limits(&physical, levels);
         let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, wheel_radps, &limits);
         let pedal = (interval.wheel_power_w / engine.available_wheel_power_w(speed)).clamp(0.0, 1.0);
         shift = engine.schedule.tick(shift, step, speed, pedal);
@@ -103,7 +106,7 @@ pub(super) fn through_the_road(
             }
         }
         sources.demand_w = motor_point.electrical_power_w;
-        let plan = controls.pps.plan(&physical, &sources);
+        let plan = controls.pps.plan(&physical, levels, &sources);
         let flow =
             bus.flow(&state, sources.demand_w, plan.battery_w, plan.ultracapacitor_w, (plan.resistor_w, plan.unmet_w));
         // Braking the motor does not take goes to the friction brakes.

@@ -17,10 +17,10 @@
 //!
 //! The selector in neutral idles the inverter and declutches the engine.
 
-use super::{drive_motor, Workspace};
+use super::{drive_motor, PpsTick, Workspace};
 use crate::control::abs::AbsPhase;
 use crate::control::hybrid::{HybridObservation, HybridState, OperatingMode};
-use crate::control::pps::PpsObservation;
+use crate::control::pps::{PpsLevels, PpsObservation};
 use crate::electric::BusParams;
 use crate::vehicle::{motor_force_range_n, EngineDrive, HybridControls, MotorDrive, Vehicle};
 
@@ -28,6 +28,7 @@ use crate::vehicle::{motor_force_range_n, EngineDrive, HybridControls, MotorDriv
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct HybridWork {
     pub supervisor: HybridState,
+    pub pps_levels: Option<PpsLevels>,
     pub start_fuel_kg: f64,
     pub engine_on_time_s: f64,
     pub engine_starts_count: u32,
@@ -69,7 +70,9 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
     let (battery_soc, ultracapacitor_soc) = (bus_state.battery.soc, bus_state.ultracapacitor_soc(bus));
     let sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
     let physical = bus.limits(&bus_state, period);
-    let limits = controls.pps.limits(&physical, &sources);
+    let levels = controls.pps.levels(work.hybrid.pps_levels, &sources);
+    work.hybrid.pps_levels = Some(levels);
+    let limits = controls.pps.limits(&physical, levels);
     let rear_abs = work.brakes.wheels[2..].iter().any(|wheel| wheel.phase == AbsPhase::Release);
     let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, rear_wheel_radps, &limits);
     let motor_regenerate_n = if rear_abs || tick.neutral { 0.0 } else { motor_regenerate_n };
@@ -119,7 +122,7 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
         work,
         motor,
         bus,
-        Some((&controls.pps, sources, &physical)),
+        Some(PpsTick { controller: &controls.pps, sources, physical: &physical, levels }),
         motor_command_nm,
         motor_radps,
         &limits,
