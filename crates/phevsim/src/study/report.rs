@@ -78,10 +78,24 @@ fn optional(value: Option<f64>) -> String {
     value.map_or_else(|| "—".to_string(), number)
 }
 
+/// The tolerance as it is checked: relative, or absolute against a zero
+/// reference (validation::relative_error).
 fn tolerance_text(row: &ValidationRow) -> String {
     row.tolerance.as_ref().map_or_else(
         || "—".to_string(),
-        |tolerance| format!("±{}% of {}", number(tolerance.relative * 100.0), tolerance.against),
+        |tolerance| {
+            let reference = match tolerance.against {
+                "thesis" => row.thesis,
+                "empirical" => row.empirical,
+                _ => row.analytic,
+            };
+            if reference == Some(0.0) {
+                let unit = if row.unit == "1" { String::new() } else { format!(" {}", row.unit) };
+                format!("±{}{unit} of {} (absolute)", number(tolerance.relative), tolerance.against)
+            } else {
+                format!("±{}% of {}", number(tolerance.relative * 100.0), tolerance.against)
+            }
+        },
     )
 }
 
@@ -256,5 +270,24 @@ mod tests {
         assert_eq!(chapter_heading("B"), "Appendix B");
         assert!(chapter_key("4") < chapter_key("B"));
         assert_eq!(escape("<a&b>"), "&lt;a&amp;b&gt;");
+    }
+
+    /// Regression: a tolerance against a zero reference, which is checked
+    /// as absolute, printed as "±10% of thesis".
+    #[test]
+    fn a_tolerance_against_zero_reads_as_absolute() {
+        let row = |thesis: f64| ValidationRow {
+            experiment: "e".into(),
+            quantity: "fuel_l_per_100km".into(),
+            unit: "L/100 km",
+            thesis: Some(thesis),
+            empirical: None,
+            analytic: None,
+            phevsim: 0.5,
+            tolerance: Some(super::super::validation::Tolerance { against: "thesis", relative: 0.1 }),
+            pass: Some(false),
+        };
+        assert_eq!(tolerance_text(&row(0.0)), "±0.1 L/100 km of thesis (absolute)");
+        assert_eq!(tolerance_text(&row(10.0)), "±10% of thesis");
     }
 }
