@@ -99,23 +99,42 @@ impl MotorParams {
     }
 
     /// The electromagnetic torque of the sign of `target_w` whose electrical
-    /// power is `target_w` (drawn > 0, fed back < 0), within ±`limit_nm`, by
-    /// bisection on the monotonic P_dc(T); where no torque reaches it, the
-    /// limit. Used only when a bus limit binds.
+    /// power is `target_w` (drawn > 0, fed back < 0), within ±`limit_nm`, on
+    /// the monotonic P_dc(T); where no torque reaches it, the limit. Used
+    /// only when a bus limit binds, at every interval of a full battery, so
+    /// it brackets the root by the Illinois variant of regula falsi (a
+    /// handful of evaluations where bisection took 48) and returns the
+    /// bracket's feasible end, P_dc ≤ target, within 10⁻¹² of the limit.
     pub fn torque_for_electrical_power_nm(&self, target_w: f64, speed_radps: f64, limit_nm: f64) -> f64 {
         let sign = if target_w >= 0.0 { 1.0 } else { -1.0 };
-        let power = |magnitude: f64| sign * self.electrical_power_w(sign * magnitude, speed_radps);
-        let goal = target_w.abs();
-        if power(limit_nm) <= goal {
+        let excess = |magnitude: f64| sign * self.electrical_power_w(sign * magnitude, speed_radps) - target_w.abs();
+        let mut high_excess = excess(limit_nm);
+        if high_excess <= 0.0 {
             return sign * limit_nm;
         }
         let (mut low, mut high) = (0.0, limit_nm);
-        for _ in 0..48 {
-            let middle = 0.5 * (low + high);
-            if power(middle) <= goal {
-                low = middle;
+        let mut low_excess = -target_w.abs();
+        let mut side = 0;
+        for _ in 0..100 {
+            if high - low <= 1e-12 * limit_nm {
+                break;
+            }
+            let secant = high - high_excess * (high - low) / (high_excess - low_excess);
+            // Bisect where the secant leaves the bracket's interior.
+            let middle = if secant > low && secant < high { secant } else { 0.5 * (low + high) };
+            let value = excess(middle);
+            if value <= 0.0 {
+                (low, low_excess) = (middle, value);
+                if side == -1 {
+                    high_excess *= 0.5;
+                }
+                side = -1;
             } else {
-                high = middle;
+                (high, high_excess) = (middle, value);
+                if side == 1 {
+                    low_excess *= 0.5;
+                }
+                side = 1;
             }
         }
         sign * low
@@ -238,7 +257,13 @@ mod tests {
         for (power, speed) in [(20_000.0, 800.0), (-15_000.0, 1200.0), (5_000.0, 100.0)] {
             let torque = motor.torque_for_electrical_power_nm(power, speed, 190.0);
             assert_relative_eq!(motor.electrical_power_w(torque, speed), power, max_relative = 1e-9);
+            // The bracket's feasible end: never past the bus's limit.
+            assert!(power.signum() * motor.electrical_power_w(torque, speed) <= power.abs());
         }
+        // A bus that takes nothing (a full battery asks for −0 W): the
+        // inverter idles, drawing nothing and feeding nothing back.
+        let torque = motor.torque_for_electrical_power_nm(-0.0, 900.0, 190.0);
+        assert_eq!((torque, motor.electrical_power_w(torque, 900.0)), (0.0, 0.0));
         // Asking more than the envelope gives gives the envelope.
         assert_eq!(motor.torque_for_electrical_power_nm(1.0e6, 800.0, 83.75), 83.75);
     }
