@@ -39,6 +39,11 @@ impl BrakeParams {
         torque
     }
 
+    /// Eq. 3.14 over all four corners at the full line pressure, N·m.
+    pub fn full_torque_nm(&self) -> f64 {
+        self.torque_per_pressure_nm_per_pa.iter().map(|per_pressure| per_pressure * self.max_pressure_pa).sum()
+    }
+
     /// The pressures after `period_s` with the commands held, each clamped
     /// to [0, p_max].
     pub fn advance(&self, state: &BrakeState, command_pa: &[f64; 4], period_s: f64) -> BrakeState {

@@ -108,14 +108,18 @@ pub struct HybridCommand {
 }
 
 impl HybridController {
+    /// The battery SOC at which this mode's charge depletion ends (charge
+    /// sustaining: its set point).
+    pub fn depletion_end_soc(&self) -> f64 {
+        match self.mode {
+            OperatingMode::Ev => self.ev_depletion_soc,
+            OperatingMode::Blend | OperatingMode::ChargeSustaining => self.charge_sustaining_soc,
+        }
+    }
+
     /// Whether charge depletion is over for this state.
     fn sustaining(&self, state: &HybridState, battery_soc: f64) -> bool {
-        let depleted = match self.mode {
-            OperatingMode::ChargeSustaining => true,
-            OperatingMode::Ev => battery_soc <= self.ev_depletion_soc,
-            OperatingMode::Blend => battery_soc <= self.charge_sustaining_soc,
-        };
-        depleted || state.sustaining
+        self.mode == OperatingMode::ChargeSustaining || state.sustaining || battery_soc <= self.depletion_end_soc()
     }
 
     /// Eq. 6.2's BSFC_max/BSFC_min for this state (∞ is never returned:

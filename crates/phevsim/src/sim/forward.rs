@@ -166,6 +166,13 @@ struct PpsTick<'a> {
     levels: crate::control::pps::PpsLevels,
 }
 
+/// What holds the motor this tick: the bus's limits and the torque range
+/// they and the envelope give at the motor's speed.
+struct MotorLimits<'a> {
+    bus: &'a crate::electric::BusLimits,
+    torque_range_nm: (f64, f64),
+}
+
 /// `pps` shares the power between the sources within their physical limits
 /// (battery first without one); `limits` hold the motor.
 #[allow(clippy::too_many_arguments)] // one tick's whole electrical context
@@ -176,13 +183,13 @@ fn drive_motor(
     pps: Option<PpsTick<'_>>,
     command_nm: f64,
     speed_radps: f64,
-    limits: &crate::electric::BusLimits,
+    limits: MotorLimits<'_>,
     period_s: f64,
 ) -> crate::vehicle::MotorOperatingPoint {
     let (Some(bus_state), Some(electrical)) = (&mut work.bus, &mut work.electrical) else {
         unreachable!("a vehicle with a motor has a bus")
     };
-    let (lowest, highest) = motor.torque_range_nm(speed_radps, limits);
+    let (lowest, highest) = limits.torque_range_nm;
     let lagged = motor.lagged(work.motor, command_nm, period_s).torque_nm.clamp(lowest, highest);
     work.motor = MotorState { torque_nm: lagged };
     let point = crate::vehicle::MotorOperatingPoint {
@@ -202,7 +209,7 @@ fn drive_motor(
             bus.flow(bus_state, demand_w, plan.battery_w, plan.ultracapacitor_w, (plan.resistor_w, plan.unmet_w))
         }
         None if demand_w == 0.0 => crate::electric::BusFlow::default(),
-        None => bus.split(bus_state, limits, demand_w),
+        None => bus.split(bus_state, limits.bus, demand_w),
     };
     super::backward::account_motor(electrical, &point, &flow, period_s);
     *bus_state = bus.advance(bus_state, &flow, period_s, &mut electrical.accounts);
@@ -246,8 +253,7 @@ pub fn run_forward(
         hybrid: hybrid::HybridWork::default(),
         row: PowertrainRecord::default(),
     };
-    let full_brake_nm: f64 =
-        vehicle.brakes.torque_per_pressure_nm_per_pa.iter().map(|k| k * vehicle.brakes.max_pressure_pa).sum();
+    let full_brake_nm = vehicle.brakes.full_torque_nm();
     let mut records = Recorder::new(options.duration_s, options.output_interval_s, "outputs.output_interval_s")?;
     let run = run_dynamic(&mut plant, initial, options, |time_s, state, plant| {
         let speed_mps = state[S::SPEED_X];
@@ -285,7 +291,9 @@ pub fn run_forward(
                 } else {
                     motor.ev_command(pedal, speed_mps, speed_radps, &limits, full_brake_nm, rear_abs)
                 };
-                let point = drive_motor(&mut work, motor, bus, None, ev.torque_nm, speed_radps, &limits, period);
+                let range_nm = motor.torque_range_nm(speed_radps, &limits);
+                let limits = MotorLimits { bus: &limits, torque_range_nm: range_nm };
+                let point = drive_motor(&mut work, motor, bus, None, ev.torque_nm, speed_radps, limits, period);
                 let inertia = motor.reflected_inertia_kgm2();
                 (motor.wheels.split(point.wheel_torque_nm), motor.wheels.split(inertia), [ev.friction_pedal; 4])
             }

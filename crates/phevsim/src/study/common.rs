@@ -45,6 +45,17 @@ pub(super) fn plant(vehicle: &VehicleSpec, model: VehicleModel) -> Result<Vehicl
     Ok(VehiclePlant::new(build::chassis(vehicle), build::tire(vehicle)?, model))
 }
 
+/// Where a run's stored energy starts: `[initial]`'s SOCs, each source
+/// full where it says nothing.
+pub(super) fn initial_charge(scenario: &Scenario, bus: &crate::electric::BusParams) -> crate::sim::InitialCharge {
+    let full = crate::sim::InitialCharge::full(bus);
+    let initial = &scenario.spec.initial;
+    crate::sim::InitialCharge {
+        battery_soc: initial.battery_soc.unwrap_or(full.battery_soc),
+        ultracapacitor_soc: initial.ultracapacitor_soc.unwrap_or(full.ultracapacitor_soc),
+    }
+}
+
 pub(super) fn options(scenario: &Scenario, vehicle: &VehicleSpec, duration_s: f64) -> DynamicOptions {
     DynamicOptions {
         method: scenario.spec.solver.method(),

@@ -23,7 +23,7 @@ use crate::cycle::DriveCycle;
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::Metrics;
-use crate::sim::{run_backward, run_forward_cycle, ElectricalRun, ForwardRun, InitialCharge};
+use crate::sim::{run_backward, run_forward_cycle, ElectricalRun, ForwardRun};
 use crate::units;
 use crate::vehicle::Vehicle;
 
@@ -101,13 +101,7 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, model: VehicleModel, 
     };
     let drive_cycle = scenario.cycle()?;
     let options = options(scenario, spec, drive_cycle.duration_s());
-    // Both sources full unless [initial] says otherwise.
-    let full = InitialCharge::full(bus);
-    let initial = &scenario.spec.initial;
-    let charge = Some(InitialCharge {
-        battery_soc: initial.battery_soc.unwrap_or(full.battery_soc),
-        ultracapacitor_soc: initial.ultracapacitor_soc.unwrap_or(full.ultracapacitor_soc),
-    });
+    let charge = Some(super::common::initial_charge(scenario, bus));
     let forward = run_forward_cycle(&vehicle, &drive_cycle, model, &options, charge)?;
     let mut friction_only = spec.clone();
     if let Some(regen) = friction_only.control.regen.as_mut() {

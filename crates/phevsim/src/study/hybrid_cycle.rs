@@ -20,7 +20,7 @@ use crate::config::vehicle::VehicleSpec;
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::{History, Metrics};
-use crate::sim::{run_backward, run_forward_cycle, ElectricalRun, InitialCharge};
+use crate::sim::{run_backward, run_forward_cycle, ElectricalRun};
 use crate::units;
 use crate::vehicle::{Powertrain, Vehicle};
 
@@ -124,12 +124,7 @@ pub(super) fn run(
         ));
     };
     let drive_cycle = scenario.cycle()?;
-    let full = InitialCharge::full(bus);
-    let initial = &scenario.spec.initial;
-    let charge = InitialCharge {
-        battery_soc: initial.battery_soc.unwrap_or(full.battery_soc),
-        ultracapacitor_soc: initial.ultracapacitor_soc.unwrap_or(full.ultracapacitor_soc),
-    };
+    let charge = super::common::initial_charge(scenario, bus);
     let backward = run_backward(&vehicle, &drive_cycle, Some(charge))?;
     let forward = match model {
         Some(model) => {
@@ -173,10 +168,7 @@ pub(super) fn run(
     let electrical = summary.electrical;
     let (peak_current, rms_current) = current_statistics(&summary.samples, drive_cycle.duration_s());
     let lowest_soc = summary.samples.iter().fold(charge.battery_soc, |low, sample| low.min(sample.2));
-    let sustaining_soc = match controls.supervisor.mode {
-        crate::control::hybrid::OperatingMode::Ev => controls.supervisor.ev_depletion_soc,
-        _ => controls.supervisor.charge_sustaining_soc,
-    };
+    let sustaining_soc = controls.supervisor.depletion_end_soc();
     let braking_j = summary.regenerative_brake_energy_j + summary.friction_brake_energy_j;
     let accounts = &electrical.accounts;
     let kwh = units::kwh_from_j;

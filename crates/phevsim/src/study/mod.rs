@@ -162,7 +162,8 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
             hybrid_cycle::run(scenario, vehicle, model.map(Into::into), comparisons, out_dir)
         }
         AnalysisSpec::ElectricRange { max_repeats } => {
-            electric_range::run(scenario, &vehicle.with_hybrid_mode(HybridMode::Ev), *max_repeats, out_dir)
+            // EV mode by definition: sim::run_electric_range drives it so.
+            electric_range::run(scenario, vehicle, *max_repeats, out_dir)
         }
         AnalysisSpec::TireCurves { loads_n, longitudinal_coefficients } => {
             tire_curves::tire_curves(scenario, vehicle, loads_n, longitudinal_coefficients.as_deref(), out_dir)
@@ -231,12 +232,16 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
     let vehicle = if scenario.spec.vehicle_values.is_empty() {
         vehicle
     } else {
-        let values: Vec<(&str, serde_json::Value)> = scenario
+        let values = scenario
             .spec
             .vehicle_values
             .iter()
-            .map(|(path, value)| (path.as_str(), serde_json::to_value(value).unwrap_or(serde_json::Value::Null)))
-            .collect();
+            .map(|(path, value)| {
+                let value = serde_json::to_value(value)
+                    .map_err(|error| Error::invalid(format!("vehicle_values.{path}"), value, error.to_string()))?;
+                Ok((path.as_str(), value))
+            })
+            .collect::<Result<Vec<_>>>()?;
         vehicle
             .with_values(values)
             .map_err(|error| Error::invalid("vehicle_values", &scenario.spec.experiment, error.to_string()))?

@@ -15,7 +15,6 @@ use crate::electric::BusAccounts;
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::Metrics;
-use crate::sim::InitialCharge;
 use crate::vehicle::build;
 
 const STRATEGIES: [(PpsStrategy, &str); 2] =
@@ -53,12 +52,7 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, step: &Step, out_dir:
             "pps-step needs a battery and an ultracapacitor",
         )
     })?;
-    let full = InitialCharge::full(&bus);
-    let initial = &scenario.spec.initial;
-    let charge = InitialCharge {
-        battery_soc: initial.battery_soc.unwrap_or(full.battery_soc),
-        ultracapacitor_soc: initial.ultracapacitor_soc.unwrap_or(full.ultracapacitor_soc),
-    };
+    let charge = super::common::initial_charge(scenario, &bus);
     let ticks = (step.duration_s / STEP_S).round() as usize;
     let time: Vec<f64> = (0..ticks).map(|tick| tick as f64 * STEP_S).collect();
     let mut metrics: Metrics = Vec::new();

@@ -26,7 +26,7 @@ use crate::control::steer::SteerInput;
 use crate::error::{Error, Result};
 use crate::plot::{Panel, Series};
 use crate::results::Metrics;
-use crate::sim::{run_forward, Driver, DriverCommand, ForwardRun, InitialCharge, Observation};
+use crate::sim::{run_forward, Driver, DriverCommand, ForwardRun, Observation};
 use crate::units::GRAVITY_MPS2;
 use crate::vehicle::Vehicle;
 
@@ -99,14 +99,14 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, maneuver: &Maneuver<'
     let options = options(scenario, spec, maneuver.duration_s);
     let mut metrics: Metrics = Vec::new();
     let mut runs = Vec::new();
+    let mut distances_m = Vec::with_capacity(STRATEGIES.len());
     for (strategy, suffix) in STRATEGIES {
         let mut variant = spec.clone();
         if let Some(regen) = variant.control.regen.as_mut() {
             regen.strategy = strategy;
         }
         let vehicle = Vehicle::from_spec(&variant)?;
-        let full_brake_nm: f64 =
-            vehicle.brakes.torque_per_pressure_nm_per_pa.iter().map(|k| k * vehicle.brakes.max_pressure_pa).sum();
+        let full_brake_nm = vehicle.brakes.full_torque_nm();
         let asked_n = maneuver.deceleration_g * vehicle.chassis.mass_kg * GRAVITY_MPS2;
         let pedal = (asked_n * vehicle.chassis.rolling_radius_m / full_brake_nm).clamp(0.0, 1.0);
         let mut driver =
@@ -114,23 +114,16 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, maneuver: &Maneuver<'
         let bus = vehicle.powertrain.bus().ok_or_else(|| {
             Error::invalid("analysis.kind", "\"regen-braking\"", format!("vehicle {}: no battery", spec.name))
         })?;
-        let full = InitialCharge::full(bus);
-        let initial = &scenario.spec.initial;
-        let charge = InitialCharge {
-            battery_soc: initial.battery_soc.unwrap_or(full.battery_soc),
-            ultracapacitor_soc: initial.ultracapacitor_soc.unwrap_or(full.ultracapacitor_soc),
-        };
+        let charge = super::common::initial_charge(scenario, bus);
         let run =
             run_forward(&vehicle, &mut driver, maneuver.model, &options, maneuver.initial_speed_mps, Some(charge))?;
-        metrics.extend(strategy_metrics(&vehicle, &run, maneuver.brake_delay_s, suffix)?);
+        let (strategy, distance_m) = strategy_metrics(&vehicle, &run, maneuver.brake_delay_s, suffix);
+        metrics.extend(strategy);
+        distances_m.push(distance_m);
         runs.push((suffix, run));
     }
-    let distance = |suffix: &str| {
-        let name = format!("stopping_distance_{suffix}_m");
-        metrics.iter().find(|(metric, _)| *metric == name).map_or(f64::NAN, |(_, value)| *value)
-    };
-    let ratio = distance("hybrid") / distance("friction_only");
-    metrics.push(("stopping_distance_hybrid_to_friction_ratio".into(), ratio));
+    // STRATEGIES: friction only first, the hybrid brake second.
+    metrics.push(("stopping_distance_hybrid_to_friction_ratio".into(), distances_m[1] / distances_m[0]));
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
         let speeds: Vec<(&str, &[f64], Vec<f64>)> = runs
@@ -161,7 +154,8 @@ fn as_series<'a>(data: &'a [(&'a str, &'a [f64], Vec<f64>)]) -> Vec<Series<'a>> 
     data.iter().map(|(label, x, y)| Series { label, x, y }).collect()
 }
 
-fn strategy_metrics(vehicle: &Vehicle, run: &ForwardRun, brake_delay_s: f64, suffix: &str) -> Result<Metrics> {
+/// One strategy's metrics, and its stopping distance, m.
+fn strategy_metrics(vehicle: &Vehicle, run: &ForwardRun, brake_delay_s: f64, suffix: &str) -> (Metrics, f64) {
     let history = &run.run.history;
     let (time, rows) = (history.time_s(), history.rows());
     let onset = time.iter().position(|t| *t >= brake_delay_s).unwrap_or(0);
@@ -186,7 +180,7 @@ fn strategy_metrics(vehicle: &Vehicle, run: &ForwardRun, brake_delay_s: f64, suf
     };
     let peak =
         |value: fn(&crate::sim::ChassisRecord) -> f64| rows.iter().fold(0.0_f64, |top, row| top.max(value(row).abs()));
-    Ok(vec![
+    let metrics = vec![
         (format!("stopping_distance_{suffix}_m"), distance),
         (
             format!("regenerated_braking_fraction_{suffix}"),
@@ -196,5 +190,6 @@ fn strategy_metrics(vehicle: &Vehicle, run: &ForwardRun, brake_delay_s: f64, suf
         (format!("peak_yaw_rate_{suffix}_radps"), peak(|row| row.yaw_rate_radps)),
         (format!("peak_sideslip_{suffix}_rad"), peak(|row| row.speed_y_mps.atan2(row.speed_x_mps.abs().max(0.5)))),
         (format!("rear_locked_first_{suffix}_flag"), f64::from(u8::from(rear_first))),
-    ])
+    ];
+    (metrics, distance)
 }

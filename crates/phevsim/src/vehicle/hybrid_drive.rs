@@ -12,7 +12,6 @@ use super::{EngineDrive, MotorDrive};
 use crate::control::hybrid::{EngineWindow, HybridController};
 use crate::control::pps::PpsController;
 use crate::control::regen::RegenController;
-use crate::electric::BusLimits;
 
 /// The hybrid's controllers and their constants.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,10 +47,11 @@ impl HybridControls {
 }
 
 /// The most the motor can drive with and regenerate at the ground now, N,
-/// both ≥ 0 (regeneration 0 below its minimum speed or switched off).
-pub fn motor_force_range_n(drive: &MotorDrive, speed_mps: f64, wheel_radps: f64, limits: &BusLimits) -> (f64, f64) {
-    let speed_radps = drive.motor_speed_radps(wheel_radps);
-    let (most_braking, most_driving) = drive.torque_range_nm(speed_radps, limits);
+/// both ≥ 0 (regeneration 0 below its minimum speed or switched off), from
+/// its torque range at its speed (`MotorDrive::torque_range_nm`, which the
+/// caller also holds the motor to).
+pub fn motor_force_range_n(drive: &MotorDrive, speed_mps: f64, speed_radps: f64, range_nm: (f64, f64)) -> (f64, f64) {
+    let (most_braking, most_driving) = range_nm;
     let radius = drive.rolling_radius_m;
     let drive_n = (drive.wheel_torque_nm(most_driving, speed_radps) / radius).max(0.0);
     let regenerate_n = if drive.may_regenerate(speed_mps) {

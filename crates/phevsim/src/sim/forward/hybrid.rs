@@ -17,7 +17,7 @@
 //!
 //! The selector in neutral idles the inverter and declutches the engine.
 
-use super::{drive_motor, PpsTick, Workspace};
+use super::{drive_motor, MotorLimits, PpsTick, Workspace};
 use crate::control::abs::AbsPhase;
 use crate::control::hybrid::{HybridObservation, HybridState, OperatingMode};
 use crate::control::pps::{PpsLevels, PpsObservation};
@@ -74,7 +74,8 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
     work.hybrid.pps_levels = Some(levels);
     let limits = controls.pps.limits(&physical, levels);
     let rear_abs = work.brakes.wheels[2..].iter().any(|wheel| wheel.phase == AbsPhase::Release);
-    let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, rear_wheel_radps, &limits);
+    let range_nm = motor.torque_range_nm(motor_radps, &limits);
+    let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, motor_radps, range_nm);
     let motor_regenerate_n = if rear_abs || tick.neutral { 0.0 } else { motor_regenerate_n };
     let driveline = work.driveline.as_mut().expect("a hybrid has an engine");
     let supervisor = &controls.supervisor;
@@ -125,7 +126,7 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
         Some(PpsTick { controller: &controls.pps, sources, physical: &physical, levels }),
         motor_command_nm,
         motor_radps,
-        &limits,
+        MotorLimits { bus: &limits, torque_range_nm: range_nm },
         period,
     );
     let driveline = work.driveline.as_mut().expect("a hybrid has an engine");
