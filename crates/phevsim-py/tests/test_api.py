@@ -108,22 +108,29 @@ def test_results_equal_the_cli_to_the_last_bit(tmp_path):
     assert summary == metrics
 
 
-def test_runs_release_the_gil_so_threads_scale():
+def test_runs_release_the_gil_and_threaded_results_equal_serial_ones():
     vehicle, cycle = phevsim.Vehicle.builtin("pacifica-phev"), phevsim.Cycle.builtin("udds")
     runs = 200
-    phevsim.run(vehicle, cycle)
-    start = time.perf_counter()
     serial = [phevsim.run(vehicle, cycle).summary for _ in range(runs)]
-    serial_s = time.perf_counter() - start
     with ThreadPoolExecutor(max_workers=2) as pool:
-        start = time.perf_counter()
         threaded = list(pool.map(lambda _: phevsim.run(vehicle, cycle).summary, range(runs)))
-        threaded_s = time.perf_counter() - start
     assert threaded == serial
-    if (os.cpu_count() or 1) >= 2:
-        # 1.8x is the target on an idle 2-core machine (docs/PERFORMANCE.md);
-        # the test allows for a busy one.
-        assert serial_s / threaded_s > 1.4, f"{serial_s:.3f} s serial, {threaded_s:.3f} s on 2 threads"
+    # The GIL is released for the run: Python keeps running on this thread
+    # while a forward run (about 0.7 s) works on another. Were the GIL held,
+    # this loop would stall for the whole run; released, its longest stall
+    # is a scheduling hiccup. The scaling itself is measured outside the
+    # tests (docs/PERFORMANCE.md): a speed-up asserted here failed on a busy
+    # machine (1.30x once in CI, where 1.4x was asked).
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        start = time.perf_counter()
+        running = pool.submit(phevsim.run, vehicle, cycle, mode="forward")
+        last, longest_stall_s = start, 0.0
+        while not running.done():
+            now = time.perf_counter()
+            longest_stall_s, last = max(longest_stall_s, now - last), now
+        assert running.result().summary["distance_km"] > 11
+    run_s = time.perf_counter() - start
+    assert run_s > 0.2 and longest_stall_s < 0.5 * run_s, (longest_stall_s, run_s)
 
 
 def test_a_dask_sweep_equals_the_serial_one_and_records_a_bad_design():
