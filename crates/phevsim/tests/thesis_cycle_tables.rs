@@ -4,7 +4,7 @@
 //! Without them those rows are skipped with a note, unless
 //! `PHEVSIM_REQUIRE_EPA_CYCLES` is set (CI sets it), when their absence fails.
 
-use std::path::{Path, PathBuf};
+mod common;
 
 use phevsim::config::vehicle::VehicleSpec;
 use phevsim::cycle::{self, CycleReport, ReportConvention};
@@ -22,35 +22,6 @@ const TABLES: &[ThesisRow] = &[
     ("nycc", 9.96, 44.59, 11.41, 1.89, 0.6098, 0.4081, 0.6692),
 ];
 
-fn shared_epa(file: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/cycles/epa").join(file)
-}
-
-/// An EPA file from `../shared/cycles/epa/`, or `None` with a note when it
-/// is absent (a failure when `PHEVSIM_REQUIRE_EPA_CYCLES` is set).
-#[allow(clippy::print_stderr)] // the skip note is meant for whoever runs the tests
-fn epa_file(file: &str) -> Option<cycle::DriveCycle> {
-    let path = shared_epa(file);
-    if !path.is_file() {
-        assert!(
-            std::env::var_os("PHEVSIM_REQUIRE_EPA_CYCLES").is_none(),
-            "PHEVSIM_REQUIRE_EPA_CYCLES is set but {} is absent",
-            path.display()
-        );
-        eprintln!("note: skipped {file}: {} is absent", path.display());
-        return None;
-    }
-    Some(cycle::load_path(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display())))
-}
-
-fn load(name: &str) -> Option<cycle::DriveCycle> {
-    match name {
-        "sc03" => epa_file("sc03.csv"),
-        "nycc" => epa_file("nycc.txt"),
-        builtin => Some(cycle::builtin(builtin).expect("built-in").expect("valid")),
-    }
-}
-
 fn relative_error(value: f64, reference: f64) -> f64 {
     (value - reference).abs() / reference.abs()
 }
@@ -59,7 +30,7 @@ fn relative_error(value: f64, reference: f64) -> f64 {
 fn kinematics_within_half_a_percent_of_the_thesis() {
     let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
     for &(name, minutes, max_kmph, mean_kmph, distance_km, ..) in TABLES {
-        let Some(drive_cycle) = load(name) else { continue };
+        let Some(drive_cycle) = common::load(name) else { continue };
         let report =
             CycleReport::new(&cycle::statistics(&drive_cycle, &build::road_load(&vehicle)), ReportConvention::Thesis);
         for (quantity, value, reference) in [
@@ -81,7 +52,7 @@ fn braking_ratio_within_15_percent_and_energy_factor_is_uniform() {
     // 1/0.7457 = 1.341) rather than any physical term (docs/DECISIONS.md).
     let vehicle = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
     for &(name, .., propulsion_kwh, braking_kwh, ratio) in TABLES {
-        let Some(drive_cycle) = load(name) else { continue };
+        let Some(drive_cycle) = common::load(name) else { continue };
         let report =
             CycleReport::new(&cycle::statistics(&drive_cycle, &build::road_load(&vehicle)), ReportConvention::Standard);
         let error = relative_error(report.braking_to_propulsion_ratio, ratio);
@@ -101,8 +72,8 @@ fn builtins_match_epa_text_files() {
     // The FASTSim copies and EPA's files are the same schedules (to the
     // FASTSim file's rounding of mph to m/s).
     for (name, file) in [("udds", "udds.txt"), ("hwfet", "hwfet.txt"), ("us06", "us06.txt")] {
-        let builtin = load(name).expect("built-in");
-        let Some(epa) = epa_file(file) else { continue };
+        let builtin = common::load(name).expect("built-in");
+        let Some(epa) = common::epa_file(file) else { continue };
         assert_eq!(builtin.len(), epa.len(), "{name}");
         for (a, b) in builtin.speed_mps().iter().zip(epa.speed_mps()) {
             assert!((a - b).abs() < 1e-3, "{name}: {a} vs {b}");

@@ -21,9 +21,11 @@
 //! Demand beyond what the powertrain can give is capped and counted as
 //! unmet time. Nothing here allocates after the recorder is made.
 
+use super::energy_audit::EnergyAudit;
 use crate::cycle::{self, DriveCycle};
 use crate::electric::{BusAccounts, BusFlow, BusParams, BusState};
 use crate::error::Result;
+use crate::powertrain::EngineParams;
 use crate::results::Recorder;
 use crate::vehicle::{EngineDrive, MotorDrive, MotorOperatingPoint, Powertrain, Vehicle};
 
@@ -132,6 +134,8 @@ pub struct BackwardRun {
     pub engine_on_time_s: f64,
     pub engine_starts_count: u32,
     pub electrical: Option<ElectricalRun>,
+    /// Where the energy went (sim::energy_audit).
+    pub energy: EnergyAudit,
 }
 
 /// Runs `vehicle` backward over `drive_cycle`. `charge` sets where a
@@ -151,6 +155,7 @@ pub fn run_backward(vehicle: &Vehicle, drive_cycle: &DriveCycle, charge: Option<
         engine_on_time_s: 0.0,
         engine_starts_count: 0,
         electrical: None,
+        energy: EnergyAudit::default(),
     };
     match &vehicle.powertrain {
         Powertrain::Conventional { engine } => conventional(vehicle, engine, drive_cycle, &mut run),
@@ -196,6 +201,12 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
         }
         let friction_power = (-interval.wheel_power_w).max(0.0);
         run.friction_brake_energy_j += friction_power * interval.step_s;
+        let given_w = if point.met { interval.wheel_power_w.max(0.0) } else { 0.0 };
+        audit_engine(&mut run.energy, engine, fuel_rate, engine_power, given_w, interval.step_s);
+        let energy = &mut run.energy;
+        energy.road_work_j += interval.wheel_power_w * interval.step_s;
+        energy.friction_brake_j += friction_power * interval.step_s;
+        energy.unmet_work_j += (interval.wheel_power_w.max(0.0) - given_w) * interval.step_s;
         run.engine_on_time_s += interval.step_s;
         run.records.record(
             interval.start_time_s,
@@ -218,6 +229,21 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
         );
         run.distance_m += speed * interval.step_s;
     }
+    run.energy.close_fuel(run.fuel_kg, drive.engine.lower_heating_value_j_per_kg);
+}
+
+/// The engine's terms of the audit over one interval: the fuel's heat less
+/// the crankshaft's work `crank_w`, and that less its work at the ground.
+fn audit_engine(
+    energy: &mut EnergyAudit,
+    engine: &EngineParams,
+    fuel_rate_kg_per_s: f64,
+    crank_w: f64,
+    ground_w: f64,
+    step_s: f64,
+) {
+    energy.engine_loss_j += (fuel_rate_kg_per_s * engine.lower_heating_value_j_per_kg - crank_w) * step_s;
+    energy.engine_driveline_loss_j += (crank_w - ground_w) * step_s;
 }
 
 /// The engine's point in the scheduled gear, or, when it cannot make the
@@ -284,7 +310,12 @@ fn electric(
         let regenerative_power =
             ((-point.wheel_torque_nm) * wheel_radps).max(0.0).min((-wheel_nm * wheel_radps).max(0.0));
         run.regenerative_brake_energy_j += regenerative_power * step;
-        account_motor(&mut electrical, &point, &flow, step);
+        let met = account_motor(&mut electrical, &point, &flow, step);
+        let energy = &mut run.energy;
+        energy.road_work_j += interval.wheel_power_w * step;
+        energy.friction_brake_j += friction_power * step;
+        energy.unmet_work_j += ((wheel_nm - point.wheel_torque_nm) * wheel_radps).max(0.0) * step;
+        audit_motor(energy, &point, met, point.wheel_torque_nm * wheel_radps, step);
         state = bus.advance(&state, &flow, step, &mut electrical.accounts);
         run.records.record(
             interval.start_time_s,
@@ -311,16 +342,32 @@ fn electric(
         run.distance_m += speed * step;
     }
     electrical.end = state;
+    run.energy.close_bus(bus, &electrical);
     run.electrical = Some(electrical);
 }
 
 /// The motor's share of the energy accounts over one interval; what the
-/// bus could not give is taken off the air-gap work in proportion.
-pub(super) fn account_motor(electrical: &mut ElectricalRun, point: &MotorOperatingPoint, flow: &BusFlow, step_s: f64) {
+/// bus could not give is taken off the air-gap work in proportion. Returns
+/// that proportion, the share of the motor's demand met.
+pub(super) fn account_motor(
+    electrical: &mut ElectricalRun,
+    point: &MotorOperatingPoint,
+    flow: &BusFlow,
+    step_s: f64,
+) -> f64 {
     let air_gap_w = point.torque_nm * point.speed_radps;
     let met = if flow.demand_w > 0.0 { (flow.demand_w - flow.unmet_power_w) / flow.demand_w } else { 1.0 };
     electrical.motor_air_gap_work_j += met * air_gap_w * step_s;
     electrical.motor_loss_j += met * (point.electrical_power_w - air_gap_w) * step_s;
+    met
+}
+
+/// The motor's terms of the audit over one interval: of its work at the
+/// ground `ground_w` (F·v̄), the share `met` the bus could give, the rest
+/// unmet; gears, slip and the rotor take the rest of the air-gap work.
+fn audit_motor(energy: &mut EnergyAudit, point: &MotorOperatingPoint, met: f64, ground_w: f64, step_s: f64) {
+    energy.motor_driveline_loss_j += met * (point.torque_nm * point.speed_radps - ground_w) * step_s;
+    energy.unmet_work_j += (1.0 - met) * ground_w * step_s;
 }
 
 mod hybrid;

@@ -6,11 +6,13 @@
 mod backward;
 mod dynamic;
 mod electric_range;
+mod energy_audit;
 mod forward;
 
 pub use backward::{run_backward, BackwardRecord, BackwardRun, ElectricalRun, InitialCharge};
 pub use dynamic::{run_dynamic, ChassisRecord, DynamicOptions, DynamicRun};
 pub use electric_range::{run_electric_range, ElectricRangeRun, RangeEnd, RangeRecord};
+pub use energy_audit::{stored_energy_out_j, EnergyAudit};
 pub use forward::{
     run_forward, run_forward_cycle, CycleDriver, Driver, DriverCommand, ForwardRun, HeldPedal, Observation,
     PowertrainRecord,

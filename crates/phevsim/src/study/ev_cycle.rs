@@ -64,15 +64,7 @@ const TRACE_LOST_MPS: f64 = 1.0;
 
 /// Energy out of storage over a run, from the SOC and voltage changes, J.
 pub(super) fn stored_energy_out_j(vehicle: &Vehicle, electrical: &ElectricalRun) -> f64 {
-    let Some(bus) = vehicle.powertrain.bus() else { return 0.0 };
-    let battery = bus.battery.energy_j(electrical.end.battery.soc, electrical.start.battery.soc);
-    let ultracapacitor = match (&bus.peaking, electrical.start.ultracapacitor, electrical.end.ultracapacitor) {
-        (Some(peaking), Some(start), Some(end)) => {
-            peaking.ultracapacitor.energy_j(&start) - peaking.ultracapacitor.energy_j(&end)
-        }
-        _ => 0.0,
-    };
-    battery + ultracapacitor
+    vehicle.powertrain.bus().map_or(0.0, |bus| crate::sim::stored_energy_out_j(bus, electrical))
 }
 
 /// |stored − (air-gap work + every loss)| over the stored energy.

@@ -15,7 +15,9 @@
 //! An engine that is off burns nothing and is declutched; a start costs the
 //! controls' start fuel. Nothing here allocates after the recorder is made.
 
-use super::{account_motor, driving_with_kick_down, BackwardRecord, BackwardRun, ElectricalRun};
+use super::{
+    account_motor, audit_engine, audit_motor, driving_with_kick_down, BackwardRecord, BackwardRun, ElectricalRun,
+};
 use crate::control::hybrid::{HybridObservation, HybridState};
 use crate::control::pps::PpsObservation;
 use crate::control::shift_logic::ShiftState;
@@ -93,7 +95,9 @@ pub(super) fn through_the_road(
         };
         let fuel_rate = engine_point
             .map_or(0.0, |point| engine.engine.fuel_rate_kg_per_s(point.engine_speed_radps, point.engine_torque_nm));
-        run.fuel_kg += fuel_rate * step + if command.started { controls.engine_start_fuel_kg } else { 0.0 };
+        let start_fuel_kg = if command.started { controls.engine_start_fuel_kg } else { 0.0 };
+        run.fuel_kg += fuel_rate * step + start_fuel_kg;
+        run.energy.engine_loss_j += start_fuel_kg * engine.engine.lower_heating_value_j_per_kg;
         if command.engine_on {
             run.engine_on_time_s += step;
         }
@@ -125,7 +129,17 @@ pub(super) fn through_the_road(
         }
         run.friction_brake_energy_j += friction_power * step;
         run.regenerative_brake_energy_j += regenerative_n * speed * step;
-        account_motor(&mut electrical, &motor_point, &flow, step);
+        let met = account_motor(&mut electrical, &motor_point, &flow, step);
+        let energy = &mut run.energy;
+        energy.road_work_j += interval.wheel_power_w * step;
+        energy.friction_brake_j += friction_power * step;
+        energy.unmet_work_j += unmet_power * step;
+        audit_motor(energy, &motor_point, met, motor_n * speed, step);
+        if let Some(point) = engine_point {
+            let given_w = if engine_short { 0.0 } else { engine_n * speed };
+            let crank_w = point.engine_torque_nm * point.engine_speed_radps;
+            audit_engine(energy, &engine.engine, fuel_rate, crank_w, given_w, step);
+        }
         state = bus.advance(&state, &flow, step, &mut electrical.accounts);
         let (gear, engine_speed, engine_torque) = engine_point
             .map_or((0.0, 0.0, 0.0), |point| (point.gear as f64, point.engine_speed_radps, point.engine_torque_nm));
@@ -161,5 +175,7 @@ pub(super) fn through_the_road(
         run.distance_m += speed * step;
     }
     electrical.end = state;
+    run.energy.close_fuel(run.fuel_kg, engine.engine.lower_heating_value_j_per_kg);
+    run.energy.close_bus(bus, &electrical);
     run.electrical = Some(electrical);
 }

@@ -87,26 +87,13 @@ fn an_ev_cruise_drains_the_battery_alone_at_the_road_load_over_the_rear_drivelin
     assert_relative_eq!(run.distance_m, 12_000.0, max_relative = 1e-12);
 }
 
-/// The energy out of storage, from the SOC and voltage changes alone.
-fn stored_energy_out_j(vehicle: &Vehicle, electrical: &ElectricalRun) -> f64 {
-    let bus = vehicle.powertrain.bus().expect("a bus");
-    let battery = bus.battery.energy_j(electrical.end.battery.soc, electrical.start.battery.soc);
-    let ultracapacitor = match (&bus.peaking, electrical.start.ultracapacitor, electrical.end.ultracapacitor) {
-        (Some(peaking), Some(start), Some(end)) => {
-            peaking.ultracapacitor.energy_j(&start) - peaking.ultracapacitor.energy_j(&end)
-        }
-        _ => 0.0,
-    };
-    battery + ultracapacitor
-}
-
 #[test]
 fn ev_energy_out_of_storage_is_the_air_gap_work_plus_every_loss_on_every_built_in_cycle() {
     let vehicle = vehicle("pacifica-phev");
     for name in ["udds", "hwfet", "us06"] {
         let run = run_backward(&vehicle, &builtin(name).expect("built-in").expect("valid"), None).expect("runs");
         let electrical = run.electrical.expect("a bus");
-        let out = stored_energy_out_j(&vehicle, &electrical);
+        let out = crate::sim::stored_energy_out_j(vehicle.powertrain.bus().expect("a bus"), &electrical);
         let accounted = electrical.motor_air_gap_work_j + electrical.motor_loss_j + electrical.accounts.losses_j();
         assert_relative_eq!(out, accounted, max_relative = 0.01);
         assert!(out > 0.0 && electrical.accounts.regenerated_energy_j > 0.0, "{name}");
