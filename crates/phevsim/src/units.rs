@@ -130,6 +130,8 @@ pub fn unit_of_name(name: &str) -> &'static str {
         ("_wh_per_km", "Wh/km"),
         ("_g_per_kwh", "g/kWh"),
         ("_l_per_h", "L/h"),
+        ("_kg_per_s", "kg/s"),
+        ("_g_per_s", "g/s"),
         ("_deg_per_g", "deg/g"),
         ("_n_per_deg", "N/deg"),
         ("_degps", "deg/s"),
@@ -224,5 +226,8 @@ mod tests {
         assert_eq!(unit_of_name("speed_mps"), "m/s");
         assert_eq!(unit_of_name("duration_s"), "s");
         assert_eq!(unit_of_name("braking_to_propulsion_ratio"), "1");
+        // Regression: a fuel rate in g/s read as seconds.
+        assert_eq!(unit_of_name("max_fuel_rate_g_per_s"), "g/s");
+        assert_eq!(unit_of_name("fuel_rate_kg_per_s"), "kg/s");
     }
 }

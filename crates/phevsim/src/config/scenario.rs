@@ -37,7 +37,7 @@ use crate::validate::Section;
 
 mod analysis;
 
-pub use analysis::{AnalysisSpec, ConventionSpec, KinematicSignal, ModelSpec, ReferencePathSpec};
+pub use analysis::{AnalysisSpec, ConventionSpec, KinematicSignal, ModelSpec, ReferencePathSpec, SweptQuantity};
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -353,13 +353,16 @@ impl ScenarioSpec {
                         | AnalysisSpec::HybridCycle { .. }
                         | AnalysisSpec::RegenBraking { .. }
                         | AnalysisSpec::PpsStep { .. }
-                );
+                        | AnalysisSpec::EngineOnOff { .. }
+                ) || (key == "ultracapacitor_soc"
+                    && matches!(self.analysis, AnalysisSpec::HybridSocSweep { .. }));
                 if !reads {
                     return Err(initial.fail(
                         key,
                         soc,
                         &format!(
-                            "only the ev-cycle, hybrid-cycle, regen-braking and pps-step analyses read it, not {}",
+                            "only the ev-cycle, hybrid-cycle, regen-braking, pps-step and engine-on-off analyses \
+                             read it (hybrid-soc-sweep reads ultracapacitor_soc), not {}",
                             self.analysis.kind()
                         ),
                     ));
@@ -488,6 +491,26 @@ impl ScenarioSpec {
             | AnalysisSpec::CycleForward { .. }
             | AnalysisSpec::EvCycle { .. }
             | AnalysisSpec::HybridCycle { .. } => {}
+            AnalysisSpec::FuelSensitivity { throttle_fractions, speeds_mps, .. } => {
+                section.finite_list("throttle_fractions", throttle_fractions, 1)?;
+                for (index, throttle) in throttle_fractions.iter().enumerate() {
+                    section.within(&format!("throttle_fractions[{index}]"), *throttle, 0.0, 1.0)?;
+                }
+                section.finite_list("speeds_mps", speeds_mps, 1)?;
+                for (index, speed) in speeds_mps.iter().enumerate() {
+                    section.within(&format!("speeds_mps[{index}]"), *speed, 0.5, 70.0)?;
+                }
+            }
+            AnalysisSpec::HybridSocSweep { battery_socs } => {
+                section.finite_list("battery_socs", battery_socs, 2)?;
+                for (index, soc) in battery_socs.iter().enumerate() {
+                    section.within(&format!("battery_socs[{index}]"), *soc, 0.0, 1.0)?;
+                }
+            }
+            AnalysisSpec::EngineOnOff { speed_mps, duration_s } => {
+                section.within("speed_mps", *speed_mps, 0.5, 70.0)?;
+                section.within("duration_s", *duration_s, 2.0, 36_000.0)?;
+            }
             AnalysisSpec::PpsStep { speed_mps, load_power_w, duration_s } => {
                 section.within("speed_mps", *speed_mps, 0.0, 70.0)?;
                 section.within("load_power_w", *load_power_w, -500_000.0, 500_000.0)?;

@@ -108,7 +108,9 @@ fn backward_samples(run: &crate::sim::BackwardRun) -> Vec<(f64, f64, f64)> {
 /// The peak |I| and the RMS current over `duration_s` of (time, current,
 /// SOC) samples, each held to the next, A.
 fn current_statistics(samples: &[(f64, f64, f64)], duration_s: f64) -> (f64, f64) {
-    let steps = samples.windows(2).map(|pair| pair[1].0 - pair[0].0).chain([0.0]);
+    // The last sample holds to the end of the run.
+    let last = samples.last().map_or(0.0, |sample| (duration_s - sample.0).max(0.0));
+    let steps = samples.windows(2).map(|pair| pair[1].0 - pair[0].0).chain([last]);
     let squared: f64 = samples.iter().zip(steps).map(|(sample, dt)| sample.1 * sample.1 * dt).sum();
     let peak = samples.iter().fold(0.0_f64, |peak, sample| peak.max(sample.1.abs()));
     (peak, (squared / duration_s).sqrt())

@@ -15,9 +15,12 @@ mod drive;
 mod electric_range;
 mod energy_balance;
 mod engine_map;
+mod engine_on_off;
 mod ev_cycle;
 mod forward_cycle;
+mod fuel_sensitivity;
 mod hybrid_cycle;
+mod hybrid_soc_sweep;
 mod lane_change;
 mod motor_map;
 mod pps_step;
@@ -75,6 +78,9 @@ pub fn declared_metrics(analysis: &AnalysisSpec) -> Vec<String> {
         }
         AnalysisSpec::RegenBraking { .. } => regen_braking::metrics(),
         AnalysisSpec::PpsStep { .. } => pps_step::metrics(),
+        AnalysisSpec::FuelSensitivity { .. } => fuel_sensitivity::METRICS.map(String::from).to_vec(),
+        AnalysisSpec::HybridSocSweep { battery_socs } => hybrid_soc_sweep::metrics(battery_socs),
+        AnalysisSpec::EngineOnOff { .. } => engine_on_off::METRICS.map(String::from).to_vec(),
         AnalysisSpec::TireCurves { loads_n, .. } => tire_curves::metrics(loads_n),
         AnalysisSpec::CoastDown { .. } => dynamic(&coast_down::METRICS),
         AnalysisSpec::SteadyCornering { .. } => dynamic(&steady_cornering::METRICS),
@@ -156,6 +162,15 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
         AnalysisSpec::PpsStep { speed_mps, load_power_w, duration_s } => {
             let step = pps_step::Step { speed_mps: *speed_mps, load_power_w: *load_power_w, duration_s: *duration_s };
             pps_step::run(scenario, vehicle, &step, out_dir)
+        }
+        AnalysisSpec::FuelSensitivity { sweep, throttle_fractions, speeds_mps } => {
+            fuel_sensitivity::run(scenario, vehicle, *sweep, (throttle_fractions, speeds_mps), out_dir)
+        }
+        AnalysisSpec::HybridSocSweep { battery_socs } => {
+            hybrid_soc_sweep::run(scenario, vehicle, battery_socs, out_dir)
+        }
+        AnalysisSpec::EngineOnOff { speed_mps, duration_s } => {
+            engine_on_off::run(scenario, vehicle, (*speed_mps, *duration_s), out_dir)
         }
         AnalysisSpec::HybridCycle { model, compare_vehicle, compare_battery_alone } => {
             let comparisons = (compare_vehicle.as_deref(), *compare_battery_alone);
@@ -314,6 +329,55 @@ max_repeats = 1
         assert!(error.is_input_error());
         let message = error.to_string();
         assert!(message.contains("s.toml: analysis.max_repeats = 1: the range did not end"), "{message}");
+    }
+
+    fn metric(outcome: &RunOutcome, name: &str) -> f64 {
+        outcome.metrics.iter().find(|(made, _)| made == name).map(|(_, value)| *value).expect(name)
+    }
+
+    fn on_off(mode: &str, battery_soc: f64) -> RunOutcome {
+        let text = format!(
+            "experiment = \"figure-6.6\"\ntitle = \"on/off\"\nchapter = \"6\"\nvehicle = \"pacifica-phev\"\n\
+             hybrid_mode = \"{mode}\"\n[analysis]\nkind = \"engine-on-off\"\nspeed_mps = 8.333\nduration_s = 60.0\n\
+             [initial]\nbattery_soc = {battery_soc}\n[outputs]\nfigures = false\n"
+        );
+        let out = tempfile::tempdir().expect("temp dir");
+        run_scenario(&scenario(&text), out.path()).expect("runs")
+    }
+
+    #[test]
+    fn engine_on_off_saves_the_idle_fuel_of_the_time_off_less_the_starts() {
+        let vehicle = crate::vehicle::Vehicle::builtin("pacifica-phev").expect("builds");
+        let crate::vehicle::Powertrain::ThroughTheRoad { engine, controls, .. } = &vehicle.powertrain else {
+            panic!("a hybrid")
+        };
+        let idle = engine.engine.fuel_rate_kg_per_s(engine.engine.idle_speed_radps, 0.0);
+        // Blend at 30 km/h from 0.5: no acceptable engine point, off throughout.
+        let off = on_off("blend", 0.5);
+        assert_eq!(metric(&off, "engine_on_time_s"), 0.0);
+        approx::assert_relative_eq!(metric(&off, "fuel_saved_kg"), 60.0 * idle, max_relative = 1e-9);
+        // Charge sustaining below its band runs the engine to charge: the
+        // start costs more than the idle fuel of the seconds it was off.
+        let on = on_off("charge-sustaining", 0.22);
+        let (on_time, starts) = (metric(&on, "engine_on_time_s"), metric(&on, "engine_starts_count"));
+        assert!(on_time > 30.0 && starts >= 1.0, "{on_time} s, {starts} starts");
+        let expected = (60.0 - on_time) * idle - starts * controls.engine_start_fuel_kg;
+        approx::assert_relative_eq!(metric(&on, "fuel_saved_kg"), expected, max_relative = 1e-6);
+    }
+
+    #[test]
+    fn the_engine_works_less_and_the_motor_more_as_the_battery_soc_rises() {
+        let text = "experiment = \"figure-6.4\"\ntitle = \"sweep\"\nchapter = \"6\"\nvehicle = \"pacifica-phev\"\n\
+                    hybrid_mode = \"blend\"\n[input]\nkind = \"cycle\"\ncycle = \"hwfet\"\n\
+                    [analysis]\nkind = \"hybrid-soc-sweep\"\nbattery_socs = [0.3, 0.6, 0.9]\n[outputs]\nfigures = false\n";
+        let out = tempfile::tempdir().expect("temp dir");
+        let outcome = run_scenario(&scenario(text), out.path()).expect("runs");
+        assert_eq!(metric(&outcome, "engine_work_falls_as_soc_rises_flag"), 1.0);
+        let engine: Vec<f64> =
+            ["30", "60", "90"].iter().map(|s| metric(&outcome, &format!("soc_{s}_engine_work_kwh"))).collect();
+        let motor: Vec<f64> =
+            ["30", "60", "90"].iter().map(|s| metric(&outcome, &format!("soc_{s}_motor_work_kwh"))).collect();
+        assert!(engine[0] > 2.0 * engine[2] && motor[2] > motor[0] + 1.0, "{engine:?} {motor:?}");
     }
 
     #[test]

@@ -34,6 +34,14 @@ pub enum KinematicSignal {
     Acceleration,
 }
 
+/// What a fuel-sensitivity figure sweeps along its x axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SweptQuantity {
+    Speed,
+    Throttle,
+}
+
 /// The path the double-lane-change follower steers along.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -173,6 +181,19 @@ pub enum AnalysisSpec {
         #[serde(default)]
         steer: SteerInput,
     },
+    /// The engine's steady fuel rate over a grid of throttles and vehicle
+    /// speeds in the shift schedule's gear (section 6.1.1, Figs. 6.2–6.3):
+    /// `sweep = "speed"` draws it against speed at each throttle,
+    /// `"throttle"` against throttle at each speed.
+    FuelSensitivity { sweep: SweptQuantity, throttle_fractions: Vec<f64>, speeds_mps: Vec<f64> },
+    /// The hybrid backward over the input cycle from each battery SOC, in
+    /// the scenario's mode: the engine's and the motor's work and torques
+    /// (section 6.1.2, Figs. 6.4–6.5).
+    HybridSocSweep { battery_socs: Vec<f64> },
+    /// The hybrid backward at a constant speed, its engine stopped and
+    /// started by the supervisor, against the same engine kept idling
+    /// (section 6.1.2, Fig. 6.6).
+    EngineOnOff { speed_mps: f64, duration_s: f64 },
     /// A step of load power on the bus at a held speed, under the rule-table
     /// and battery-first PPS controls (section 6.3.2, Fig. 6.16).
     PpsStep { speed_mps: f64, load_power_w: f64, duration_s: f64 },
@@ -238,6 +259,9 @@ impl AnalysisSpec {
             AnalysisSpec::HybridCycle { .. } => "hybrid-cycle",
             AnalysisSpec::RegenBraking { .. } => "regen-braking",
             AnalysisSpec::PpsStep { .. } => "pps-step",
+            AnalysisSpec::FuelSensitivity { .. } => "fuel-sensitivity",
+            AnalysisSpec::HybridSocSweep { .. } => "hybrid-soc-sweep",
+            AnalysisSpec::EngineOnOff { .. } => "engine-on-off",
             AnalysisSpec::VehicleDynamics { .. } => "vehicle-dynamics",
         }
     }
@@ -280,6 +304,7 @@ impl AnalysisSpec {
                 | AnalysisSpec::ElectricRange { .. }
                 | AnalysisSpec::EvCycle { .. }
                 | AnalysisSpec::HybridCycle { .. }
+                | AnalysisSpec::HybridSocSweep { .. }
         )
     }
 }
