@@ -507,6 +507,25 @@ impl ScenarioSpec {
                     section.within(&format!("battery_socs[{index}]"), *soc, 0.0, 1.0)?;
                 }
             }
+            AnalysisSpec::BrakeDistribution { adhesions } => {
+                section.finite_list("adhesions", adhesions, 0)?;
+                for (index, adhesion) in adhesions.iter().enumerate() {
+                    section.within(&format!("adhesions[{index}]"), *adhesion, 0.05, 1.5)?;
+                }
+            }
+            AnalysisSpec::BrakeStability {
+                initial_speed_mps,
+                lock_torque_nm,
+                steer_pulse_rad,
+                steer_pulse_s,
+                duration_s,
+            } => {
+                section.within("initial_speed_mps", *initial_speed_mps, 1.0, 70.0)?;
+                section.within("lock_torque_nm", *lock_torque_nm, 1.0, 50_000.0)?;
+                section.within("steer_pulse_rad", *steer_pulse_rad, -0.5, 0.5)?;
+                section.within("duration_s", *duration_s, 0.1, 600.0)?;
+                section.within("steer_pulse_s", *steer_pulse_s, 0.0, *duration_s)?;
+            }
             AnalysisSpec::EngineOnOff { speed_mps, duration_s } => {
                 section.within("speed_mps", *speed_mps, 0.5, 70.0)?;
                 section.within("duration_s", *duration_s, 2.0, 36_000.0)?;

@@ -6,6 +6,8 @@
 mod acceleration;
 mod battery_tables;
 mod brake_checks;
+mod brake_distribution;
+mod brake_stability;
 mod coast_down;
 mod common;
 mod cycle_fuel;
@@ -78,6 +80,8 @@ pub fn declared_metrics(analysis: &AnalysisSpec) -> Vec<String> {
         }
         AnalysisSpec::RegenBraking { .. } => regen_braking::metrics(),
         AnalysisSpec::PpsStep { .. } => pps_step::metrics(),
+        AnalysisSpec::BrakeDistribution { .. } => brake_distribution::METRICS.map(String::from).to_vec(),
+        AnalysisSpec::BrakeStability { .. } => brake_stability::METRICS.map(String::from).to_vec(),
         AnalysisSpec::FuelSensitivity { .. } => fuel_sensitivity::METRICS.map(String::from).to_vec(),
         AnalysisSpec::HybridSocSweep { battery_socs } => hybrid_soc_sweep::metrics(battery_socs),
         AnalysisSpec::EngineOnOff { .. } => engine_on_off::METRICS.map(String::from).to_vec(),
@@ -162,6 +166,23 @@ fn run_analysis(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) -> R
         AnalysisSpec::PpsStep { speed_mps, load_power_w, duration_s } => {
             let step = pps_step::Step { speed_mps: *speed_mps, load_power_w: *load_power_w, duration_s: *duration_s };
             pps_step::run(scenario, vehicle, &step, out_dir)
+        }
+        AnalysisSpec::BrakeDistribution { adhesions } => brake_distribution::run(scenario, vehicle, adhesions, out_dir),
+        AnalysisSpec::BrakeStability {
+            initial_speed_mps,
+            lock_torque_nm,
+            steer_pulse_rad,
+            steer_pulse_s,
+            duration_s,
+        } => {
+            let lock = brake_stability::Lock {
+                initial_speed_mps: *initial_speed_mps,
+                lock_torque_nm: *lock_torque_nm,
+                steer_pulse_rad: *steer_pulse_rad,
+                steer_pulse_s: *steer_pulse_s,
+                duration_s: *duration_s,
+            };
+            brake_stability::run(scenario, vehicle, &lock, out_dir)
         }
         AnalysisSpec::FuelSensitivity { sweep, throttle_fractions, speeds_mps } => {
             fuel_sensitivity::run(scenario, vehicle, *sweep, (throttle_fractions, speeds_mps), out_dir)

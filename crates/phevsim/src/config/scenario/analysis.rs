@@ -194,6 +194,22 @@ pub enum AnalysisSpec {
     /// started by the supervisor, against the same engine kept idling
     /// (section 6.1.2, Fig. 6.6).
     EngineOnOff { speed_mps: f64, duration_s: f64 },
+    /// The braking-force distribution of the vehicle: the ideal curve, the
+    /// fixed proportioning line and, for each adhesion, the f- and r-lines
+    /// (section 6.2.1, Figs. 6.8 and 6.10).
+    BrakeDistribution {
+        #[serde(default)]
+        adhesions: Vec<f64>,
+    },
+    /// One axle's wheels locked by the brakes under a steer pulse, front
+    /// then rear (section 6.2.1, Fig. 6.9).
+    BrakeStability {
+        initial_speed_mps: f64,
+        lock_torque_nm: f64,
+        steer_pulse_rad: f64,
+        steer_pulse_s: f64,
+        duration_s: f64,
+    },
     /// A step of load power on the bus at a held speed, under the rule-table
     /// and battery-first PPS controls (section 6.3.2, Fig. 6.16).
     PpsStep { speed_mps: f64, load_power_w: f64, duration_s: f64 },
@@ -259,6 +275,8 @@ impl AnalysisSpec {
             AnalysisSpec::HybridCycle { .. } => "hybrid-cycle",
             AnalysisSpec::RegenBraking { .. } => "regen-braking",
             AnalysisSpec::PpsStep { .. } => "pps-step",
+            AnalysisSpec::BrakeDistribution { .. } => "brake-distribution",
+            AnalysisSpec::BrakeStability { .. } => "brake-stability",
             AnalysisSpec::FuelSensitivity { .. } => "fuel-sensitivity",
             AnalysisSpec::HybridSocSweep { .. } => "hybrid-soc-sweep",
             AnalysisSpec::EngineOnOff { .. } => "engine-on-off",
@@ -282,6 +300,7 @@ impl AnalysisSpec {
                 | AnalysisSpec::EvCycle { .. }
                 | AnalysisSpec::HybridCycle { model: Some(_), .. }
                 | AnalysisSpec::RegenBraking { .. }
+                | AnalysisSpec::BrakeStability { .. }
                 | AnalysisSpec::VehicleDynamics { .. }
         )
     }
