@@ -673,7 +673,8 @@ distance_km = { value = 11.99, tolerance = 0.005 }
         let message = parse(&format!("{VALID}[initial]\nbattery_soc = 0.7\n")).unwrap_err().to_string();
         assert!(
             message.contains(
-                "only the ev-cycle, hybrid-cycle, regen-braking and pps-step analyses read it, not cycle-statistics"
+                "only the ev-cycle, hybrid-cycle, regen-braking, pps-step and engine-on-off analyses read it \
+                 (hybrid-soc-sweep reads ultracapacitor_soc), not cycle-statistics"
             ),
             "{message}"
         );

@@ -28,6 +28,14 @@
 //!   battery at the same current, so that braking from speed finds room.
 //! - **Battery first** is the thesis's "optimal" strategy of section 6.3.3
 //!   (D27): the battery up to its limits, the ultracapacitor the rest.
+//! - **Low pass** (not the thesis's; D51): the battery gives the demand
+//!   through a first-order filter of time constant τ, the ultracapacitor
+//!   the rest, the battery taking over what the ultracapacitor cannot
+//!   give or take; with the ultracapacitor LOW the battery also recharges
+//!   it, and above eq. 6.14's SOC by more than the hysteresis the
+//!   ultracapacitor sends its surplus to the battery. The filter's output is the controller's state
+//!   ([`PpsLevels::battery_reference_w`]), advanced after each tick's
+//!   demand by [`PpsController::advance`].
 //!
 //! Signs: bus-side powers, positive out of a source into the bus; the
 //! demand is positive when the motor draws. Bus-side shares of current
@@ -40,6 +48,7 @@ use crate::electric::BusLimits;
 pub enum PpsStrategy {
     RuleTable,
     BatteryFirst,
+    LowPass,
 }
 
 /// The controller's parameters.
@@ -62,6 +71,8 @@ pub struct PpsController {
     /// The section 8.2 transfer from the ultracapacitor to the battery
     /// happens at or above this speed, m/s (∞: never).
     pub transfer_min_speed_mps: f64,
+    /// τ of the low-pass strategy's filter, s.
+    pub low_pass_time_constant_s: f64,
 }
 
 /// What the controller reads.
@@ -75,11 +86,14 @@ pub struct PpsObservation {
     pub demand_w: f64,
 }
 
-/// Table 6.1's HIGH (true) or LOW of each source: the controller's state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// The controller's state: Table 6.1's HIGH (true) or LOW of each source,
+/// and the low-pass strategy's filtered demand.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PpsLevels {
     pub battery_high: bool,
     pub ultracapacitor_high: bool,
+    /// The low-pass filter's output: the battery's reference, W.
+    pub battery_reference_w: f64,
 }
 
 /// The bus-side powers each source gives (negative: takes), W, and what
@@ -108,6 +122,7 @@ impl PpsController {
         };
         let desired = self.desired_ultracapacitor_soc(observation.speed_mps);
         PpsLevels {
+            battery_reference_w: previous.map_or(0.0, |p| p.battery_reference_w),
             battery_high: level(previous.map(|p| p.battery_high), observation.battery_soc, self.battery_soc_high),
             ultracapacitor_high: level(
                 previous.map(|p| p.ultracapacitor_high),
@@ -141,12 +156,62 @@ impl PpsController {
         }
     }
 
+    /// The state after a tick whose demand at the bus was `demand_w`: the
+    /// low-pass filter advanced exactly over `period_s` (a demand held
+    /// over the tick).
+    pub fn advance(&self, levels: PpsLevels, demand_w: f64, period_s: f64) -> PpsLevels {
+        if self.strategy != PpsStrategy::LowPass {
+            return levels;
+        }
+        let blend = 1.0 - (-period_s / self.low_pass_time_constant_s).exp();
+        PpsLevels {
+            battery_reference_w: levels.battery_reference_w + blend * (demand_w - levels.battery_reference_w),
+            ..levels
+        }
+    }
+
+    /// The low-pass strategy's plan: the battery at its reference (plus
+    /// the recharge while the ultracapacitor is LOW), the ultracapacitor
+    /// the rest, the battery taking what the ultracapacitor cannot.
+    fn low_pass_plan(&self, limits: &BusLimits, levels: PpsLevels, observation: &PpsObservation) -> PowerPlan {
+        let demand_w = observation.demand_w;
+        // Toward eq. 6.14's SOC: recharged while LOW, and above it by more
+        // than the hysteresis its surplus goes to the battery (section 8.2).
+        let desired = self.desired_ultracapacitor_soc(observation.speed_mps);
+        let recharge = if !levels.ultracapacitor_high {
+            self.max_transfer_power_w
+        } else if observation.ultracapacitor_soc > desired + self.level_hysteresis {
+            -self.max_transfer_power_w
+        } else {
+            0.0
+        };
+        // The correction never works the battery harder than the larger of
+        // the filtered demand and the transfer power.
+        let reference = levels.battery_reference_w;
+        let bound = reference.abs().max(self.max_transfer_power_w);
+        let battery =
+            (reference + recharge).clamp(-bound, bound).clamp(-limits.battery_charge_w, limits.battery_discharge_w);
+        let ultracapacitor =
+            (demand_w - battery).clamp(-limits.ultracapacitor_charge_w, limits.ultracapacitor_discharge_w);
+        let battery = (demand_w - ultracapacitor).clamp(-limits.battery_charge_w, limits.battery_discharge_w);
+        let rest = demand_w - battery - ultracapacitor;
+        PowerPlan {
+            battery_w: battery,
+            ultracapacitor_w: ultracapacitor,
+            resistor_w: (-rest).max(0.0),
+            unmet_w: rest.max(0.0),
+        }
+    }
+
     /// Shares the demand within the sources' physical `limits` (the motor
     /// was held to [`Self::limits`], so a regenerating demand in Table
     /// 6.1's "both HIGH" row does not arise but is burnt if it does).
     pub fn plan(&self, limits: &BusLimits, levels: PpsLevels, observation: &PpsObservation) -> PowerPlan {
         let demand = observation.demand_w;
-        let PpsLevels { battery_high, ultracapacitor_high } = levels;
+        if self.strategy == PpsStrategy::LowPass {
+            return self.low_pass_plan(limits, levels, observation);
+        }
+        let PpsLevels { battery_high, ultracapacitor_high, .. } = levels;
         let (battery_share, ultracapacitor_share) = match self.strategy {
             PpsStrategy::BatteryFirst => {
                 if demand >= 0.0 {
@@ -155,7 +220,9 @@ impl PpsController {
                     (0.0, 1.0)
                 }
             }
-            PpsStrategy::RuleTable => self.table_shares(battery_high, ultracapacitor_high, demand >= 0.0),
+            PpsStrategy::RuleTable | PpsStrategy::LowPass => {
+                self.table_shares(battery_high, ultracapacitor_high, demand >= 0.0)
+            }
         };
         let mut plan = if demand >= 0.0 {
             let wanted_battery = battery_share * demand;
@@ -237,6 +304,7 @@ mod tests {
             level_hysteresis: 0.02,
             max_transfer_power_w: 0.0,
             transfer_min_speed_mps: f64::INFINITY,
+            low_pass_time_constant_s: f64::INFINITY,
         }
     }
 
@@ -337,5 +405,67 @@ mod tests {
         // LOW, it turns HIGH again only at the threshold itself.
         assert!(!pps.levels(Some(low), &at(0.799)).ultracapacitor_high);
         assert!(pps.levels(Some(low), &at(0.80)).ultracapacitor_high);
+    }
+
+    #[test]
+    fn the_low_pass_filter_follows_a_step_of_demand_with_its_time_constant() {
+        let pps = PpsController { low_pass_time_constant_s: 20.0, ..controller(PpsStrategy::LowPass) };
+        let mut state = PpsLevels::default();
+        // 20 s of a 10 kW step in 10 ms ticks: 1 − e^(−1) of the way.
+        for _ in 0..2000 {
+            state = pps.advance(state, 10_000.0, 0.01);
+        }
+        assert_relative_eq!(state.battery_reference_w, 10_000.0 * (1.0 - (-1.0_f64).exp()), max_relative = 1e-9);
+        // The other strategies keep no filter.
+        let first = controller(PpsStrategy::BatteryFirst);
+        assert_eq!(first.advance(PpsLevels::default(), 10_000.0, 1.0).battery_reference_w, 0.0);
+    }
+
+    #[test]
+    fn low_pass_the_battery_gives_its_reference_and_the_ultracapacitor_the_rest() {
+        let pps = PpsController {
+            low_pass_time_constant_s: 20.0,
+            max_transfer_power_w: 3000.0,
+            ..controller(PpsStrategy::LowPass)
+        };
+        // At rest the desired SOC is 1: at 1.0 the ultracapacitor is HIGH
+        // and not above it, so no correction.
+        let observation = observe(0.8, 1.0, 30_000.0);
+        let levels = PpsLevels { battery_reference_w: 8000.0, ..pps.levels(None, &observation) };
+        let plan = pps.plan(&OPEN, levels, &observation);
+        assert_eq!((plan.battery_w, plan.ultracapacitor_w, plan.unmet_w), (8000.0, 22_000.0, 0.0));
+        // An ultracapacitor that can give only 10 kW leaves the rest to the battery.
+        let weak = BusLimits { ultracapacitor_discharge_w: 10_000.0, ..OPEN };
+        let plan = pps.plan(&weak, levels, &observation);
+        assert_eq!((plan.battery_w, plan.ultracapacitor_w), (20_000.0, 10_000.0));
+        // Regenerating into a full ultracapacitor: the battery takes it.
+        let braking = observe(0.8, 1.0, -20_000.0);
+        let full = BusLimits { ultracapacitor_charge_w: 0.0, ..OPEN };
+        let plan = pps.plan(&full, PpsLevels { battery_reference_w: 0.0, ..levels }, &braking);
+        assert_eq!((plan.battery_w, plan.ultracapacitor_w, plan.resistor_w), (-20_000.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn low_pass_the_soc_correction_never_works_the_battery_harder_than_its_reference() {
+        let pps = PpsController {
+            low_pass_time_constant_s: 20.0,
+            max_transfer_power_w: 3000.0,
+            ..controller(PpsStrategy::LowPass)
+        };
+        // LOW at rest: the battery recharges it, by the transfer power at
+        // light load ...
+        let light = observe(0.8, 0.7, 500.0);
+        let levels = PpsLevels { battery_reference_w: 500.0, ..pps.levels(None, &light) };
+        assert_relative_eq!(pps.plan(&OPEN, levels, &light).battery_w, 3000.0);
+        // ... and not at all beyond its reference when that is larger.
+        let heavy = observe(0.8, 0.7, 20_000.0);
+        let levels = PpsLevels { battery_reference_w: 10_000.0, ..pps.levels(None, &heavy) };
+        assert_relative_eq!(pps.plan(&OPEN, levels, &heavy).battery_w, 10_000.0);
+        // Above the desired SOC by more than the hysteresis (at 30 m/s it
+        // is 0.657), the surplus goes to the battery: it gives less.
+        let fast = PpsObservation { speed_mps: 30.0, battery_soc: 0.8, ultracapacitor_soc: 0.9, demand_w: 10_000.0 };
+        let levels = PpsLevels { battery_reference_w: 10_000.0, ..pps.levels(None, &fast) };
+        let plan = pps.plan(&OPEN, levels, &fast);
+        assert_eq!((plan.battery_w, plan.ultracapacitor_w), (7000.0, 3000.0));
     }
 }

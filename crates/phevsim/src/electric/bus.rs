@@ -173,12 +173,17 @@ impl BusParams {
             let terminal_cap = uc.max_power_w.min(converter.max_power_w);
             // Currents that reach the floor or V_max by the end of the interval.
             let discharge_current = ((voltage - floor) * uc.capacitance_f / interval_s).max(0.0);
-            let best_current = voltage / (2.0 * uc.series_resistance_ohm.max(1e-12));
+            // Mean terminal powers over the interval, as `flow` holds them.
+            // R + Δt/(2C): the mean voltage falls by it per ampere.
+            let resistance = uc.mean_terminal_voltage_v(&uc_state, -1.0, interval_s) - voltage;
+            let best_current = voltage / (2.0 * resistance.max(1e-12));
             let current = discharge_current.min(best_current);
-            let terminal = (uc.terminal_voltage_v(&uc_state, current) * current).clamp(0.0, terminal_cap);
+            let terminal =
+                (uc.mean_terminal_voltage_v(&uc_state, current, interval_s) * current).clamp(0.0, terminal_cap);
             limits.ultracapacitor_discharge_w = terminal * converter.efficiency;
             let charge_current = ((uc.max_voltage_v - voltage) * uc.capacitance_f / interval_s).max(0.0);
-            let terminal_in = (uc.terminal_voltage_v(&uc_state, -charge_current) * charge_current).min(terminal_cap);
+            let terminal_in =
+                (uc.mean_terminal_voltage_v(&uc_state, -charge_current, interval_s) * charge_current).min(terminal_cap);
             limits.ultracapacitor_charge_w = terminal_in / converter.efficiency;
         }
         limits
@@ -188,7 +193,7 @@ impl BusParams {
     /// the battery gives up to its limit and the ultracapacitor the rest;
     /// regeneration fills the ultracapacitor first, then the battery, and
     /// the resistor bank burns the surplus. `limits` are this state's.
-    pub fn split(&self, state: &BusState, limits: &BusLimits, demand_w: f64) -> BusFlow {
+    pub fn split(&self, state: &BusState, limits: &BusLimits, demand_w: f64, interval_s: f64) -> BusFlow {
         let (battery_bus_w, peaking_bus_w, resistor_w, unmet_w) = if demand_w >= 0.0 {
             let battery = demand_w.min(limits.battery_discharge_w);
             let peaking = (demand_w - battery).min(limits.ultracapacitor_discharge_w);
@@ -199,12 +204,13 @@ impl BusParams {
             let battery = (accepted - peaking).min(limits.battery_charge_w);
             (-battery, -peaking, accepted - peaking - battery, 0.0)
         };
-        self.flow(state, demand_w, battery_bus_w, peaking_bus_w, (resistor_w, unmet_w))
+        self.flow(state, demand_w, battery_bus_w, peaking_bus_w, (resistor_w, unmet_w), interval_s)
     }
 
     /// The currents and losses of a split chosen elsewhere (a PPS
     /// controller's): each source's bus-side power (positive out of it)
-    /// and what goes to the resistor bank and is left unmet, W.
+    /// and what goes to the resistor bank and is left unmet, W, each the
+    /// mean over the `interval_s` its currents are then held for.
     pub fn flow(
         &self,
         state: &BusState,
@@ -212,6 +218,7 @@ impl BusParams {
         battery_bus_w: f64,
         peaking_bus_w: f64,
         (resistor_w, unmet_w): (f64, f64),
+        interval_s: f64,
     ) -> BusFlow {
         let mut flow = BusFlow { demand_w, resistor_power_w: resistor_w, unmet_power_w: unmet_w, ..BusFlow::default() };
         let soc = state.battery.soc;
@@ -230,7 +237,7 @@ impl BusParams {
             let terminal = if peaking_bus_w > 0.0 { peaking_bus_w / efficiency } else { peaking_bus_w * efficiency };
             let current = peaking
                 .ultracapacitor
-                .current_for_power_a(&uc_state, terminal)
+                .current_for_mean_power_a(&uc_state, terminal, interval_s)
                 .unwrap_or(terminal / uc_state.voltage_v);
             flow.ultracapacitor_current_a = current;
             flow.ultracapacitor_power_w = terminal;
@@ -319,7 +326,7 @@ mod tests {
         assert!(limits.battery_discharge_w > 25_000.0, "{}", limits.battery_discharge_w);
         // The ultracapacitor through the 98 % converter, within 65.7 kW.
         assert_relative_eq!(limits.ultracapacitor_discharge_w, 65_700.0 * 0.98, max_relative = 1e-9);
-        let flow = bus.split(&state, &limits, 50_000.0);
+        let flow = bus.split(&state, &limits, 50_000.0, 0.01);
         assert_relative_eq!(flow.battery_power_w, limits.battery_discharge_w, max_relative = 1e-12);
         assert_relative_eq!(
             flow.ultracapacitor_power_w * 0.98,
@@ -328,10 +335,10 @@ mod tests {
         );
         assert_eq!(flow.unmet_power_w, 0.0);
         // Beyond both, the rest is unmet.
-        let flow = bus.split(&state, &limits, 200_000.0);
+        let flow = bus.split(&state, &limits, 200_000.0, 0.01);
         assert_relative_eq!(flow.unmet_power_w, 200_000.0 - limits.discharge_w(), max_relative = 1e-9);
         // Below the battery's limit the ultracapacitor rests.
-        let flow = bus.split(&state, &limits, 10_000.0);
+        let flow = bus.split(&state, &limits, 10_000.0, 0.01);
         assert_eq!(flow.ultracapacitor_current_a, 0.0);
         assert_relative_eq!(
             bus.battery.terminal_voltage_v(0.9, flow.battery_current_a) * flow.battery_current_a,
@@ -347,13 +354,13 @@ mod tests {
         let peaking = bus.peaking.as_ref().expect("ultracapacitor");
         state.ultracapacitor = Some(UltracapacitorState { voltage_v: 0.8 * peaking.ultracapacitor.max_voltage_v });
         let limits = bus.limits(&state, 0.01);
-        let flow = bus.split(&state, &limits, -20_000.0);
+        let flow = bus.split(&state, &limits, -20_000.0, 0.01);
         assert!(flow.ultracapacitor_current_a < 0.0 && flow.battery_current_a == 0.0);
         // Full ultracapacitor: the battery takes it, up to its charge limit.
         let state = full(&bus);
         let limits = bus.limits(&state, 0.01);
         assert_eq!(limits.ultracapacitor_charge_w, 0.0);
-        let flow = bus.split(&state, &limits, -150_000.0);
+        let flow = bus.split(&state, &limits, -150_000.0, 0.01);
         assert_relative_eq!(-flow.battery_power_w, limits.battery_charge_w, max_relative = 1e-9);
         assert_relative_eq!(flow.resistor_power_w, 150_000.0 - limits.battery_charge_w, max_relative = 1e-9);
         // At SOC max the battery takes nothing.
@@ -373,7 +380,7 @@ mod tests {
         let tau = uc.leakage_resistance_ohm * uc.capacitance_f;
         for tick in 1..=20_000 {
             let limits = bus.limits(&state, 0.01);
-            let flow = bus.split(&state, &limits, 80_000.0);
+            let flow = bus.split(&state, &limits, 80_000.0, 0.01);
             state = bus.advance(&state, &flow, 0.01, &mut accounts);
             let voltage = state.ultracapacitor.expect("ultracapacitor").voltage_v;
             // At the floor it gives nothing more; only its own leakage lowers it.
@@ -399,7 +406,7 @@ mod tests {
         for tick in 0..6000 {
             let demand = 45_000.0 * (f64::from(tick) * 0.01 * 0.3).sin() + 5000.0;
             let limits = bus.limits(&state, 0.01);
-            let flow = bus.split(&state, &limits, demand);
+            let flow = bus.split(&state, &limits, demand, 0.01);
             state = bus.advance(&state, &flow, 0.01, &mut accounts);
         }
         let stored_battery = bus.battery.energy_j(state.battery.soc, start.battery.soc);
@@ -420,5 +427,30 @@ mod tests {
         // Converter: the bus-side energy is η of the terminal's one way, 1/η the other.
         assert!(accounts.converter_loss_j > 0.0);
         assert!(accounts.ultracapacitor_terminal_energy_j.abs() > 0.0);
+    }
+
+    /// Regression (D51): with a current held over a backward run's 1 s step
+    /// at the start-of-step voltage, the ultracapacitor gave its terminal
+    /// energy and its losses from i²·Δt²/(2C) a step less than it stored.
+    #[test]
+    fn held_over_a_long_step_the_ultracapacitor_gives_what_it_stored() {
+        let bus = bus();
+        let uc = &bus.peaking.as_ref().expect("ultracapacitor").ultracapacitor;
+        let start = BusState {
+            battery: BatteryState { soc: 0.7 },
+            ultracapacitor: Some(UltracapacitorState { voltage_v: 200.0 }),
+        };
+        for power in [40_000.0, -40_000.0] {
+            let mut accounts = BusAccounts::default();
+            let flow = bus.flow(&start, power, 0.0, power, (0.0, 0.0), 1.0);
+            let next = bus.advance(&start, &flow, 1.0, &mut accounts);
+            let stored_out =
+                uc.energy_j(&start.ultracapacitor.expect("uc")) - uc.energy_j(&next.ultracapacitor.expect("uc"));
+            let given = accounts.ultracapacitor_terminal_energy_j
+                + accounts.ultracapacitor_resistance_loss_j
+                + accounts.ultracapacitor_leakage_loss_j;
+            // 200 A for 1 s: the old error was 40000/197 = 203 J.
+            assert!((stored_out - given).abs() < 2.0, "{power}: {stored_out} vs {given}");
+        }
     }
 }

@@ -49,6 +49,28 @@ impl UltracapacitorParams {
         current_for_power_a(state.voltage_v, self.series_resistance_ohm, power_w)
     }
 
+    /// The terminal voltage averaged over `interval_s` with `current_a`
+    /// held: V_c falls by i·Δt/C over it, so its mean is V_c − i·Δt/(2C)
+    /// (leakage, whose time constant R_L·C is days, is left out here).
+    pub fn mean_terminal_voltage_v(&self, state: &UltracapacitorState, current_a: f64, interval_s: f64) -> f64 {
+        state.voltage_v - current_a * self.mean_resistance_ohm(interval_s)
+    }
+
+    /// The held current whose mean terminal power over `interval_s` is
+    /// `power_w`, A; `None` beyond what the pack can deliver. Held over a
+    /// backward run's 1 s step, the start-of-step voltage would overstate a
+    /// discharge's energy by i²·Δt²/(2C) a step (regression: 2.8 % of US06's
+    /// stored energy under the low-pass PPS, D51).
+    pub fn current_for_mean_power_a(&self, state: &UltracapacitorState, power_w: f64, interval_s: f64) -> Option<f64> {
+        current_for_power_a(state.voltage_v, self.mean_resistance_ohm(interval_s), power_w)
+    }
+
+    /// R + Δt/(2C): the series resistance and the capacitor's own voltage
+    /// change over the interval, as seen by a held current, Ω.
+    fn mean_resistance_ohm(&self, interval_s: f64) -> f64 {
+        self.series_resistance_ohm + interval_s / (2.0 * self.capacitance_f)
+    }
+
     /// Efficiency of the transfer at `current_a`: V_t/V_c discharging
     /// (eq. 5.3), V_c/V_t charging (eq. 5.4).
     pub fn efficiency(&self, state: &UltracapacitorState, current_a: f64) -> f64 {

@@ -295,7 +295,7 @@ fn electric(
         let flow = if point.electrical_power_w == 0.0 {
             BusFlow::default()
         } else {
-            bus.split(&state, &limits, point.electrical_power_w)
+            bus.split(&state, &limits, point.electrical_power_w, step)
         };
         let wheel_radps = if speed > 0.0 { speed / radius } else { 0.0 };
         // Braking the motor does not take goes to the friction brakes.

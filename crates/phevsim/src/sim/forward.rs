@@ -206,10 +206,18 @@ fn drive_motor(
     let flow = match pps {
         Some(PpsTick { controller, sources, physical, levels }) => {
             let plan = controller.plan(physical, levels, &crate::control::pps::PpsObservation { demand_w, ..sources });
-            bus.flow(bus_state, demand_w, plan.battery_w, plan.ultracapacitor_w, (plan.resistor_w, plan.unmet_w))
+            work.hybrid.pps_levels = Some(controller.advance(levels, demand_w, period_s));
+            bus.flow(
+                bus_state,
+                demand_w,
+                plan.battery_w,
+                plan.ultracapacitor_w,
+                (plan.resistor_w, plan.unmet_w),
+                period_s,
+            )
         }
         None if demand_w == 0.0 => crate::electric::BusFlow::default(),
-        None => bus.split(bus_state, limits.bus, demand_w),
+        None => bus.split(bus_state, limits.bus, demand_w, period_s),
     };
     super::backward::account_motor(electrical, &point, &flow, period_s);
     *bus_state = bus.advance(bus_state, &flow, period_s, &mut electrical.accounts);

@@ -122,6 +122,10 @@ pub enum PpsStrategy {
     /// Battery first up to its limit, ultracapacitor for the rest
     /// (section 6.3.3, Figs. 6.21–6.22).
     BatteryFirst,
+    /// The battery follows the demand through a first-order low-pass
+    /// filter, the ultracapacitor gives the rest (not the thesis's;
+    /// docs/DECISIONS.md D51).
+    LowPass,
 }
 
 /// The PPS controller splitting current between battery and ultracapacitor.
@@ -150,6 +154,10 @@ pub struct PpsSpec {
     /// never).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ultracapacitor_to_battery_min_speed_mps: Option<f64>,
+    /// The low-pass strategy's filter time constant, s (that strategy
+    /// needs it; the others ignore it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub low_pass_time_constant_s: Option<f64>,
 }
 
 impl ControlSpec {
@@ -208,6 +216,17 @@ impl ControlSpec {
             pps_section.within("battery_soc_high", pps.battery_soc_high, 0.0, 1.0)?;
             pps_section.within("level_hysteresis", pps.level_hysteresis, 0.0, 0.5)?;
             pps_section.plausible("max_recharge_current_a", pps.max_recharge_current_a, 0.0, 2000.0)?;
+            match (pps.strategy, pps.low_pass_time_constant_s) {
+                (_, Some(tau)) => pps_section.within("low_pass_time_constant_s", tau, 0.01, 3600.0)?,
+                (PpsStrategy::LowPass, None) => {
+                    return Err(pps_section.fail(
+                        "low_pass_time_constant_s",
+                        "absent",
+                        "strategy \"low-pass\" needs its filter time constant",
+                    ))
+                }
+                _ => {}
+            }
             if let Some(speed) = pps.ultracapacitor_to_battery_min_speed_mps {
                 pps_section.plausible("ultracapacitor_to_battery_min_speed_mps", speed, 0.0, 100.0)?;
             }

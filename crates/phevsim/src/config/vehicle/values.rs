@@ -7,24 +7,34 @@ use super::VehicleSpec;
 use crate::error::{Error, Result};
 
 impl VehicleSpec {
-    /// A validated copy with each `path = value` set. Every key of a path
-    /// must exist in the spec (an optional table the spec leaves out cannot
-    /// be set this way).
+    /// A validated copy with each `path = value` set. Every table of a
+    /// path must exist in the spec (an optional table the spec leaves out
+    /// cannot be set this way); its last key may be an optional value the
+    /// spec leaves out, and must otherwise exist.
     pub fn with_values<'a>(&self, values: impl IntoIterator<Item = (&'a str, serde_json::Value)>) -> Result<Self> {
         let mut tree =
             serde_json::to_value(self).map_err(|error| Error::invalid("spec", &self.name, error.to_string()))?;
+        let mut added = Vec::new();
         for (path, value) in values {
-            set_path(&mut tree, path, value)?;
+            if let Some(unknown) = set_path(&mut tree, path, value)? {
+                added.push(unknown);
+            }
         }
-        let spec: VehicleSpec = serde_json::from_value(tree)
-            .map_err(|error| Error::invalid("values", &self.name, format!("does not make a spec: {error}")))?;
+        let spec: VehicleSpec = serde_json::from_value(tree).map_err(|error| {
+            match added.into_iter().next().filter(|_| error.to_string().contains("unknown field")) {
+                Some(unknown) => unknown,
+                None => Error::invalid("values", &self.name, format!("does not make a spec: {error}")),
+            }
+        })?;
         spec.validate()?;
         Ok(spec)
     }
 }
 
-/// Sets `tree[a][b]… = value` for the path `a.b…`.
-fn set_path(tree: &mut serde_json::Value, path: &str, value: serde_json::Value) -> Result<()> {
+/// Sets `tree[a][b]… = value` for the path `a.b…`. A last key the tree
+/// lacks is added, and the error it is if the spec has no such key is
+/// returned for the caller to raise then.
+fn set_path(tree: &mut serde_json::Value, path: &str, value: serde_json::Value) -> Result<Option<Error>> {
     let keys: Vec<&str> = path.split('.').collect();
     let mut node = tree;
     for (depth, key) in keys.iter().enumerate() {
@@ -33,15 +43,11 @@ fn set_path(tree: &mut serde_json::Value, path: &str, value: serde_json::Value) 
             return Err(Error::invalid(path, &value, format!("`{}` is a value, not a table", keys[..depth].join("."))));
         };
         if depth + 1 == keys.len() {
-            if !table.contains_key(*key) {
-                return Err(Error::invalid(
-                    path,
-                    &value,
-                    format!("no key `{key}` here (known: {})", known.unwrap_or_default()),
-                ));
-            }
+            let unknown = (!table.contains_key(*key)).then(|| {
+                Error::invalid(path, &value, format!("no key `{key}` here (known: {})", known.unwrap_or_default()))
+            });
             table.insert((*key).to_string(), value);
-            return Ok(());
+            return Ok(unknown);
         }
         node = table.get_mut(*key).ok_or_else(|| {
             Error::invalid(path, "", format!("no table `{key}` here (known: {})", known.unwrap_or_default()))
@@ -64,6 +70,14 @@ mod tests {
         assert_eq!(changed.control.pps.as_ref().map(|pps| pps.strategy), Some(super::super::PpsStrategy::RuleTable));
         let message = spec.with_values([("chassis.mas_kg", 1.0.into())]).unwrap_err().to_string();
         assert!(message.contains("chassis.mas_kg") && message.contains("no key `mas_kg`"), "{message}");
+        // An optional value the spec leaves out can be set.
+        let low_pass = spec
+            .with_values([
+                ("control.pps.strategy", "low-pass".into()),
+                ("control.pps.low_pass_time_constant_s", 20.0.into()),
+            ])
+            .expect("valid");
+        assert_eq!(low_pass.control.pps.as_ref().and_then(|pps| pps.low_pass_time_constant_s), Some(20.0));
         let message = spec.with_values([("chassis.mass_kg", (-1.0).into())]).unwrap_err().to_string();
         assert!(message.contains("chassis.mass_kg = -1"), "{message}");
     }

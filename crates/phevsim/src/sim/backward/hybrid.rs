@@ -55,7 +55,6 @@ pub(super) fn through_the_road(
         let mut sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
         let physical = bus.limits(&state, step);
         let levels = controls.pps.levels(pps_levels, &sources);
-        pps_levels = Some(levels);
         let limits = controls.pps.limits(&physical, levels);
         let motor_radps = motor.motor_speed_radps(wheel_radps);
         let range_nm = motor.torque_range_nm(motor_radps, &limits);
@@ -113,8 +112,15 @@ pub(super) fn through_the_road(
         }
         sources.demand_w = motor_point.electrical_power_w;
         let plan = controls.pps.plan(&physical, levels, &sources);
-        let flow =
-            bus.flow(&state, sources.demand_w, plan.battery_w, plan.ultracapacitor_w, (plan.resistor_w, plan.unmet_w));
+        pps_levels = Some(controls.pps.advance(levels, sources.demand_w, step));
+        let flow = bus.flow(
+            &state,
+            sources.demand_w,
+            plan.battery_w,
+            plan.ultracapacitor_w,
+            (plan.resistor_w, plan.unmet_w),
+            step,
+        );
         // Braking the motor does not take goes to the friction brakes.
         let braking_n = (-request_n).max(0.0);
         let regenerative_n = (-motor_n).clamp(0.0, braking_n);

@@ -260,6 +260,7 @@ pub fn pps_controller(spec: &VehicleSpec, bus: &BusParams) -> PpsController {
             strategy: match pps.strategy {
                 crate::config::vehicle::PpsStrategy::RuleTable => PpsRule::RuleTable,
                 crate::config::vehicle::PpsStrategy::BatteryFirst => PpsRule::BatteryFirst,
+                crate::config::vehicle::PpsStrategy::LowPass => PpsRule::LowPass,
             },
             battery_share: pps.battery_share,
             ultracapacitor_share: pps.ultracapacitor_share,
@@ -269,6 +270,7 @@ pub fn pps_controller(spec: &VehicleSpec, bus: &BusParams) -> PpsController {
             level_hysteresis: pps.level_hysteresis,
             max_transfer_power_w: pps.max_recharge_current_a * volts,
             transfer_min_speed_mps: pps.ultracapacitor_to_battery_min_speed_mps.unwrap_or(f64::INFINITY),
+            low_pass_time_constant_s: pps.low_pass_time_constant_s.unwrap_or(f64::INFINITY),
         },
         None => PpsController {
             strategy: PpsRule::BatteryFirst,
@@ -280,6 +282,7 @@ pub fn pps_controller(spec: &VehicleSpec, bus: &BusParams) -> PpsController {
             level_hysteresis: 0.0,
             max_transfer_power_w: 0.0,
             transfer_min_speed_mps: f64::INFINITY,
+            low_pass_time_constant_s: f64::INFINITY,
         },
     }
 }
