@@ -26,7 +26,7 @@ use crate::sim::{run_backward, run_forward_cycle, ElectricalRun};
 use crate::units;
 use crate::vehicle::{Powertrain, Vehicle};
 
-const METRICS: [&str; 18] = [
+const METRICS: [&str; 21] = [
     "distance_km",
     "fuel_used_kg",
     "fuel_l_per_100km",
@@ -44,6 +44,9 @@ const METRICS: [&str; 18] = [
     "regenerated_into_storage_kwh",
     "peak_battery_current_a",
     "rms_battery_current_a",
+    "peak_ultracapacitor_current_a",
+    "rms_ultracapacitor_current_a",
+    "ultracapacitor_energy_share_fraction",
     "energy_balance_error_fraction",
 ];
 
@@ -70,10 +73,14 @@ const FORWARD: [&str; 5] = [
 const COMPARED: [&str; 2] = ["compared_fuel_l_per_100km", "fuel_ratio_to_compared"];
 /// The backward run's battery currents against the same car's without its
 /// ultracapacitor.
-const BATTERY_ALONE: [&str; 5] = [
+const BATTERY_ALONE: [&str; 9] = [
     "battery_alone_peak_battery_current_a",
     "battery_alone_rms_battery_current_a",
     "battery_alone_unmet_demand_time_s",
+    "battery_alone_regenerated_into_storage_kwh",
+    "battery_alone_friction_brake_energy_kwh",
+    "battery_alone_resistor_energy_kwh",
+    "backward_regenerated_into_storage_kwh",
     "peak_current_reduction_fraction",
     "rms_current_reduction_fraction",
 ];
@@ -97,6 +104,8 @@ struct Summary<'a> {
     electrical: &'a ElectricalRun,
     /// Recorded (time s, battery current A, battery SOC).
     samples: Vec<(f64, f64, f64)>,
+    /// Recorded (time s, ultracapacitor current A, its SOC).
+    ultracapacitor_samples: Vec<(f64, f64, f64)>,
 }
 
 /// A backward run's (time s, battery current A, battery SOC) rows.
@@ -168,6 +177,12 @@ pub(super) fn run(
                     .zip(records.rows())
                     .map(|(t, row)| (*t, row.battery_current_a, row.battery_soc))
                     .collect(),
+                ultracapacitor_samples: records
+                    .time_s()
+                    .iter()
+                    .zip(records.rows())
+                    .map(|(t, row)| (*t, row.ultracapacitor_current_a, row.ultracapacitor_soc))
+                    .collect(),
             }
         }
         None => Summary {
@@ -179,10 +194,18 @@ pub(super) fn run(
             friction_brake_energy_j: backward.friction_brake_energy_j,
             electrical: backward.electrical.as_ref().ok_or_else(no_bus)?,
             samples: backward_samples(&backward),
+            ultracapacitor_samples: {
+                let records = &backward.records;
+                let rows = records.rows().iter();
+                let samples = rows.map(|row| (row.ultracapacitor_current_a, row.ultracapacitor_soc));
+                records.time_s().iter().zip(samples).map(|(t, (current, soc))| (*t, current, soc)).collect()
+            },
         },
     };
     let electrical = summary.electrical;
     let (peak_current, rms_current) = current_statistics(&summary.samples, drive_cycle.duration_s());
+    let (peak_uc_current, rms_uc_current) =
+        current_statistics(&summary.ultracapacitor_samples, drive_cycle.duration_s());
     let lowest_soc = summary.samples.iter().fold(charge.battery_soc, |low, sample| low.min(sample.2));
     let sustaining_soc = controls.supervisor.depletion_end_soc();
     let braking_j = summary.regenerative_brake_energy_j + summary.friction_brake_energy_j;
@@ -213,6 +236,18 @@ pub(super) fn run(
         ("regenerated_into_storage_kwh".into(), kwh(accounts.regenerated_energy_j - accounts.resistor_energy_j)),
         ("peak_battery_current_a".into(), peak_current),
         ("rms_battery_current_a".into(), rms_current),
+        ("peak_ultracapacitor_current_a".into(), peak_uc_current),
+        ("rms_ultracapacitor_current_a".into(), rms_uc_current),
+        ("ultracapacitor_energy_share_fraction".into(), {
+            // Of the energy the two sources gave the bus, net, each ≥ 0.
+            let battery = accounts.battery_terminal_energy_j.max(0.0);
+            let peaking = (accounts.ultracapacitor_terminal_energy_j - accounts.converter_loss_j).max(0.0);
+            if battery + peaking > 0.0 {
+                peaking / (battery + peaking)
+            } else {
+                0.0
+            }
+        }),
         ("energy_balance_error_fraction".into(), energy_balance_error_fraction(&vehicle, electrical)),
     ];
     let audit = &backward.energy;
@@ -253,10 +288,20 @@ pub(super) fn run(
         let alone_run = run_backward(&Vehicle::from_spec(&alone)?, &drive_cycle, Some(charge))?;
         let (alone_peak, alone_rms) = current_statistics(&backward_samples(&alone_run), drive_cycle.duration_s());
         let (peak, rms) = current_statistics(&backward_samples(&backward), drive_cycle.duration_s());
+        let into_storage = |run: &crate::sim::BackwardRun| {
+            run.electrical.as_ref().map_or(0.0, |electrical| {
+                kwh(electrical.accounts.regenerated_energy_j - electrical.accounts.resistor_energy_j)
+            })
+        };
+        let alone_resistor = alone_run.electrical.as_ref().map_or(0.0, |e| kwh(e.accounts.resistor_energy_j));
         metrics.extend([
             ("battery_alone_peak_battery_current_a".into(), alone_peak),
             ("battery_alone_rms_battery_current_a".into(), alone_rms),
             ("battery_alone_unmet_demand_time_s".into(), alone_run.unmet_time_s),
+            ("battery_alone_regenerated_into_storage_kwh".into(), into_storage(&alone_run)),
+            ("battery_alone_friction_brake_energy_kwh".into(), kwh(alone_run.friction_brake_energy_j)),
+            ("battery_alone_resistor_energy_kwh".into(), alone_resistor),
+            ("backward_regenerated_into_storage_kwh".into(), into_storage(&backward)),
             ("peak_current_reduction_fraction".into(), 1.0 - peak / alone_peak),
             ("rms_current_reduction_fraction".into(), 1.0 - rms / alone_rms),
         ]);
@@ -290,6 +335,8 @@ pub(super) fn run(
                     records.series(|row| row.ultracapacitor_soc),
                     records.series(|row| row.engine_torque_nm * row.engine_on_flag),
                     records.series(|row| row.motor_torque_nm),
+                    records.series(|row| row.battery_current_a),
+                    records.series(|row| row.ultracapacitor_current_a),
                 ]
             }
             None => {
@@ -300,6 +347,8 @@ pub(super) fn run(
                     records.series(|row| row.ultracapacitor_soc),
                     records.series(|row| row.engine_torque_nm),
                     records.series(|row| row.motor_torque_nm),
+                    records.series(|row| row.battery_current_a),
+                    records.series(|row| row.ultracapacitor_current_a),
                 ]
             }
         };
@@ -307,7 +356,7 @@ pub(super) fn run(
             Some(run) => run.powertrain.time_s(),
             None => backward.records.time_s(),
         };
-        let [speed_kmph, battery, ultracapacitor, engine, motor] = &series;
+        let [speed_kmph, battery, ultracapacitor, engine, motor, battery_a, ultracapacitor_a] = &series;
         let panels = [
             Panel { y_label: "speed (km/h)", series: vec![Series { label: "vehicle speed", x: time, y: speed_kmph }] },
             Panel {
@@ -319,6 +368,13 @@ pub(super) fn run(
             },
             Panel { y_label: "engine torque (N m)", series: vec![Series { label: "engine", x: time, y: engine }] },
             Panel { y_label: "motor torque (N m)", series: vec![Series { label: "motor", x: time, y: motor }] },
+            Panel {
+                y_label: "current (A)",
+                series: vec![
+                    Series { label: "battery", x: time, y: battery_a },
+                    Series { label: "ultracapacitor", x: time, y: ultracapacitor_a },
+                ],
+            },
         ];
         figures.extend(write_figure(scenario, out_dir, "", &title, FigureKind::TimeSeries(&panels))?);
     }
