@@ -92,6 +92,22 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Run a sweep file: one vehicle changed by each design of a grid (or a
+    /// list) over each of its cycles, in parallel; write one summary row per
+    /// run to sweep.csv, a failing run keeping its row with its error.
+    Sweep {
+        /// The sweep file (TOML; see crates/phevsim/src/config/sweep.rs).
+        sweep: PathBuf,
+        /// Output folder [default: out/<sweep file stem>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Threads [default: one per core]. The rows are the same for any count.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Write into a non-empty output folder.
+        #[arg(long)]
+        force: bool,
+    },
     /// Run every thesis experiment and model check (scenarios/thesis/, scenarios/checks/); write their figures,
     /// validation.json, report/index.html and docs/VALIDATION.md.
     Reproduce {
@@ -286,6 +302,12 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         },
         Command::Run { scenario, out, force } => {
             with_progress(&scenario.display().to_string(), |progress| run_one(&scenario, out, force, progress))?
+        }
+        Command::Sweep { sweep, out, threads, force } => {
+            if threads == Some(0) {
+                return Err(UsageError("--threads must be at least 1".into()).into());
+            }
+            crate::sweep::sweep(&sweep, out, threads, force)?
         }
         Command::Reproduce { out, only, strict, check, force, scenarios, validation_doc } => {
             if check && only.is_some() {

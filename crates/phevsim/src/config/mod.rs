@@ -4,6 +4,7 @@
 //! the value and the rule.
 
 pub mod scenario;
+pub mod sweep;
 pub mod vehicle;
 
 use std::path::Path;

@@ -31,6 +31,7 @@ mod report;
 mod reproduce;
 mod steady_cornering;
 mod stopping;
+mod sweep;
 mod tire_curves;
 mod validation;
 mod vehicle_dynamics;
@@ -42,6 +43,7 @@ use serde::Serialize;
 pub use common::Figure;
 pub use drive::{drive, write_drive_outputs, DriveOutcome, DriveRun, RunMode};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceOutcome, ScenarioFailure};
+pub use sweep::{run_sweep, write_sweep_csv, SweepRow};
 pub use validation::{Tolerance, ValidationRow};
 
 use common::Outcome;

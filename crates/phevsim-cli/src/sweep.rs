@@ -1,0 +1,53 @@
+//! `phevsim sweep`: a sweep file's runs in parallel, with a progress bar,
+//! into one CSV.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use anyhow::Result;
+use phevsim::config::sweep::Sweep;
+use phevsim::results::StagedOutput;
+use phevsim::study::{run_sweep, write_sweep_csv};
+
+/// Runs the sweep at `path` into `out` (default `out/<file stem>`), on
+/// `threads` threads (one per core without); returns what to print.
+pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>, force: bool) -> Result<String> {
+    let sweep = Sweep::load(path)?;
+    let stem = path.file_stem().map_or_else(|| "sweep".into(), |stem| stem.to_string_lossy().into_owned());
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
+    let staged = StagedOutput::begin(&out, force)?;
+    let runs = (sweep.designs.len() * sweep.cycles.len()) as u64;
+    // indicatif draws nothing when stderr is not a terminal.
+    let bar = indicatif::ProgressBar::new(runs);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs ({elapsed}, {eta} left)")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let finished = AtomicU64::new(0);
+    let started = std::time::Instant::now();
+    let rows = run_sweep(&sweep, threads, &|| {
+        finished.fetch_add(1, Ordering::Relaxed);
+        bar.inc(1);
+    })?;
+    bar.finish_and_clear();
+    let elapsed_s = started.elapsed().as_secs_f64();
+    write_sweep_csv(&staged.path().join("sweep.csv"), &sweep.keys, &rows)?;
+    staged.commit()?;
+    let failed = rows.iter().filter(|row| row.outcome.is_err()).count();
+    let mut text = format!(
+        "{}: {} designs × {} cycles = {} runs in {elapsed_s:.2} s ({:.1} runs/s), {failed} failed\n",
+        path.display(),
+        sweep.designs.len(),
+        sweep.cycles.len(),
+        rows.len(),
+        rows.len() as f64 / elapsed_s.max(1e-9),
+    );
+    for row in rows.iter().filter(|row| row.outcome.is_err()).take(5) {
+        if let Err(error) = &row.outcome {
+            let _ = writeln!(text, "  design {} on {}: {error}", row.design_index, row.cycle);
+        }
+    }
+    let _ = writeln!(text, "wrote {}", out.join("sweep.csv").display());
+    Ok(text)
+}

@@ -1,0 +1,169 @@
+//! Running a sweep (config::sweep): every design over every cycle, in
+//! parallel on a rayon pool, one summary row per run. A run that fails
+//! keeps its row, with its error, and the sweep goes on. Each run is
+//! independent and deterministic, and the rows come back in the sweep's
+//! own order (design by design, each over the cycles in turn), so the table
+//! is the same whatever the thread count.
+
+use std::io::Write;
+use std::path::Path;
+
+use rayon::prelude::*;
+
+use super::drive::{drive, RunMode};
+use crate::config::sweep::{Design, Sweep, SweepMode};
+use crate::error::{Error, Result};
+use crate::results::{write_atomic, Metrics};
+
+/// One run's row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRow {
+    pub design_index: usize,
+    pub cycle: String,
+    pub design: Design,
+    /// The run's summary metrics, or why it failed.
+    pub outcome: std::result::Result<Metrics, String>,
+}
+
+/// Runs every design of `sweep` over each of its cycles on `threads`
+/// threads (rayon's default, one per core, without), calling `done` after
+/// each run.
+pub fn run_sweep(sweep: &Sweep, threads: Option<usize>, done: &(dyn Fn() + Sync)) -> Result<Vec<SweepRow>> {
+    let mode = match sweep.mode {
+        SweepMode::Backward => RunMode::Backward,
+        SweepMode::Forward => RunMode::Forward(sweep.model.into()),
+    };
+    let jobs: Vec<(usize, usize)> =
+        (0..sweep.designs.len()).flat_map(|design| (0..sweep.cycles.len()).map(move |cycle| (design, cycle))).collect();
+    let run = |&(design_index, cycle_index): &(usize, usize)| {
+        let design = &sweep.designs[design_index];
+        let cycle = &sweep.cycles[cycle_index];
+        let outcome = sweep
+            .vehicle
+            .with_values(design.iter().map(|(key, value)| (key.as_str(), value.clone())))
+            .and_then(|spec| drive(&spec, cycle, mode, None))
+            .map(|outcome| outcome.metrics)
+            .map_err(|error| error.to_string());
+        done();
+        SweepRow { design_index, cycle: cycle.name().to_string(), design: design.clone(), outcome }
+    };
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(threads) = threads {
+        builder = builder.num_threads(threads);
+    }
+    let pool = builder
+        .build()
+        .map_err(|error| Error::invalid("threads", format!("{threads:?}"), format!("no thread pool: {error}")))?;
+    Ok(pool.install(|| jobs.par_iter().map(run).collect()))
+}
+
+/// The metric columns: every metric any row has, in the order first seen.
+fn metric_columns(rows: &[SweepRow]) -> Vec<String> {
+    let mut columns: Vec<String> = Vec::new();
+    for row in rows {
+        if let Ok(metrics) = &row.outcome {
+            for (name, _) in metrics {
+                if !columns.contains(name) {
+                    columns.push(name.clone());
+                }
+            }
+        }
+    }
+    columns
+}
+
+/// A swept value as a CSV field: numbers and strings bare.
+fn field(value: &serde_json::Value) -> String {
+    match value {
+        serde_json::Value::String(text) => text.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Writes the rows to `path` as CSV, whole or not at all: `design`,
+/// `cycle`, the swept key paths, the metrics (empty where a run failed or
+/// lacks one) and `error`.
+pub fn write_sweep_csv(path: &Path, keys: &[String], rows: &[SweepRow]) -> Result<()> {
+    let columns = metric_columns(rows);
+    write_atomic(path, |out: &mut dyn Write| {
+        let mut writer = csv::Writer::from_writer(out);
+        let header = ["design", "cycle"].into_iter().map(String::from).chain(keys.iter().cloned());
+        writer.write_record(header.chain(columns.iter().cloned()).chain(["error".to_string()]))?;
+        for row in rows {
+            let mut record = vec![row.design_index.to_string(), row.cycle.clone()];
+            record.extend(keys.iter().map(|key| {
+                row.design.iter().find(|(name, _)| name == key).map_or_else(String::new, |(_, value)| field(value))
+            }));
+            match &row.outcome {
+                Ok(metrics) => {
+                    record.extend(columns.iter().map(|column| {
+                        metrics.iter().find(|(name, _)| name == column).map_or_else(String::new, |(_, v)| v.to_string())
+                    }));
+                    record.push(String::new());
+                }
+                Err(error) => {
+                    record.extend(columns.iter().map(|_| String::new()));
+                    record.push(error.clone());
+                }
+            }
+            writer.write_record(record)?;
+        }
+        writer.flush()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sweep(text: &str) -> Sweep {
+        let folder = tempfile::tempdir().expect("temp dir");
+        let path = folder.path().join("s.toml");
+        std::fs::write(&path, text).expect("writes");
+        Sweep::load(&path).expect("valid")
+    }
+
+    const GRID: &str = "vehicle = \"pacifica-phev\"\ncycles = [\"udds\", \"hwfet\"]\n[grid]\n\
+                        \"chassis.mass_kg\" = [2100.0, 2300.0, -1.0]\n\"battery.capacity_ah\" = [30.0, 40.0]\n";
+
+    #[test]
+    fn rows_are_the_same_on_one_thread_and_on_two_and_a_bad_design_keeps_its_row() {
+        let sweep = sweep(GRID);
+        let serial = run_sweep(&sweep, Some(1), &|| {}).expect("runs");
+        let parallel = run_sweep(&sweep, Some(2), &|| {}).expect("runs");
+        assert_eq!(serial.len(), 12);
+        // To the last bit.
+        assert_eq!(serial, parallel);
+        let failed: Vec<&SweepRow> = serial.iter().filter(|row| row.outcome.is_err()).collect();
+        assert_eq!(failed.len(), 4, "the mass of -1 kg, both capacities, both cycles");
+        assert!(failed
+            .iter()
+            .all(|row| row.design.iter().any(|(key, value)| key == "chassis.mass_kg" && *value == -1.0)));
+        assert!(failed[0].outcome.as_ref().unwrap_err().contains("chassis.mass_kg = -1"), "{:?}", failed[0].outcome);
+        // A heavier car uses more electricity on the same cycle.
+        let electricity = |index: usize| {
+            let metrics = serial[index].outcome.as_ref().expect("runs");
+            metrics.iter().find(|(name, _)| name == "electricity_wh_per_km").expect("a hybrid reports it").1
+        };
+        // Rows 0 and 2: designs 0 (30 Ah, 2100 kg) and 1 (30 Ah, 2300 kg) on UDDS.
+        assert_eq!((serial[0].cycle.as_str(), serial[2].cycle.as_str()), ("udds", "udds"));
+        assert!(electricity(2) > electricity(0), "{} vs {}", electricity(2), electricity(0));
+    }
+
+    #[test]
+    fn the_csv_has_the_swept_keys_the_metrics_and_the_error_column() {
+        let sweep = sweep(GRID);
+        let rows = run_sweep(&sweep, Some(2), &|| {}).expect("runs");
+        let folder = tempfile::tempdir().expect("temp dir");
+        let path = folder.path().join("sweep.csv");
+        write_sweep_csv(&path, &sweep.keys, &rows).expect("writes");
+        let mut reader = csv::Reader::from_path(&path).expect("reads");
+        let header: Vec<String> = reader.headers().expect("header").iter().map(String::from).collect();
+        assert_eq!(&header[..4], ["design", "cycle", "battery.capacity_ah", "chassis.mass_kg"]);
+        assert_eq!(header.last().map(String::as_str), Some("error"));
+        let records: Vec<csv::StringRecord> = reader.records().map(|record| record.expect("a row")).collect();
+        assert_eq!(records.len(), 12);
+        let bad = records.iter().filter(|record| !record[header.len() - 1].is_empty()).count();
+        assert_eq!(bad, 4);
+    }
+}
