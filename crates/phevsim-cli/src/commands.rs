@@ -92,6 +92,17 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Time the standard runs in-process (backward and forward over UDDS,
+    /// the stock car and the hybrid in blend mode): median, minimum,
+    /// maximum and the real-time factor.
+    Bench {
+        /// Timed runs of each, after one warm-up.
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = BenchFormat::Table)]
+        format: BenchFormat,
+    },
     /// Run a sweep file: one vehicle changed by each design of a grid (or a
     /// list) over each of its cycles, in parallel; write one summary row per
     /// run to sweep.csv, a failing run keeping its row with its error.
@@ -133,6 +144,12 @@ enum Command {
         #[arg(long, default_value = "docs/VALIDATION.md")]
         validation_doc: PathBuf,
     },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum BenchFormat {
+    Table,
+    Json,
 }
 
 #[derive(Debug, Subcommand)]
@@ -302,6 +319,12 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         },
         Command::Run { scenario, out, force } => {
             with_progress(&scenario.display().to_string(), |progress| run_one(&scenario, out, force, progress))?
+        }
+        Command::Bench { runs, format } => {
+            if runs == 0 {
+                return Err(UsageError("--runs must be at least 1".into()).into());
+            }
+            crate::bench::bench(runs, format == BenchFormat::Json)?
         }
         Command::Sweep { sweep, out, threads, force } => {
             if threads == Some(0) {

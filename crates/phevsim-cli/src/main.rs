@@ -7,6 +7,7 @@
 // This binary is where phevsim prints.
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
+mod bench;
 mod commands;
 mod sweep;
 
