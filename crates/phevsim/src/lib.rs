@@ -29,6 +29,7 @@ pub mod input;
 pub mod plot;
 pub mod powertrain;
 pub mod results;
+pub mod root;
 pub mod sim;
 pub mod solver;
 pub mod study;

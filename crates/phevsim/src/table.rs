@@ -2,6 +2,20 @@
 //! clamped at the ends. The axes are validated where a table is loaded
 //! (config), so lookups trust them.
 
+/// y(x) on strictly increasing nodes, linear between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table1 {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+impl Table1 {
+    pub fn lookup(&self, x: f64) -> f64 {
+        let (i, s) = locate(&self.x, x);
+        (1.0 - s) * self.y[i] + s * self.y[i + 1]
+    }
+}
+
 /// z(x, y) on a grid, bilinear between nodes; `z[i][j]` is at (x_i, y_j).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table2 {
@@ -32,6 +46,15 @@ impl Table2 {
         let (z00, z01, z10, z11) = (self.z[i][j], self.z[i][j + 1], self.z[i + 1][j], self.z[i + 1][j + 1]);
         (1.0 - s) * ((1.0 - t) * z00 + t * z01) + s * ((1.0 - t) * z10 + t * z11)
     }
+
+    /// The table along y at a fixed x: its lookups are this table's at that
+    /// x, with one axis searched instead of two (a battery's tables at its
+    /// pack temperature, looked up several times an interval).
+    pub fn at_x(&self, x: f64) -> Table1 {
+        let (i, s) = locate(&self.x, x);
+        let y = (0..self.y.len()).map(|j| (1.0 - s) * self.z[i][j] + s * self.z[i + 1][j]).collect();
+        Table1 { x: self.y.clone(), y }
+    }
 }
 
 #[cfg(test)]
@@ -51,5 +74,19 @@ mod tests {
         }
         assert_relative_eq!(table.lookup(10.0, 5.0), table.lookup(3.0, 2.0));
         assert_relative_eq!(table.lookup(-10.0, -5.0), table.lookup(0.0, -1.0));
+    }
+
+    #[test]
+    fn a_slice_at_fixed_x_looks_up_as_the_grid_does() {
+        let x = vec![273.15, 298.15, 313.15];
+        let y = vec![0.0, 0.3, 0.7, 1.0];
+        let z = x.iter().map(|xi| y.iter().map(|yj| 3.0 + 0.01 * xi + yj * yj).collect()).collect();
+        let table = Table2 { x, y, z };
+        for temperature in [260.0, 273.15, 290.0, 313.15, 330.0] {
+            let slice = table.at_x(temperature);
+            for soc in [-0.1, 0.0, 0.15, 0.5, 0.7, 0.99, 1.0, 1.2] {
+                assert_relative_eq!(slice.lookup(soc), table.lookup(temperature, soc), max_relative = 1e-14);
+            }
+        }
     }
 }

@@ -11,7 +11,7 @@
 //! parameter. Signs: current and power positive discharging.
 
 use super::current_for_power_a;
-use crate::table::Table2;
+use crate::table::Table1;
 
 /// Validated battery parameters, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,10 +26,11 @@ pub struct BatteryParams {
     pub soc_min: f64,
     pub soc_max: f64,
     pub temperature_k: f64,
-    /// Per cell over (temperature K, SOC).
-    pub(crate) open_circuit_voltage_v: Table2,
-    pub(crate) discharge_resistance_ohm: Table2,
-    pub(crate) charge_resistance_ohm: Table2,
+    /// Per cell over SOC, at `temperature_k` (the spec's tables over
+    /// temperature and SOC, sliced when the battery is built).
+    pub(crate) open_circuit_voltage_v: Table1,
+    pub(crate) discharge_resistance_ohm: Table1,
+    pub(crate) charge_resistance_ohm: Table1,
 }
 
 /// The battery's state.
@@ -41,13 +42,13 @@ pub struct BatteryState {
 impl BatteryParams {
     /// Pack open-circuit voltage U_oc(SOC), V.
     pub fn open_circuit_voltage_v(&self, soc: f64) -> f64 {
-        self.cells_in_series * self.open_circuit_voltage_v.lookup(self.temperature_k, soc)
+        self.cells_in_series * self.open_circuit_voltage_v.lookup(soc)
     }
 
     /// Pack resistance for a current of this sign, Ω.
     pub fn resistance_ohm(&self, soc: f64, current_a: f64) -> f64 {
         let table = if current_a >= 0.0 { &self.discharge_resistance_ohm } else { &self.charge_resistance_ohm };
-        self.cells_in_series * table.lookup(self.temperature_k, soc)
+        self.cells_in_series * table.lookup(soc)
     }
 
     /// Terminal voltage at a current (eq. 2.4), V.

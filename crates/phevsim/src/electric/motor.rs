@@ -65,9 +65,13 @@ impl MotorParams {
         if torque_nm == 0.0 {
             return 0.0;
         }
+        self.copper_loss_at_peak_torque_w * (torque_nm / self.peak_torque_nm).powi(2) + self.iron_loss_w(speed_radps)
+    }
+
+    /// P_fe = P_fe,max·s^1.5, W (s·√s: `powf` was 14 % of a backward run).
+    fn iron_loss_w(&self, speed_radps: f64) -> f64 {
         let share = speed_radps.abs() / self.max_speed_radps;
-        self.copper_loss_at_peak_torque_w * (torque_nm / self.peak_torque_nm).powi(2)
-            + self.iron_loss_at_max_speed_w * share.powf(1.5)
+        self.iron_loss_at_max_speed_w * share * share.sqrt()
     }
 
     /// Friction and windage as a torque opposing rotation, N·m (signed
@@ -102,42 +106,46 @@ impl MotorParams {
     /// power is `target_w` (drawn > 0, fed back < 0), within ±`limit_nm`, on
     /// the monotonic P_dc(T); where no torque reaches it, the limit. Used
     /// only when a bus limit binds, at every interval of a full battery, so
-    /// it brackets the root by the Illinois variant of regula falsi (a
-    /// handful of evaluations where bisection took 48) and returns the
-    /// bracket's feasible end, P_dc ≤ target, within 10⁻¹² of the limit.
+    /// it solves the loss model's quadratic where it can
+    /// ([`Self::closed_form_torque_nm`]) and otherwise brackets the root by
+    /// the Illinois method (crate::root); it returns the feasible side,
+    /// P_dc ≤ target, within 10⁻¹² of the limit.
     pub fn torque_for_electrical_power_nm(&self, target_w: f64, speed_radps: f64, limit_nm: f64) -> f64 {
         let sign = if target_w >= 0.0 { 1.0 } else { -1.0 };
         let excess = |magnitude: f64| sign * self.electrical_power_w(sign * magnitude, speed_radps) - target_w.abs();
-        let mut high_excess = excess(limit_nm);
+        let high_excess = excess(limit_nm);
         if high_excess <= 0.0 {
             return sign * limit_nm;
         }
-        let (mut low, mut high) = (0.0, limit_nm);
-        let mut low_excess = -target_w.abs();
-        let mut side = 0;
-        for _ in 0..100 {
-            if high - low <= 1e-12 * limit_nm {
-                break;
-            }
-            let secant = high - high_excess * (high - low) / (high_excess - low_excess);
-            // Bisect where the secant leaves the bracket's interior.
-            let middle = if secant > low && secant < high { secant } else { 0.5 * (low + high) };
-            let value = excess(middle);
-            if value <= 0.0 {
-                (low, low_excess) = (middle, value);
-                if side == -1 {
-                    high_excess *= 0.5;
-                }
-                side = -1;
-            } else {
-                (high, high_excess) = (middle, value);
-                if side == 1 {
-                    low_excess *= 0.5;
-                }
-                side = 1;
+        if let Some(torque) = self.closed_form_torque_nm(target_w, speed_radps) {
+            let magnitude = (sign * torque).clamp(0.0, limit_nm);
+            // The feasible side of the root, as the bracket returns it.
+            let magnitude = if excess(magnitude) > 0.0 { magnitude * (1.0 - 1e-12) } else { magnitude };
+            if excess(magnitude) <= 0.0 {
+                return sign * magnitude;
             }
         }
+        let bracket = ((0.0, -target_w.abs()), (limit_nm, high_excess));
+        let (low, _) = crate::root::illinois(excess, bracket.0, bracket.1, 1e-12 * limit_nm);
         sign * low
+    }
+
+    /// With generated losses, P_dc(T) at a fixed speed is quadratic in T on
+    /// each side of P_ac = 0: P_ac = T·ω + a·T² + P_fe and
+    /// P_dc = P_ac + P_inv,0 + k·|P_ac|. The torque on its rising branch
+    /// (T > −ω/(2a)) whose P_dc is `target_w`, where one exists; `None` with
+    /// a map, at standstill or past the quadratic's reach (the caller
+    /// brackets instead).
+    fn closed_form_torque_nm(&self, target_w: f64, speed_radps: f64) -> Option<f64> {
+        if self.efficiency_map.is_some() || speed_radps <= 1e-6 || self.copper_loss_at_peak_torque_w <= 0.0 {
+            return None;
+        }
+        let k = self.inverter_loss_fraction;
+        let net = target_w - self.inverter_constant_loss_w;
+        let ac = if net >= 0.0 { net / (1.0 + k) } else { net / (1.0 - k) };
+        let a = self.copper_loss_at_peak_torque_w / (self.peak_torque_nm * self.peak_torque_nm);
+        let discriminant = speed_radps * speed_radps - 4.0 * a * (self.iron_loss_w(speed_radps) - ac);
+        (discriminant >= 0.0).then(|| (-speed_radps + discriminant.sqrt()) / (2.0 * a))
     }
 
     /// Efficiency of motor and inverter together, at the shaft: shaft over
@@ -266,5 +274,29 @@ mod tests {
         assert_eq!((torque, motor.electrical_power_w(torque, 900.0)), (0.0, 0.0));
         // Asking more than the envelope gives gives the envelope.
         assert_eq!(motor.torque_for_electrical_power_nm(1.0e6, 800.0, 83.75), 83.75);
+    }
+
+    #[test]
+    fn the_quadratic_solve_agrees_with_the_bracket_over_the_envelope() {
+        let motor = motor();
+        for speed in [5.0, 100.0, 400.0, 800.0, 1200.0, 1450.0] {
+            let limit = motor.max_torque_nm(speed);
+            for power in [-60_000.0_f64, -20_000.0, -3000.0, -100.0, 50.0, 2000.0, 15_000.0, 40_000.0, 66_000.0] {
+                let sign: f64 = if power >= 0.0 { 1.0 } else { -1.0 };
+                let excess = |magnitude: f64| sign * motor.electrical_power_w(sign * magnitude, speed) - power.abs();
+                if excess(limit) <= 0.0 {
+                    continue;
+                }
+                let (low, _) =
+                    crate::root::illinois(excess, (0.0, -power.abs()), (limit, excess(limit)), 1e-12 * limit);
+                let torque = motor.torque_for_electrical_power_nm(power, speed, limit);
+                assert!(
+                    (torque - sign * low).abs() <= 1e-9 * limit,
+                    "{power} W at {speed}: {torque} vs {}",
+                    sign * low
+                );
+                assert!(sign * motor.electrical_power_w(torque, speed) <= power.abs(), "{power} W at {speed}");
+            }
+        }
     }
 }

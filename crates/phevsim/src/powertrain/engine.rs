@@ -170,26 +170,33 @@ impl EngineParams {
             FuelModel::Table(_) => {
                 let bsfc = |torque: f64| self.brake_specific_fuel_kg_per_j(speed_radps, torque);
                 const SAMPLES: usize = 32;
-                let best = (1..=SAMPLES)
+                // The best sample, each evaluated once (this runs every
+                // interval of a hybrid's backward run).
+                let (best, best_bsfc) = (1..=SAMPLES)
                     .map(|index| full * index as f64 / SAMPLES as f64)
-                    .min_by(|a, b| bsfc(*a).total_cmp(&bsfc(*b)))
-                    .unwrap_or(full);
-                if bsfc(best) > bsfc_max_kg_per_j {
+                    .map(|torque| (torque, bsfc(torque)))
+                    .fold((full, f64::INFINITY), |low, point| if point.1 < low.1 { point } else { low });
+                if best_bsfc > bsfc_max_kg_per_j {
                     return None;
                 }
-                let edge = |mut inside: f64, mut outside: f64| {
-                    for _ in 0..30 {
-                        let middle = 0.5 * (inside + outside);
-                        if bsfc(middle) <= bsfc_max_kg_per_j {
-                            inside = middle;
-                        } else {
-                            outside = middle;
-                        }
-                    }
-                    inside
+                // Each edge where BSFC crosses the tolerated value, falling
+                // below the best point and rising above it, bracketed to
+                // 10⁻⁹ of full load (crate::root), its acceptable side kept.
+                let width = 1e-9 * full;
+                let margin = |torque: f64| bsfc_max_kg_per_j - bsfc(torque);
+                let lower = if best_bsfc == bsfc_max_kg_per_j {
+                    best
+                } else {
+                    crate::root::illinois(margin, (0.0, margin(0.0)), (best, margin(best)), width).1
                 };
-                let upper = if bsfc(full) <= bsfc_max_kg_per_j { full } else { edge(best, full) };
-                Some((edge(best, 0.0), upper))
+                let full_bsfc = bsfc(full);
+                let upper = if full_bsfc <= bsfc_max_kg_per_j {
+                    full
+                } else {
+                    let excess = |torque: f64| bsfc(torque) - bsfc_max_kg_per_j;
+                    crate::root::illinois(excess, (best, -margin(best)), (full, full_bsfc - bsfc_max_kg_per_j), width).0
+                };
+                Some((lower, upper))
             }
         }
     }

@@ -7,7 +7,6 @@ use std::path::Path;
 use super::common::{write_figure, FigureKind, Outcome};
 use crate::config::scenario::Scenario;
 use crate::config::vehicle::VehicleSpec;
-use crate::electric::BatteryParams;
 use crate::error::{Error, Result};
 use crate::plot::Series;
 use crate::table::Table2;
@@ -37,7 +36,10 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
     let mut figures = Vec::new();
     if scenario.spec.outputs.figures {
         let soc: Vec<f64> = (0..=100).map(|i| f64::from(i) / 100.0).collect();
-        let figure = |suffix: &str, title: &str, y_label: &str, table: &Table2, scale: f64| {
+        // The spec's tables over temperature and SOC (the built battery
+        // keeps only its own temperature's).
+        let figure = |suffix: &str, title: &str, y_label: &str, values: &Vec<Vec<f64>>, scale: f64| {
+            let table = Table2 { x: spec.tables.temperature_k.clone(), y: spec.tables.soc.clone(), z: values.clone() };
             let curves: Vec<(String, Vec<f64>)> = spec
                 .tables
                 .temperature_k
@@ -51,27 +53,27 @@ pub(super) fn run(scenario: &Scenario, vehicle: &VehicleSpec, out_dir: &Path) ->
             let kind = FigureKind::Curves { x_label: "state of charge (-)", y_label, curves: &series };
             write_figure(scenario, out_dir, suffix, title, kind)
         };
-        let BatteryParams { charge_resistance_ohm, discharge_resistance_ohm, open_circuit_voltage_v, .. } = &battery;
+        let tables = &spec.tables;
         let milliohm = 1000.0;
         figures.extend(figure(
             "charge-resistance",
             "Fig. 5.4: cell charge resistance",
             "resistance (mΩ)",
-            charge_resistance_ohm,
+            &tables.charge_resistance_ohm,
             milliohm,
         )?);
         figures.extend(figure(
             "discharge-resistance",
             "Fig. 5.5: cell discharge resistance",
             "resistance (mΩ)",
-            discharge_resistance_ohm,
+            &tables.discharge_resistance_ohm,
             milliohm,
         )?);
         figures.extend(figure(
             "open-circuit-voltage",
             "Fig. 5.6: cell open-circuit voltage",
             "voltage (V)",
-            open_circuit_voltage_v,
+            &tables.open_circuit_voltage_v,
             1.0,
         )?);
     }

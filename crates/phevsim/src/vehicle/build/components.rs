@@ -79,10 +79,9 @@ pub fn brake_params(spec: &BrakeSpec) -> BrakeParams {
 }
 
 pub fn battery(spec: &BatterySpec) -> BatteryParams {
-    let table = |values: &Vec<Vec<f64>>| Table2 {
-        x: spec.tables.temperature_k.clone(),
-        y: spec.tables.soc.clone(),
-        z: values.clone(),
+    let table = |values: &Vec<Vec<f64>>| {
+        Table2 { x: spec.tables.temperature_k.clone(), y: spec.tables.soc.clone(), z: values.clone() }
+            .at_x(spec.temperature_k)
     };
     BatteryParams {
         capacity_c: spec.capacity_ah * 3600.0,
