@@ -108,10 +108,17 @@ struct Summary<'a> {
     ultracapacitor_samples: Vec<(f64, f64, f64)>,
 }
 
+/// (time s, current A, SOC) samples of a recorder, by `pick`.
+fn samples_of<R: crate::results::Record>(
+    records: &crate::results::Recorder<R>,
+    pick: impl Fn(&R) -> (f64, f64),
+) -> Vec<(f64, f64, f64)> {
+    records.time_s().iter().zip(records.rows()).map(|(t, row)| (*t, pick(row).0, pick(row).1)).collect()
+}
+
 /// A backward run's (time s, battery current A, battery SOC) rows.
 fn backward_samples(run: &crate::sim::BackwardRun) -> Vec<(f64, f64, f64)> {
-    let records = &run.records;
-    records.time_s().iter().zip(records.rows()).map(|(t, row)| (*t, row.battery_current_a, row.battery_soc)).collect()
+    samples_of(&run.records, |row| (row.battery_current_a, row.battery_soc))
 }
 
 /// The peak |I| and the RMS current over `duration_s` of (time, current,
@@ -171,18 +178,10 @@ pub(super) fn run(
                 regenerative_brake_energy_j: run.regenerative_brake_energy_j,
                 friction_brake_energy_j: run.friction_brake_energy_j,
                 electrical: run.electrical.as_ref().ok_or_else(no_bus)?,
-                samples: records
-                    .time_s()
-                    .iter()
-                    .zip(records.rows())
-                    .map(|(t, row)| (*t, row.battery_current_a, row.battery_soc))
-                    .collect(),
-                ultracapacitor_samples: records
-                    .time_s()
-                    .iter()
-                    .zip(records.rows())
-                    .map(|(t, row)| (*t, row.ultracapacitor_current_a, row.ultracapacitor_soc))
-                    .collect(),
+                samples: samples_of(records, |row| (row.battery_current_a, row.battery_soc)),
+                ultracapacitor_samples: samples_of(records, |row| {
+                    (row.ultracapacitor_current_a, row.ultracapacitor_soc)
+                }),
             }
         }
         None => Summary {
@@ -194,12 +193,9 @@ pub(super) fn run(
             friction_brake_energy_j: backward.friction_brake_energy_j,
             electrical: backward.electrical.as_ref().ok_or_else(no_bus)?,
             samples: backward_samples(&backward),
-            ultracapacitor_samples: {
-                let records = &backward.records;
-                let rows = records.rows().iter();
-                let samples = rows.map(|row| (row.ultracapacitor_current_a, row.ultracapacitor_soc));
-                records.time_s().iter().zip(samples).map(|(t, (current, soc))| (*t, current, soc)).collect()
-            },
+            ultracapacitor_samples: samples_of(&backward.records, |row| {
+                (row.ultracapacitor_current_a, row.ultracapacitor_soc)
+            }),
         },
     };
     let electrical = summary.electrical;
