@@ -107,6 +107,9 @@ pub fn drive(
                     .push(("regenerative_brake_energy_kwh".into(), units::kwh_from_j(run.regenerative_brake_energy_j)));
                 electrical_metrics(&vehicle, electrical, run.distance_m, &mut metrics);
             }
+            // Fuel heat and stored energy against road work and every loss
+            // (sim::energy_audit).
+            metrics.push(("vehicle_energy_balance_error_fraction".into(), run.energy.error_fraction()));
             DriveRun::Backward(Box::new(run))
         }
         RunMode::Forward(model) => {
