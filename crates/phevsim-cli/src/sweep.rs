@@ -3,7 +3,6 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::Result;
 use phevsim::config::sweep::Sweep;
@@ -24,12 +23,8 @@ pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>, force: b
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs ({elapsed}, {eta} left)")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let finished = AtomicU64::new(0);
     let started = std::time::Instant::now();
-    let rows = run_sweep(&sweep, threads, &|| {
-        finished.fetch_add(1, Ordering::Relaxed);
-        bar.inc(1);
-    })?;
+    let rows = run_sweep(&sweep, threads, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let elapsed_s = started.elapsed().as_secs_f64();
     write_sweep_csv(&staged.path().join("sweep.csv"), &sweep.keys, &rows)?;

@@ -41,7 +41,7 @@
 //! demand is positive when the motor draws. Bus-side shares of current
 //! are shares of power, since both meet at the bus voltage.
 
-use crate::electric::BusLimits;
+use crate::electric::{BusFlow, BusLimits, BusParams, BusState};
 
 /// Which rule shares the demand.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -168,6 +168,25 @@ impl PpsController {
             battery_reference_w: levels.battery_reference_w + blend * (demand_w - levels.battery_reference_w),
             ..levels
         }
+    }
+
+    /// One tick on `bus` at `state`: the plan for `observation`'s demand
+    /// within the sources' `physical` limits, the currents and losses it
+    /// gives over `interval_s`, and the controller's next state.
+    /// Returns (plan, flow, next state).
+    pub fn tick(
+        &self,
+        bus: &BusParams,
+        (state, physical): (&BusState, &BusLimits),
+        levels: PpsLevels,
+        observation: &PpsObservation,
+        interval_s: f64,
+    ) -> (PowerPlan, BusFlow, PpsLevels) {
+        let demand = observation.demand_w;
+        let plan = self.plan(physical, levels, observation);
+        let flow =
+            bus.flow(state, demand, plan.battery_w, plan.ultracapacitor_w, (plan.resistor_w, plan.unmet_w), interval_s);
+        (plan, flow, self.advance(levels, demand, interval_s))
     }
 
     /// The low-pass strategy's plan: the battery at its reference (plus

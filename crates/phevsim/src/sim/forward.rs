@@ -205,16 +205,10 @@ fn drive_motor(
     let demand_w = point.electrical_power_w;
     let flow = match pps {
         Some(PpsTick { controller, sources, physical, levels }) => {
-            let plan = controller.plan(physical, levels, &crate::control::pps::PpsObservation { demand_w, ..sources });
-            work.hybrid.pps_levels = Some(controller.advance(levels, demand_w, period_s));
-            bus.flow(
-                bus_state,
-                demand_w,
-                plan.battery_w,
-                plan.ultracapacitor_w,
-                (plan.resistor_w, plan.unmet_w),
-                period_s,
-            )
+            let observation = crate::control::pps::PpsObservation { demand_w, ..sources };
+            let (_, flow, next) = controller.tick(bus, (bus_state, physical), levels, &observation, period_s);
+            work.hybrid.pps_levels = Some(next);
+            flow
         }
         None if demand_w == 0.0 => crate::electric::BusFlow::default(),
         None => bus.split(bus_state, limits.bus, demand_w, period_s),

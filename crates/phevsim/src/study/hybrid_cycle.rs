@@ -113,7 +113,15 @@ fn samples_of<R: crate::results::Record>(
     records: &crate::results::Recorder<R>,
     pick: impl Fn(&R) -> (f64, f64),
 ) -> Vec<(f64, f64, f64)> {
-    records.time_s().iter().zip(records.rows()).map(|(t, row)| (*t, pick(row).0, pick(row).1)).collect()
+    records
+        .time_s()
+        .iter()
+        .zip(records.rows())
+        .map(|(t, row)| {
+            let (current, soc) = pick(row);
+            (*t, current, soc)
+        })
+        .collect()
 }
 
 /// A backward run's (time s, battery current A, battery SOC) rows.

@@ -51,7 +51,9 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, battery_socs: &[f64],
     for soc in battery_socs {
         let run = run_backward(&vehicle, &drive_cycle, Some(InitialCharge { battery_soc: *soc, ultracapacitor_soc }))?;
         let records = &run.records;
-        time = records.time_s().to_vec();
+        if time.is_empty() {
+            time = records.time_s().to_vec();
+        }
         // One row per interval of the cycle.
         let steps = drive_cycle.time_s().windows(2).map(|pair| pair[1] - pair[0]);
         let (mut engine_j, mut motor_j) = (0.0, 0.0);

@@ -72,16 +72,8 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, step: &Step, out_dir:
             };
             let physical = bus.limits(&state, STEP_S);
             let now = pps.levels(levels, &observation);
-            let plan = pps.plan(&physical, now, &observation);
-            let flow = bus.flow(
-                &state,
-                step.load_power_w,
-                plan.battery_w,
-                plan.ultracapacitor_w,
-                (plan.resistor_w, plan.unmet_w),
-                STEP_S,
-            );
-            levels = Some(pps.advance(now, step.load_power_w, STEP_S));
+            let (plan, flow, next) = pps.tick(&bus, (&state, &physical), now, &observation, STEP_S);
+            levels = Some(next);
             shares.push((plan.battery_w / step.load_power_w, plan.ultracapacitor_w / step.load_power_w));
             battery_a.push(flow.battery_current_a);
             ultracapacitor_a.push(flow.ultracapacitor_current_a);

@@ -111,16 +111,8 @@ pub(super) fn through_the_road(
             }
         }
         sources.demand_w = motor_point.electrical_power_w;
-        let plan = controls.pps.plan(&physical, levels, &sources);
-        pps_levels = Some(controls.pps.advance(levels, sources.demand_w, step));
-        let flow = bus.flow(
-            &state,
-            sources.demand_w,
-            plan.battery_w,
-            plan.ultracapacitor_w,
-            (plan.resistor_w, plan.unmet_w),
-            step,
-        );
+        let (_, flow, next) = controls.pps.tick(bus, (&state, &physical), levels, &sources, step);
+        pps_levels = Some(next);
         // Braking the motor does not take goes to the friction brakes.
         let braking_n = (-request_n).max(0.0);
         let regenerative_n = (-motor_n).clamp(0.0, braking_n);
