@@ -90,14 +90,41 @@ pub struct VehiclePlant {
     pub tire: TireParams,
     pub model: VehicleModel,
     pub command: WheelCommand,
-    /// Road grade as a fraction, positive uphill.
-    pub grade_fraction: f64,
+    grade: RoadGrade,
+}
+
+/// The road's grade, with its angle's sine and cosine worked out when it is
+/// set (once a control tick) rather than in every right-hand side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct RoadGrade {
+    /// Rise over run, positive uphill.
+    fraction: f64,
+    sin: f64,
+    cos: f64,
+}
+
+impl RoadGrade {
+    fn new(fraction: f64) -> Self {
+        let angle = fraction.atan();
+        RoadGrade { fraction, sin: angle.sin(), cos: angle.cos() }
+    }
 }
 
 impl VehiclePlant {
     /// A plant at rest with no commands.
     pub fn new(chassis: ChassisParams, tire: TireParams, model: VehicleModel) -> Self {
-        VehiclePlant { chassis, tire, model, command: WheelCommand::default(), grade_fraction: 0.0 }
+        VehiclePlant { chassis, tire, model, command: WheelCommand::default(), grade: RoadGrade::new(0.0) }
+    }
+
+    /// Road grade as a fraction, positive uphill.
+    pub fn grade_fraction(&self) -> f64 {
+        self.grade.fraction
+    }
+
+    pub fn set_grade_fraction(&mut self, fraction: f64) {
+        if fraction != self.grade.fraction {
+            self.grade = RoadGrade::new(fraction);
+        }
     }
 
     /// A state moving straight ahead at `speed_mps` with wheels rolling
@@ -148,8 +175,7 @@ impl VehiclePlant {
     fn loads(&self, state: &[f64]) -> [f64; 4] {
         let c = &self.chassis;
         let wheelbase = c.wheelbase_m();
-        let angle = self.grade_fraction.atan();
-        let weight = c.mass_kg * GRAVITY_MPS2 * angle.cos();
+        let weight = c.mass_kg * GRAVITY_MPS2 * self.grade.cos;
         let front_axle = weight * c.cg_to_rear_axle_m / wheelbase;
         let rear_axle = weight * c.cg_to_front_axle_m / wheelbase;
         // Pitch balance about the contact patches (Gillespie 1992, eq. 2-5,
@@ -158,7 +184,7 @@ impl VehiclePlant {
         // grade at the CG, so h/L of it moves to the rear (D38).
         let ax = state[S::FILTERED_ACCELERATION_X];
         let aero = aero_drag_force_n(c.air_density_kgpm3, c.drag_area_m2, state[S::SPEED_X]);
-        let grade = -c.mass_kg * GRAVITY_MPS2 * angle.sin();
+        let grade = -c.mass_kg * GRAVITY_MPS2 * self.grade.sin;
         let longitudinal_transfer = c.cg_height_m * (c.mass_kg * ax - aero - grade) / wheelbase;
         let (front_lateral, rear_lateral) = match self.model {
             VehicleModel::Longitudinal => (0.0, 0.0),
@@ -221,6 +247,8 @@ impl VehiclePlant {
 
     /// Computes the rates into `rates` and returns the evaluation.
     pub fn evaluate(&self, state: &[f64], rates: &mut [f64]) -> Evaluation {
+        // One length check here, so that the constant indices below need none.
+        let (state, rates) = (&state[..STATE_DIMENSION], &mut rates[..STATE_DIMENSION]);
         let c = &self.chassis;
         let tire = &self.tire;
         let radius = c.rolling_radius_m;
@@ -238,17 +266,20 @@ impl VehiclePlant {
         let mut evaluation = Evaluation { load_n: loads, ..Evaluation::default() };
         let (mut force_x, mut force_y, mut moment_z) = (0.0, 0.0, 0.0);
         let (mut slip_power, mut torque_power, mut road_power) = (0.0, 0.0, 0.0);
+        // The front wheels steer together, the rear not at all: sin 0 and
+        // cos 0 are exactly 0 and 1.
+        let front_steer = steer.sin_cos();
         for wheel in 0..4 {
             let (x, y) = positions[wheel];
-            let delta = if wheel < 2 { steer } else { 0.0 };
-            let (sin, cos) = delta.sin_cos();
+            let (sin, cos) = if wheel < 2 { front_steer } else { (0.0, 1.0) };
             let (contact_x, contact_y) = (vx - r * y, vy + r * x);
             let along = contact_x * cos + contact_y * sin;
             let across = -contact_x * sin + contact_y * cos;
             let omega = state[S::WHEEL_SPEED + wheel];
             let slip_ratio = state[S::SLIP_RATIO + wheel];
             let slip_state = if lateral { state[S::SLIP_ANGLE_STATE + wheel] } else { 0.0 };
-            let slip_angle = slip_state.atan();
+            // atan(±0) is ±0: rolling straight skips the call.
+            let slip_angle = if slip_state == 0.0 { slip_state } else { slip_state.atan() };
             let forces = tire.forces(loads[wheel], slip_ratio, slip_angle);
             let slip_velocity = omega * radius - along;
             let mode = state[S::BRAKE_MODE + wheel];
@@ -319,11 +350,12 @@ impl VehiclePlant {
             evaluation.slip_angle_rad[wheel] = slip_angle;
         }
         let aero = aero_drag_force_n(c.air_density_kgpm3, c.drag_area_m2, vx);
-        let grade = -c.mass_kg * GRAVITY_MPS2 * self.grade_fraction.atan().sin();
+        let grade = -c.mass_kg * GRAVITY_MPS2 * self.grade.sin;
         force_x += aero + grade;
         road_power += (aero + grade) * vx;
         let heading = state[S::HEADING];
-        let (sin_heading, cos_heading) = heading.sin_cos();
+        // Heading straight down the x axis (every drive cycle) needs no call.
+        let (sin_heading, cos_heading) = if heading == 0.0 { (heading, 1.0) } else { heading.sin_cos() };
         rates[S::POSITION_X] = vx * cos_heading - vy * sin_heading;
         rates[S::POSITION_Y] = vx * sin_heading + vy * cos_heading;
         let (acceleration_x, acceleration_y) = if lateral {
@@ -471,7 +503,7 @@ mod tests {
         let static_rear = mass * GRAVITY_MPS2 * c.cg_to_front_axle_m / wheelbase;
         let rear = |loads: [f64; 4]| loads[2] + loads[3];
         // At rest on a 6 % grade: m·g·sin θ·h/L more on the rear (295 N).
-        plant.grade_fraction = 0.06;
+        plant.set_grade_fraction(0.06);
         let angle = 0.06_f64.atan();
         let loads = plant.loads(&plant.initial_state(0.0));
         let expected = mass * GRAVITY_MPS2 * angle.sin() * height / wheelbase;
@@ -479,7 +511,7 @@ mod tests {
         approx::assert_relative_eq!(loads.iter().sum::<f64>(), mass * GRAVITY_MPS2 * angle.cos(), max_relative = 1e-12);
         approx::assert_relative_eq!(rear(loads) - static_rear * angle.cos(), expected, max_relative = 1e-9);
         // At a steady 100 mph on the level: the drag's h/L.
-        plant.grade_fraction = 0.0;
+        plant.set_grade_fraction(0.0);
         let speed = 44.704;
         let loads = plant.loads(&plant.initial_state(speed));
         let drag = 0.5 * c.air_density_kgpm3 * c.drag_area_m2 * speed * speed;

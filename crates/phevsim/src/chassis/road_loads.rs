@@ -18,7 +18,18 @@ pub fn rolling_resistance_moment_nm(
     wheel_speed_radps: f64,
     fade_speed_mps: f64,
 ) -> f64 {
-    coefficient * load_n * rolling_radius_m * (wheel_speed_radps * rolling_radius_m / fade_speed_mps).tanh()
+    coefficient * load_n * rolling_radius_m * saturating_tanh(wheel_speed_radps * rolling_radius_m / fade_speed_mps)
+}
+
+/// tanh x, with |x| ≥ 22 taken as ±1 without the call: tanh 22 is
+/// 1 − 1.6·10⁻¹⁹, which rounds to 1, as libm's tanh returns it there. A
+/// wheel rolling faster than 22 fade speeds is most of any run.
+fn saturating_tanh(x: f64) -> f64 {
+    if x.abs() >= 22.0 {
+        1f64.copysign(x)
+    } else {
+        x.tanh()
+    }
 }
 
 #[cfg(test)]
@@ -34,5 +45,17 @@ mod tests {
         // 0.009·5000·0.432 = 19.44 N·m well above the fade speed; none at rest.
         assert_relative_eq!(rolling_resistance_moment_nm(0.009, 5000.0, 0.432, 50.0, 0.05), 19.44, max_relative = 1e-9);
         assert_eq!(rolling_resistance_moment_nm(0.009, 5000.0, 0.432, 0.0, 0.05), 0.0);
+    }
+
+    #[test]
+    fn the_saturated_tanh_is_the_library_tanh() {
+        for x in [22.0, 22.0 + 1e-12, 30.0, 1e3, f64::MAX, f64::INFINITY] {
+            assert_eq!(saturating_tanh(x), x.tanh(), "{x}");
+            assert_eq!(saturating_tanh(-x), (-x).tanh(), "{x}");
+        }
+        for x in [0.0, 1e-3, 0.5, 5.0, 21.999_999] {
+            assert_eq!(saturating_tanh(x), x.tanh(), "{x}");
+        }
+        assert!(saturating_tanh(f64::NAN).is_nan());
     }
 }

@@ -276,7 +276,7 @@ pub fn run_forward(
     let mut records = Recorder::new(options.duration_s, options.output_interval_s, "outputs.output_interval_s")?;
     let run = run_dynamic(&mut plant, initial, options, |time_s, state, plant| {
         let speed_mps = state[S::SPEED_X];
-        plant.grade_fraction = driver.grade_fraction(time_s);
+        plant.set_grade_fraction(driver.grade_fraction(time_s));
         let command = driver.tick(period, &Observation { time_s, speed_mps, state });
         let pedal = command.pedal_fraction.clamp(-1.0, 1.0);
         let slip = [0, 1, 2, 3].map(|wheel| state[S::SLIP_RATIO + wheel]);

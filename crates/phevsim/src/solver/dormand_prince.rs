@@ -136,8 +136,11 @@ impl Integrator {
     /// Fills stages 2..7, the fifth-order trial and the error estimate.
     fn dormand_prince_stages<S: OdeSystem>(&mut self, system: &S, time: f64, step: f64, state: &[f64]) {
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.stages;
-        let trial = &mut self.trial;
         let n = state.len();
+        // Sliced to n, so that the loops below index without bounds checks.
+        let (state, trial, error) = (&state[..n], &mut self.trial[..n], &mut self.error[..n]);
+        let (k1, k2, k3, k4, k5, k6) = (&k1[..n], &mut k2[..n], &mut k3[..n], &mut k4[..n], &mut k5[..n], &mut k6[..n]);
+        let k7 = &mut k7[..n];
         for i in 0..n {
             trial[i] = state[i] + step * A21 * k1[i];
         }
@@ -163,7 +166,7 @@ impl Integrator {
         }
         system.derivatives(time + step, trial, k7);
         for i in 0..n {
-            self.error[i] = step * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            error[i] = step * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
         self.statistics.evaluations += 6;
     }
@@ -171,8 +174,10 @@ impl Integrator {
 
 /// ode45's norm: max_i |e_i| / (AbsTol + RelTol·max(|y_i|, |ŷ_i|)).
 fn error_norm(state: &[f64], trial: &[f64], error: &[f64], tolerances: Tolerances) -> f64 {
+    let n = state.len();
+    let (trial, error) = (&trial[..n], &error[..n]);
     let mut norm: f64 = 0.0;
-    for i in 0..state.len() {
+    for i in 0..n {
         let scale = tolerances.absolute + tolerances.relative * state[i].abs().max(trial[i].abs());
         let ratio = error[i].abs() / scale;
         if ratio.is_nan() {

@@ -24,7 +24,9 @@ impl Integrator {
             let time = start_s + index as f64 * step;
             self.check_budget(time, state)?;
             let [k1, k2, k3, k4, ..] = &mut self.stages;
-            let trial = &mut self.trial;
+            // Sliced to n, so that the loops below index without bounds checks.
+            let (k1, k2, k3, k4) = (&mut k1[..n], &mut k2[..n], &mut k3[..n], &mut k4[..n]);
+            let trial = &mut self.trial[..n];
             system.derivatives(time, state, k1);
             for i in 0..n {
                 trial[i] = state[i] + 0.5 * step * k1[i];
@@ -39,6 +41,7 @@ impl Integrator {
             }
             system.derivatives(time + step, trial, k4);
             self.previous.copy_from_slice(state);
+            let state = &mut state[..n];
             for i in 0..n {
                 state[i] += step / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }

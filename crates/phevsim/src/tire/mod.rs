@@ -179,22 +179,28 @@ impl TireParams {
             return TireForces::default();
         }
         let longitudinal_shape = self.longitudinal_shape(load_n);
-        let lateral_shape = self.lateral_shape(load_n);
-        let (longitudinal_n, lateral_n) = match self.combined_slip {
-            CombinedSlip::NormalisedSlip => {
-                combined::normalised_slip_forces(&longitudinal_shape, &lateral_shape, slip_ratio, slip_angle_rad)
+        // Rolling straight (α = 0) there is no lateral force, by either
+        // method, and the lateral curve (an arctangent and a sine at this
+        // load) is not needed: most of a drive cycle's evaluations.
+        let lateral_shape = (slip_angle_rad != 0.0).then(|| self.lateral_shape(load_n));
+        let (longitudinal_n, lateral_n) = match (&lateral_shape, self.combined_slip) {
+            (None, _) => (longitudinal_shape.evaluate(100.0 * slip_ratio), 0.0),
+            (Some(lateral_shape), CombinedSlip::NormalisedSlip) => {
+                combined::normalised_slip_forces(&longitudinal_shape, lateral_shape, slip_ratio, slip_angle_rad)
             }
-            CombinedSlip::FrictionEllipse => {
+            (Some(lateral_shape), CombinedSlip::FrictionEllipse) => {
                 (longitudinal_shape.evaluate(100.0 * slip_ratio), -lateral_shape.evaluate(slip_angle_rad.to_degrees()))
             }
         };
-        let usage = (longitudinal_n / longitudinal_shape.peak).powi(2) + (lateral_n / lateral_shape.peak).powi(2);
+        let lateral_usage_of =
+            |force_n: f64| lateral_shape.as_ref().map_or(0.0, |shape| (force_n / shape.peak).powi(2));
+        let usage = (longitudinal_n / longitudinal_shape.peak).powi(2) + lateral_usage_of(lateral_n);
         // Computed here, from the shape already built, for the low-speed damping.
         let longitudinal_stiffness_n =
             100.0 * longitudinal_shape.stiffness * longitudinal_shape.shape * longitudinal_shape.peak;
         let scale = if usage > 1.0 { usage.sqrt().recip() } else { 1.0 };
         let lateral_n = lateral_n * scale;
-        let lateral_usage = (lateral_n / lateral_shape.peak).powi(2);
+        let lateral_usage = lateral_usage_of(lateral_n);
         let longitudinal_limit_n = longitudinal_shape.peak.abs() * (1.0 - lateral_usage).max(0.0).sqrt();
         TireForces { longitudinal_n: longitudinal_n * scale, lateral_n, longitudinal_stiffness_n, longitudinal_limit_n }
     }
@@ -397,6 +403,33 @@ mod tests {
         let at_peak = tire.forces(load, -0.15, angle).lateral_n.abs();
         let light = tire.forces(load, -0.01, angle).lateral_n.abs();
         assert!(at_peak < 0.6 * free_rolling && light > 0.9 * free_rolling, "{at_peak} {light} of {free_rolling}");
+    }
+
+    /// Rolling straight skips the lateral curve: the forces are those of
+    /// the pure longitudinal curve, by either method, and a slip angle
+    /// nearing zero approaches them.
+    #[test]
+    fn at_zero_slip_angle_the_forces_are_the_pure_longitudinal_ones_and_continuous() {
+        for method in [CombinedSlip::NormalisedSlip, CombinedSlip::FrictionEllipse] {
+            let tire = TireParams { combined_slip: method, ..thesis_tire() };
+            for (load, slip) in [(2000.0, 0.0), (4500.0, 0.03), (4500.0, -0.2), (6000.0, -1.0), (3000.0, 0.5)] {
+                let straight = tire.forces(load, slip, 0.0);
+                let shape = tire.longitudinal_shape(load);
+                let pure = shape.evaluate(100.0 * slip);
+                let scale = ((pure / shape.peak).powi(2).sqrt()).max(1.0).recip();
+                assert_eq!(straight.lateral_n, 0.0, "{method:?} {load} {slip}");
+                assert_eq!(straight.longitudinal_n, pure * scale, "{method:?} {load} {slip}");
+                assert_eq!(straight.longitudinal_limit_n, shape.peak.abs());
+                let nearly = tire.forces(load, slip, 1e-9);
+                assert_relative_eq!(
+                    nearly.longitudinal_n,
+                    straight.longitudinal_n,
+                    max_relative = 1e-6,
+                    epsilon = 1e-6
+                );
+                assert!(nearly.lateral_n.abs() < 1e-3, "{method:?} {load} {slip}: {nearly:?}");
+            }
+        }
     }
 
     mod properties {
