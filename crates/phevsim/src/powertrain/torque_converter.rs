@@ -86,11 +86,16 @@ impl TorqueConverterParams {
     }
 
     /// The pump speed at which the turbine, turning at `turbine_radps`,
-    /// delivers `turbine_nm` > 0, with the pump torque it then absorbs;
-    /// bracketed on the pump speed, along which T_t rises monotonically, by
-    /// the Illinois method to 10⁻¹³ of the bracket (about 10 evaluations;
-    /// the 60 bisection steps it replaced were 78 % of a backward run).
+    /// delivers `turbine_nm` > 0, with the pump torque it then absorbs.
     /// `None` if that needs a pump speed above `max_pump_radps`.
+    ///
+    /// At a fixed turbine speed ω_t, T_t = TR(SR)·λ(SR)·(ω_t/(K₀·SR))²
+    /// falls monotonically with SR = ω_t/ω_p. The λ table's nodes bracket
+    /// the answer between two of its speed ratios; in a bracket above the
+    /// coupling point (TR = 1, λ linear) the equation is a quadratic in SR,
+    /// solved in closed form, and below it the Illinois method brackets the
+    /// pump speed to 10⁻¹³ of the bracket. (Illinois over the whole pump
+    /// range took 78 % of a backward run with bisection, then about 40 %.)
     pub fn pump_for_turbine_torque(
         &self,
         turbine_radps: f64,
@@ -99,17 +104,88 @@ impl TorqueConverterParams {
     ) -> Option<(f64, ConverterTorques)> {
         let turbine = turbine_radps.max(0.0);
         let at = |pump: f64| self.torques(pump, turbine);
-        if turbine_nm <= at(turbine).turbine_nm {
-            return Some((turbine, at(turbine)));
+        let coupled = at(turbine);
+        if turbine_nm <= coupled.turbine_nm {
+            return Some((turbine, coupled));
         }
         if at(max_pump_radps).turbine_nm < turbine_nm {
             return None;
         }
+        let (low, high) = match self.node_bracket(turbine, turbine_nm) {
+            Some(NodeBracket { low_pump_radps, high_pump_radps, coupled_segment: Some(segment) }) => {
+                let pump = (turbine / segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor))
+                    .clamp(low_pump_radps, high_pump_radps.min(max_pump_radps));
+                return Some((pump, at(pump)));
+            }
+            Some(bracket) => (bracket.low_pump_radps.max(turbine), bracket.high_pump_radps.min(max_pump_radps)),
+            None => (turbine, max_pump_radps),
+        };
         let excess = |pump: f64| at(pump).turbine_nm - turbine_nm;
-        let (low, high) = (turbine, max_pump_radps);
         let width = 1e-13 * high;
         let (_, high) = crate::root::illinois(excess, (low, excess(low)), (high, excess(high)), width);
         Some((high, at(high)))
+    }
+
+    /// The two neighbouring nodes of the λ table between which the turbine,
+    /// at `turbine_radps` > 0, delivers `turbine_nm`, as pump speeds
+    /// ω_t/SR; `None` at a standing turbine. Scans from SR 1 down, where
+    /// cruising finds its answer first.
+    fn node_bracket(&self, turbine_radps: f64, turbine_nm: f64) -> Option<NodeBracket> {
+        if turbine_radps <= 0.0 {
+            return None;
+        }
+        let (ratios, fractions) = (&self.pump_torque_fraction.x, &self.pump_torque_fraction.y);
+        let stall = self.stall_capacity_factor;
+        for node in (0..ratios.len() - 1).rev() {
+            let speed_ratio = ratios[node];
+            let delivered = if speed_ratio > 0.0 {
+                self.torque_ratio(speed_ratio) * fractions[node] * (turbine_radps / (stall * speed_ratio)).powi(2)
+            } else {
+                f64::INFINITY
+            };
+            if delivered >= turbine_nm {
+                let next = node + 1;
+                let high_pump_radps = if speed_ratio > 0.0 { turbine_radps / speed_ratio } else { f64::INFINITY };
+                let coupled_segment = (speed_ratio >= self.coupling_speed_ratio).then(|| {
+                    let slope = (fractions[next] - fractions[node]) / (ratios[next] - ratios[node]);
+                    CoupledSegment { intercept: fractions[node] - slope * speed_ratio, slope }
+                });
+                return Some(NodeBracket {
+                    low_pump_radps: turbine_radps / ratios[next],
+                    high_pump_radps,
+                    coupled_segment,
+                });
+            }
+        }
+        None
+    }
+}
+
+/// Pump speeds at two neighbouring nodes of the λ table.
+#[derive(Debug, Clone, Copy)]
+struct NodeBracket {
+    low_pump_radps: f64,
+    high_pump_radps: f64,
+    /// The segment's λ line, where it lies above the coupling point.
+    coupled_segment: Option<CoupledSegment>,
+}
+
+/// λ(SR) = intercept + slope·SR on one segment above the coupling point,
+/// where TR = 1.
+#[derive(Debug, Clone, Copy)]
+struct CoupledSegment {
+    intercept: f64,
+    slope: f64,
+}
+
+impl CoupledSegment {
+    /// The SR at which (intercept + slope·SR)·(ω_t/(K₀·SR))² = T_t: the
+    /// positive root of g·SR² − slope·SR − intercept = 0 with g = T_t·K₀²/ω_t²,
+    /// in the form without cancellation (slope ≤ 0, intercept > 0).
+    fn speed_ratio(&self, turbine_radps: f64, turbine_nm: f64, stall_capacity_factor: f64) -> f64 {
+        let g = turbine_nm * (stall_capacity_factor / turbine_radps).powi(2);
+        let discriminant = self.slope * self.slope + 4.0 * g * self.intercept;
+        2.0 * self.intercept / (discriminant.sqrt() - self.slope)
     }
 }
 
@@ -201,6 +277,18 @@ mod tests {
         assert_relative_eq!(torques.turbine_nm, 300.0, max_relative = 1e-9);
         assert_relative_eq!(converter.torques(pump, 100.0).turbine_nm, 300.0, max_relative = 1e-9);
         assert!(converter.pump_for_turbine_torque(100.0, 1.0e5, 700.0).is_none());
+        // Across the range: from a standing turbine, through every segment
+        // of the λ table, to near coupling (closed form above SR_c).
+        for turbine in [0.0, 30.0, 150.0, 400.0] {
+            for torque in [0.5, 5.0, 40.0, 120.0, 300.0, 600.0] {
+                let Some((pump, torques)) = converter.pump_for_turbine_torque(turbine, torque, 700.0) else {
+                    continue;
+                };
+                assert!(pump >= turbine && pump <= 700.0, "{turbine} {torque}: {pump}");
+                assert_relative_eq!(torques.turbine_nm, torque, max_relative = 1e-11);
+                assert_eq!(torques, converter.torques(pump, turbine));
+            }
+        }
         assert!(converter.locked_in(3) && converter.locked_in(4) && !converter.locked_in(2));
     }
 }
