@@ -226,14 +226,29 @@ impl EngineParams {
 
     /// The best point of the map: (speed rad/s, torque N·m, BSFC kg/J),
     /// by a scan every 10 rpm and 1 % of full load from idle to redline.
+    /// The Willans line's BSFC, (T + T_f + T_h)/(η·LHV·T), falls with load
+    /// wherever there is friction or heat loss, so at each speed only the
+    /// scan's full-load torque can win and only it is evaluated: the whole
+    /// scan, 57 000 evaluations, was two thirds of building a hybrid (a test
+    /// holds the two equal).
     pub fn best_efficiency_point(&self) -> (f64, f64, f64) {
+        let loads = match self.fuel {
+            FuelModel::Willans => 100..=100,
+            FuelModel::Table(_) => 1..=100,
+        };
+        self.best_of_scan(loads)
+    }
+
+    /// The scan of [`Self::best_efficiency_point`] over the load
+    /// percentages `loads`.
+    fn best_of_scan(&self, loads: std::ops::RangeInclusive<u32>) -> (f64, f64, f64) {
         let step = radps_from_rpm(10.0);
         let count = ((self.redline_radps - self.idle_speed_radps) / step).floor() as usize;
         let mut best = (self.idle_speed_radps, 0.0, f64::INFINITY);
         for index in 0..=count {
             let speed = self.idle_speed_radps + index as f64 * step;
             let full = self.full_load_torque_nm(speed);
-            for percent in 1..=100 {
+            for percent in loads.clone() {
                 let torque = full * f64::from(percent) / 100.0;
                 let bsfc = self.brake_specific_fuel_kg_per_j(speed, torque);
                 if bsfc < best.2 {
@@ -322,6 +337,14 @@ mod tests {
         assert!((235.0..=250.0).contains(&grams_per_kwh), "{grams_per_kwh} g/kWh");
         assert!((1800.0..=3500.0).contains(&rpm_from_radps(speed)), "{} rpm", rpm_from_radps(speed));
         assert!(torque > 0.8 * 339.0, "{torque} N·m");
+    }
+
+    #[test]
+    fn the_willans_best_point_is_the_whole_scans() {
+        for heat_loss in [0.0, 47e3, 150e3] {
+            let engine = EngineParams { heat_loss_mep_at_1000_rpm_pa: heat_loss, ..engine() };
+            assert_eq!(engine.best_efficiency_point(), engine.best_of_scan(1..=100), "{heat_loss} Pa");
+        }
     }
 
     #[test]
