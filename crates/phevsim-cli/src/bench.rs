@@ -11,21 +11,25 @@ use anyhow::{Context, Result};
 use phevsim::chassis::VehicleModel;
 use phevsim::config::vehicle::{HybridMode, VehicleSpec};
 use phevsim::cycle;
-use phevsim::study::{drive, RunMode};
+use phevsim::study::{drive_with_fixed_step, RunMode};
 use serde_json::json;
 
-/// (name, vehicle, hybrid mode, cycle, run).
-const RUNS: [(&str, &str, Option<HybridMode>, &str, RunMode); 4] = [
-    ("backward-udds-pacifica-stock", "pacifica-stock", None, "udds", RunMode::Backward),
-    ("backward-udds-pacifica-phev-blend", "pacifica-phev", Some(HybridMode::Blend), "udds", RunMode::Backward),
-    ("forward-ers-udds-pacifica-stock", "pacifica-stock", None, "udds", RunMode::Forward(VehicleModel::Ers)),
-    (
-        "forward-ers-udds-pacifica-phev-blend",
-        "pacifica-phev",
-        Some(HybridMode::Blend),
-        "udds",
-        RunMode::Forward(VehicleModel::Ers),
-    ),
+const FORWARD_ERS: RunMode = RunMode::Forward(VehicleModel::Ers);
+/// The fixed-step mode's step: the control period.
+const FIXED_STEP_S: Option<f64> = Some(0.01);
+
+/// (name, vehicle, hybrid mode, cycle, run, fixed step).
+type StandardRun = (&'static str, &'static str, Option<HybridMode>, &'static str, RunMode, Option<f64>);
+
+const BLEND: Option<HybridMode> = Some(HybridMode::Blend);
+
+const RUNS: [StandardRun; 6] = [
+    ("backward-udds-pacifica-stock", "pacifica-stock", None, "udds", RunMode::Backward, None),
+    ("backward-udds-pacifica-phev-blend", "pacifica-phev", BLEND, "udds", RunMode::Backward, None),
+    ("forward-ers-udds-pacifica-stock", "pacifica-stock", None, "udds", FORWARD_ERS, None),
+    ("forward-ers-udds-pacifica-phev-blend", "pacifica-phev", BLEND, "udds", FORWARD_ERS, None),
+    ("forward-ers-rk4-10ms-udds-pacifica-stock", "pacifica-stock", None, "udds", FORWARD_ERS, FIXED_STEP_S),
+    ("forward-ers-rk4-10ms-udds-pacifica-phev-blend", "pacifica-phev", BLEND, "udds", FORWARD_ERS, FIXED_STEP_S),
 ];
 
 /// One run's timings, s.
@@ -40,17 +44,18 @@ struct Timing {
 /// Times each standard run `runs` times after one untimed warm-up.
 pub fn bench(runs: usize, json_format: bool) -> Result<String> {
     let mut timings = Vec::with_capacity(RUNS.len());
-    for (name, vehicle, hybrid_mode, cycle_name, mode) in RUNS {
+    for (name, vehicle, hybrid_mode, cycle_name, mode, fixed_step_s) in RUNS {
         let mut spec = VehicleSpec::resolve(vehicle)?;
         if let Some(hybrid_mode) = hybrid_mode {
             spec = spec.with_hybrid_mode(hybrid_mode);
         }
         let drive_cycle = cycle::builtin(cycle_name).context("a built-in cycle")??;
-        drive(&spec, &drive_cycle, mode, None)?;
+        drive_with_fixed_step(&spec, &drive_cycle, mode, fixed_step_s, None)?;
         let mut seconds: Vec<f64> = (0..runs)
             .map(|_| {
                 let start = Instant::now();
-                drive(&spec, &drive_cycle, mode, None).map(|_| start.elapsed().as_secs_f64())
+                drive_with_fixed_step(&spec, &drive_cycle, mode, fixed_step_s, None)
+                    .map(|_| start.elapsed().as_secs_f64())
             })
             .collect::<phevsim::Result<_>>()?;
         seconds.sort_by(f64::total_cmp);
@@ -79,11 +84,11 @@ pub fn bench(runs: usize, json_format: bool) -> Result<String> {
         return Ok(format!("{}\n", serde_json::to_string_pretty(&rows)?));
     }
     let mut text = format!("{runs} runs each, after one warm-up (study::drive: spec to metrics)\n");
-    let _ = writeln!(text, "{:<40} {:>12} {:>12} {:>12} {:>14}", "run", "median", "min", "max", "× real time");
+    let _ = writeln!(text, "{:<46} {:>12} {:>12} {:>12} {:>14}", "run", "median", "min", "max", "× real time");
     for t in &timings {
         let _ = writeln!(
             text,
-            "{:<40} {:>12} {:>12} {:>12} {:>14.0}",
+            "{:<46} {:>12} {:>12} {:>12} {:>14.0}",
             t.name,
             duration(t.median_s),
             duration(t.min_s),

@@ -70,6 +70,11 @@ enum Command {
         /// `control.hybrid.mode`.
         #[arg(long, value_enum)]
         hybrid_mode: Option<HybridModeArg>,
+        /// Integrate the forward run by fixed-step classical Runge–Kutta at
+        /// this step, s (the control period, 0.01, is the fast choice), in
+        /// place of adaptive Dormand–Prince 5(4) at ode45's tolerances.
+        #[arg(long)]
+        fixed_step_s: Option<f64>,
     },
     /// Drive cycles: list the built-ins, print statistics.
     Cycle {
@@ -93,8 +98,8 @@ enum Command {
         force: bool,
     },
     /// Time the standard runs in-process (backward and forward over UDDS,
-    /// the stock car and the hybrid in blend mode): median, minimum,
-    /// maximum and the real-time factor.
+    /// adaptive and fixed-step, the stock car and the hybrid in blend
+    /// mode): median, minimum, maximum and the real-time factor.
     Bench {
         /// Timed runs of each, after one warm-up.
         #[arg(long, default_value_t = 5)]
@@ -291,7 +296,7 @@ fn with_progress<T>(message: &str, work: impl FnOnce(Arc<RunProgress>) -> T) -> 
 
 pub fn run(cli: Cli) -> Result<ExitCode> {
     let text = match cli.command {
-        Command::Drive { vehicle, cycle, mode, model, out, force, format, hybrid_mode } => {
+        Command::Drive { vehicle, cycle, mode, model, out, force, format, hybrid_mode, fixed_step_s } => {
             let model = match model {
                 Model::Ers => VehicleModel::Ers,
                 Model::Longitudinal => VehicleModel::Longitudinal,
@@ -301,7 +306,8 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 Mode::Forward => RunMode::Forward(model),
             };
             with_progress(&format!("{vehicle} over {cycle}"), |progress| {
-                drive(&vehicle, &cycle, (mode, hybrid_mode.map(HybridMode::from)), out, force, format, progress)
+                let run = DriveChoice { mode, hybrid_mode: hybrid_mode.map(HybridMode::from), fixed_step_s };
+                drive(&vehicle, &cycle, run, out, force, format, progress)
             })?
         }
         Command::Cycle { command } => match command {
@@ -356,10 +362,17 @@ fn print_all(text: &str) -> Result<()> {
     }
 }
 
+/// How `phevsim drive` runs its vehicle.
+struct DriveChoice {
+    mode: RunMode,
+    hybrid_mode: Option<HybridMode>,
+    fixed_step_s: Option<f64>,
+}
+
 fn drive(
     vehicle: &str,
     cycle_name: &str,
-    (mode, hybrid_mode): (RunMode, Option<HybridMode>),
+    DriveChoice { mode, hybrid_mode, fixed_step_s }: DriveChoice,
     out: Option<PathBuf>,
     force: bool,
     format: DriveFormat,
@@ -372,7 +385,7 @@ fn drive(
     };
     let drive_cycle = cycle::resolve(cycle_name)?;
     let staged = out.as_deref().map(|out| StagedOutput::begin(out, force)).transpose()?;
-    let outcome = study::drive(&spec, &drive_cycle, mode, Some(progress))?;
+    let outcome = study::drive_with_fixed_step(&spec, &drive_cycle, mode, fixed_step_s, Some(progress))?;
     let mut text = match format {
         DriveFormat::Json => {
             let metrics: serde_json::Map<String, serde_json::Value> =
@@ -383,7 +396,10 @@ fn drive(
         DriveFormat::Table => {
             let run = match mode {
                 RunMode::Backward => "backward quasi-static run".to_string(),
-                RunMode::Forward(model) => format!("forward run, {} model", model.name()),
+                RunMode::Forward(model) => match fixed_step_s {
+                    Some(step_s) => format!("forward run, {} model, fixed-step RK4 at {step_s} s", model.name()),
+                    None => format!("forward run, {} model", model.name()),
+                },
             };
             let mut text = format!("{} over {}, {run}\n", outcome.vehicle, outcome.cycle.to_uppercase());
             for (name, value) in &outcome.metrics {

@@ -17,7 +17,9 @@ fn bench_reports_every_standard_run_with_its_timings_as_json() {
             "backward-udds-pacifica-stock",
             "backward-udds-pacifica-phev-blend",
             "forward-ers-udds-pacifica-stock",
-            "forward-ers-udds-pacifica-phev-blend"
+            "forward-ers-udds-pacifica-phev-blend",
+            "forward-ers-rk4-10ms-udds-pacifica-stock",
+            "forward-ers-rk4-10ms-udds-pacifica-phev-blend"
         ]
     );
     for row in &rows {

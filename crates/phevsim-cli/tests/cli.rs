@@ -182,6 +182,28 @@ fn unknown_names_and_usage_errors_exit_2() {
     assert_eq!(output.status.code(), Some(2));
     let output = phevsim(&["frobnicate"]);
     assert_eq!(output.status.code(), Some(2));
+    for step in ["0", "-0.01", "NaN", "2"] {
+        let flag = format!("--fixed-step-s={step}");
+        let output = phevsim(&["drive", "pacifica-stock", "udds", "--mode", "forward", &flag]);
+        assert_eq!(output.status.code(), Some(2), "{step}");
+        assert!(stderr(&output).contains(&format!("fixed_step_s = {step}")), "{step}: {}", stderr(&output));
+    }
+}
+
+#[test]
+fn the_fixed_step_forward_run_says_its_integrator_and_gives_the_adaptive_fuel() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["drive", "pacifica-stock", "udds", "--mode", "forward", "--format", "json"];
+        args.extend_from_slice(extra);
+        let output = phevsim(&args);
+        assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+        let value: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON");
+        value["metrics"]["fuel_used_kg"].as_f64().expect("fuel")
+    };
+    let (adaptive, fixed) = (run(&[]), run(&["--fixed-step-s", "0.01"]));
+    assert!(adaptive != fixed && (fixed / adaptive - 1.0).abs() < 0.005, "{fixed} against {adaptive} kg");
+    let table = phevsim(&["drive", "pacifica-stock", "udds", "--mode", "forward", "--fixed-step-s", "0.01"]);
+    assert!(String::from_utf8_lossy(&table.stdout).contains("fixed-step RK4 at 0.01 s"));
 }
 
 #[test]

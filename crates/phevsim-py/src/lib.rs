@@ -245,11 +245,20 @@ fn run_mode(mode: &str, model: &str) -> PyResult<RunMode> {
 
 /// Runs a vehicle over a cycle with the GIL released.
 #[pyfunction]
-#[pyo3(signature = (vehicle, cycle, mode="backward", model="ers"))]
-fn run(py: Python<'_>, vehicle: &Vehicle, cycle: &Cycle, mode: &str, model: &str) -> PyResult<RunOutcome> {
+#[pyo3(signature = (vehicle, cycle, mode="backward", model="ers", fixed_step_s=None))]
+fn run(
+    py: Python<'_>,
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    mode: &str,
+    model: &str,
+    fixed_step_s: Option<f64>,
+) -> PyResult<RunOutcome> {
     let mode = run_mode(mode, model)?;
     let (spec, cycle) = (&vehicle.spec, &cycle.cycle);
-    let outcome = py.allow_threads(|| phevsim::study::drive(spec, cycle, mode, None)).map_err(python_error)?;
+    let outcome = py
+        .allow_threads(|| phevsim::study::drive_with_fixed_step(spec, cycle, mode, fixed_step_s, None))
+        .map_err(python_error)?;
     Ok(RunOutcome { outcome })
 }
 

@@ -41,6 +41,12 @@ def test_cycles_from_names_files_and_arrays():
     result = phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, mode="forward", model="longitudinal")
     assert result.summary["fuel_used_kg"] > 0
     assert result.history["time_s"][0] == 0.0 and result.history["time_s"].dtype == np.float64
+    adaptive = phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, mode="forward")
+    fixed = phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, mode="forward", fixed_step_s=0.01)
+    assert fixed.summary["fuel_used_kg"] != adaptive.summary["fuel_used_kg"], "another integrator"
+    assert fixed.summary["fuel_used_kg"] == pytest.approx(adaptive.summary["fuel_used_kg"], rel=0.005)
+    with pytest.raises(phevsim.InputError, match="fixed_step_s = 0"):
+        phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, mode="forward", fixed_step_s=0.0)
 
 
 def test_a_run_gives_its_summary_history_and_frame():

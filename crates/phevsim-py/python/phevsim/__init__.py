@@ -180,6 +180,7 @@ def run(
     mode: str = "backward",
     model: str = "ers",
     strategy: Optional[str] = None,
+    fixed_step_s: Optional[float] = None,
 ) -> Result:
     """Runs ``vehicle`` over ``cycle``.
 
@@ -187,11 +188,14 @@ def run(
     powertrain can) or ``"forward"`` (the PID driver on the plant, ``model``
     ``"ers"`` or ``"longitudinal"``). ``strategy`` sets a hybrid's
     ``control.hybrid.mode``: ``"ev"``, ``"blend"`` (the built-in hybrid's)
-    or ``"charge-sustaining"``. The GIL is released while it runs.
+    or ``"charge-sustaining"``. ``fixed_step_s`` integrates a forward run by
+    fixed-step classical Runge–Kutta at that step in seconds (``0.01``, the
+    control period, is the fast choice) instead of adaptive Dormand–Prince.
+    The GIL is released while it runs.
     """
     if strategy is not None:
         vehicle = vehicle.with_values({"control.hybrid.mode": strategy})
-    return Result(_native.run(vehicle._native, cycle._native, mode, model))
+    return Result(_native.run(vehicle._native, cycle._native, mode, model, fixed_step_s))
 
 
 def run_scenario(path: "os.PathLike[str] | str", out_dir: "os.PathLike[str] | str | None" = None) -> List[Dict[str, Any]]:

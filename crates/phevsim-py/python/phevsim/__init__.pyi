@@ -51,6 +51,7 @@ def run(
     mode: str = "backward",
     model: str = "ers",
     strategy: Optional[str] = None,
+    fixed_step_s: Optional[float] = None,
 ) -> Result: ...
 def run_scenario(
     path: Union[str, os.PathLike[str]], out_dir: Union[str, os.PathLike[str], None] = None

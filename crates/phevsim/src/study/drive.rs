@@ -74,13 +74,36 @@ fn electrical_metrics(vehicle: &Vehicle, electrical: &ElectricalRun, distance_m:
 }
 
 /// Runs `spec` over `drive_cycle` in `mode`; a forward run reports its
-/// simulated time to `progress`.
+/// simulated time to `progress`, and is integrated by adaptive
+/// Dormand–Prince 5(4) at ode45's tolerances.
 pub fn drive(
     spec: &VehicleSpec,
     drive_cycle: &DriveCycle,
     mode: RunMode,
     progress: Option<std::sync::Arc<crate::solver::RunProgress>>,
 ) -> Result<DriveOutcome> {
+    drive_with_fixed_step(spec, drive_cycle, mode, None, progress)
+}
+
+/// [`drive`], with a forward run integrated by fixed-step classical
+/// Runge–Kutta at `fixed_step_s` where it is given (the control period,
+/// 10 ms, keeps UDDS fuel and final SOC within 0.03 % of tight adaptive
+/// runs: docs/PERFORMANCE.md). A backward run has no integrator and
+/// ignores it.
+pub fn drive_with_fixed_step(
+    spec: &VehicleSpec,
+    drive_cycle: &DriveCycle,
+    mode: RunMode,
+    fixed_step_s: Option<f64>,
+    progress: Option<std::sync::Arc<crate::solver::RunProgress>>,
+) -> Result<DriveOutcome> {
+    let solver = match fixed_step_s {
+        Some(step_s) => {
+            crate::validate::Section::new("").within("fixed_step_s", step_s, 1e-6, 1.0)?;
+            SolverSpec::RungeKutta4 { step_s, max_steps: crate::solver::DEFAULT_MAX_STEPS }
+        }
+        None => SolverSpec::default(),
+    };
     let vehicle = Vehicle::from_spec(spec)?;
     let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();
     let mut metrics: Metrics = Vec::new();
@@ -114,7 +137,7 @@ pub fn drive(
         }
         RunMode::Forward(model) => {
             let options = DynamicOptions {
-                method: SolverSpec::default().method(),
+                method: solver.method(),
                 duration_s: drive_cycle.duration_s(),
                 control_period_s: vehicle.control_period_s,
                 output_interval_s: 0.1,

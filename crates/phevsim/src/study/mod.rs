@@ -41,7 +41,7 @@ use std::path::Path;
 use serde::Serialize;
 
 pub use common::Figure;
-pub use drive::{drive, write_drive_outputs, DriveOutcome, DriveRun, RunMode};
+pub use drive::{drive, drive_with_fixed_step, write_drive_outputs, DriveOutcome, DriveRun, RunMode};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceOutcome, ScenarioFailure};
 pub use sweep::{run_sweep, write_sweep_csv, SweepRow};
 pub use validation::{Tolerance, ValidationRow};
