@@ -3,7 +3,8 @@
 //! blend mode (its built-in mode, under every hybrid controller), and
 //! the forward run with the PID driver, powertrain, brakes and ABS on the
 //! 5-mass longitudinal model and on the ERS model (adaptive Dormand–Prince
-//! 5(4) at its defaults, outputs every 1 s).
+//! 5(4) at its defaults, and fixed-step RK4 at the 10 ms control period;
+//! outputs every 1 s).
 //!
 //! Run with `cargo bench -p phevsim --bench udds`. The real-time factor is
 //! 1369 s over the time per iteration.
@@ -63,6 +64,14 @@ fn benchmarks(c: &mut Criterion) {
     });
     group.bench_function("ERS, PHEV in blend mode", |b| {
         b.iter(|| run_forward_cycle(&blend, &udds, VehicleModel::Ers, &options, None).expect("runs").fuel_kg)
+    });
+    // The fixed-step mode: classical Runge–Kutta at the 10 ms control period.
+    let fixed = DynamicOptions { method: phevsim::solver::Method::RungeKutta4 { step_s: 0.01 }, ..options.clone() };
+    group.bench_function("ERS, RK4 10 ms", |b| {
+        b.iter(|| run_forward_cycle(&stock, &udds, VehicleModel::Ers, &fixed, None).expect("runs").fuel_kg)
+    });
+    group.bench_function("ERS, RK4 10 ms, PHEV in blend mode", |b| {
+        b.iter(|| run_forward_cycle(&blend, &udds, VehicleModel::Ers, &fixed, None).expect("runs").fuel_kg)
     });
     group.finish();
 }
