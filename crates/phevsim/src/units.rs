@@ -112,6 +112,18 @@ pub fn l_per_h_from_kg_per_s(rate_kg_per_s: f64, density_kg_per_l: f64) -> f64 {
     rate_kg_per_s / density_kg_per_l * HOUR_S
 }
 
+/// The sine and cosine of a road's angle from its grade (rise over run),
+/// θ = atan(grade). A level road, most of any cycle, needs no calls:
+/// atan ±0 = ±0, sin ±0 = ±0 and cos 0 = 1 exactly.
+pub fn grade_angle_sin_cos(grade_fraction: f64) -> (f64, f64) {
+    if grade_fraction == 0.0 {
+        (grade_fraction, 1.0)
+    } else {
+        let angle_rad = grade_fraction.atan();
+        (angle_rad.sin(), angle_rad.cos())
+    }
+}
+
 /// Percent grade (rise over run × 100) to a fraction.
 pub fn fraction_from_percent(percent: f64) -> f64 {
     percent / 100.0
@@ -171,6 +183,15 @@ pub fn unit_of_name(name: &str) -> &'static str {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn a_level_road_skips_the_trigonometry_and_gives_the_same_bits() {
+        for grade in [0.0, -0.0, 1e-300, 0.06, -0.3] {
+            let angle = f64::atan(grade);
+            let (sin, cos) = grade_angle_sin_cos(grade);
+            assert_eq!((sin.to_bits(), cos.to_bits()), (angle.sin().to_bits(), angle.cos().to_bits()), "{grade}");
+        }
+    }
 
     #[test]
     fn speed_conversions_match_definitions() {

@@ -105,8 +105,8 @@ struct RoadGrade {
 
 impl RoadGrade {
     fn new(fraction: f64) -> Self {
-        let angle = fraction.atan();
-        RoadGrade { fraction, sin: angle.sin(), cos: angle.cos() }
+        let (sin, cos) = crate::units::grade_angle_sin_cos(fraction);
+        RoadGrade { fraction, sin, cos }
     }
 }
 

@@ -30,13 +30,12 @@ pub struct RoadLoad {
 impl RoadLoad {
     /// Tractive force at the wheels, N, positive driving the vehicle forward.
     pub fn wheel_force_n(&self, speed_mps: f64, acceleration_mps2: f64, grade_fraction: f64) -> f64 {
-        let angle_rad = grade_fraction.atan();
+        let (sin, cos) = units::grade_angle_sin_cos(grade_fraction);
         let weight_n = self.mass_kg * units::GRAVITY_MPS2;
         let inertia_n = self.rotating_mass_factor * self.mass_kg * acceleration_mps2;
         let aero_n = 0.5 * self.air_density_kgpm3 * self.drag_area_m2 * speed_mps * speed_mps;
-        let rolling_n =
-            if speed_mps > 0.0 { self.rolling_resistance_coefficient * weight_n * angle_rad.cos() } else { 0.0 };
-        inertia_n + aero_n + rolling_n + weight_n * angle_rad.sin()
+        let rolling_n = if speed_mps > 0.0 { self.rolling_resistance_coefficient * weight_n * cos } else { 0.0 };
+        inertia_n + aero_n + rolling_n + weight_n * sin
     }
 }
 

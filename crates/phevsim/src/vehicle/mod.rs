@@ -159,11 +159,20 @@ impl Vehicle {
         let transfer = chassis.mass_kg * acceleration_mps2 * chassis.cg_height_m / wheelbase;
         let front = 0.5 * (weight * chassis.cg_to_rear_axle_m / wheelbase - transfer);
         let rear = 0.5 * (weight * chassis.cg_to_front_axle_m / wheelbase + transfer);
-        let loads = [front, front, rear, rear];
+        // Both corners of an axle carry the same load: one stiffness each,
+        // for the axles that drive.
+        let axle_stiffness = |load_n: f64, shares: &[f64]| {
+            if shares.iter().any(|share| *share > 0.0) {
+                self.tire.longitudinal_stiffness_n(load_n.max(1.0))
+            } else {
+                0.0
+            }
+        };
+        let stiffness = [axle_stiffness(front, &wheels.share[..2]), axle_stiffness(rear, &wheels.share[2..])];
         (0..4)
             .filter(|corner| wheels.share[*corner] > 0.0)
             .map(|corner| {
-                let stiffness = self.tire.longitudinal_stiffness_n(loads[corner].max(1.0));
+                let stiffness = stiffness[corner / 2];
                 let slip = (wheels.share[corner] * force_n / stiffness).clamp(-MAX_BACKWARD_SLIP, MAX_BACKWARD_SLIP);
                 wheels.share[corner] * slip
             })
