@@ -63,6 +63,16 @@ impl BatteryParams {
         current_for_power_a(voltage, self.resistance_ohm(soc, power_w), power_w)
     }
 
+    /// The pack's circuit at `soc`, each table looked up once, for a caller
+    /// that needs it at several currents.
+    pub fn circuit(&self, soc: f64) -> PackCircuit {
+        PackCircuit {
+            open_circuit_voltage_v: self.open_circuit_voltage_v(soc),
+            discharge_resistance_ohm: self.resistance_ohm(soc, 1.0),
+            charge_resistance_ohm: self.resistance_ohm(soc, -1.0),
+        }
+    }
+
     /// dSOC/dt at a current (eq. 2.3), 1/s.
     pub fn soc_rate_per_s(&self, current_a: f64) -> f64 {
         let efficiency = if current_a < 0.0 { self.coulombic_efficiency } else { 1.0 };
@@ -76,6 +86,31 @@ impl BatteryParams {
         (0..STEPS)
             .map(|i| self.open_circuit_voltage_v(soc_from + (f64::from(i) + 0.5) * step) * step * self.capacity_c)
             .sum()
+    }
+}
+
+/// The pack's equivalent circuit at one SOC (eq. 2.4): the same values as
+/// [`BatteryParams`]'s functions at that SOC.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PackCircuit {
+    pub open_circuit_voltage_v: f64,
+    pub discharge_resistance_ohm: f64,
+    pub charge_resistance_ohm: f64,
+}
+
+impl PackCircuit {
+    /// The resistance for a current of this sign, Ω.
+    pub fn resistance_ohm(&self, current_a: f64) -> f64 {
+        if current_a >= 0.0 {
+            self.discharge_resistance_ohm
+        } else {
+            self.charge_resistance_ohm
+        }
+    }
+
+    /// The terminal power at a current, W (negative charging).
+    pub fn terminal_power_w(&self, current_a: f64) -> f64 {
+        (self.open_circuit_voltage_v - self.resistance_ohm(current_a) * current_a) * current_a
     }
 }
 
@@ -115,6 +150,19 @@ mod tests {
         assert_relative_eq!(sag, 35.0 * 75.0 * 0.0020, max_relative = 1e-9);
         // Charging stores η_c of the charge.
         assert_relative_eq!(battery.soc_rate_per_s(-35.0), 0.99 * 35.0 / (35.0 * 3600.0), max_relative = 1e-12);
+    }
+
+    #[test]
+    fn the_circuit_at_a_soc_gives_the_packs_own_values_to_the_bit() {
+        let battery = battery();
+        for soc in [0.0, 0.05, 0.33, 0.9, 1.0] {
+            let circuit = battery.circuit(soc);
+            assert_eq!(circuit.open_circuit_voltage_v, battery.open_circuit_voltage_v(soc));
+            for current in [-120.0, -1.0, 0.0, 40.0, 300.0] {
+                assert_eq!(circuit.resistance_ohm(current), battery.resistance_ohm(soc, current));
+                assert_eq!(circuit.terminal_power_w(current), battery.terminal_voltage_v(soc, current) * current);
+            }
+        }
     }
 
     #[test]

@@ -141,11 +141,6 @@ impl BusAccounts {
     }
 }
 
-/// The battery's terminal power at a current, W.
-fn battery_power_w(battery: &BatteryParams, soc: f64, current_a: f64) -> f64 {
-    battery.terminal_voltage_v(soc, current_a) * current_a
-}
-
 impl BusParams {
     /// What each source can give and take over `interval_s` from `state`.
     /// The battery stays inside [soc_min, soc_max] and its current and power
@@ -154,16 +149,17 @@ impl BusParams {
     pub fn limits(&self, state: &BusState, interval_s: f64) -> BusLimits {
         let battery = &self.battery;
         let soc = state.battery.soc;
+        let circuit = battery.circuit(soc);
         let mut limits = BusLimits::default();
         if soc > battery.soc_min {
             // The pack delivers at most V²/(4R); past that current the power falls.
-            let resistance = battery.resistance_ohm(soc, 1.0);
-            let best_current = battery.open_circuit_voltage_v(soc) / (2.0 * resistance);
+            let resistance = circuit.discharge_resistance_ohm;
+            let best_current = circuit.open_circuit_voltage_v / (2.0 * resistance);
             let current = battery.max_discharge_current_a.min(best_current);
-            limits.battery_discharge_w = battery_power_w(battery, soc, current).min(battery.max_power_w);
+            limits.battery_discharge_w = circuit.terminal_power_w(current).min(battery.max_power_w);
         }
         if soc < battery.soc_max {
-            let power = -battery_power_w(battery, soc, -battery.max_charge_current_a);
+            let power = -circuit.terminal_power_w(-battery.max_charge_current_a);
             limits.battery_charge_w = power.min(battery.max_power_w);
         }
         if let (Some(peaking), Some(uc_state)) = (&self.peaking, state.ultracapacitor) {

@@ -14,7 +14,7 @@ pub mod dcdc;
 pub mod motor;
 pub mod ultracapacitor;
 
-pub use battery::{BatteryParams, BatteryState};
+pub use battery::{BatteryParams, BatteryState, PackCircuit};
 pub use bus::{BusAccounts, BusFlow, BusLimits, BusParams, BusState, PeakingSource};
 pub use dcdc::DcDcParams;
 pub use motor::MotorParams;
