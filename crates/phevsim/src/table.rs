@@ -14,6 +14,20 @@ impl Table1 {
         let (i, s) = locate(&self.x, x);
         (1.0 - s) * self.y[i] + s * self.y[i + 1]
     }
+
+    /// [`Self::lookup`], trying the cell `cell` (nodes `cell` and
+    /// `cell + 1`) before searching: bit for bit the same value, since a
+    /// node's value is the same from the cells on either side of it. For a
+    /// solver that knows which cell its iterates stay in.
+    pub fn lookup_in_cell(&self, cell: usize, x: f64) -> f64 {
+        match (self.x.get(cell), self.x.get(cell + 1)) {
+            (Some(&low), Some(&high)) if low <= x && x <= high => {
+                let s = (x - low) / (high - low);
+                (1.0 - s) * self.y[cell] + s * self.y[cell + 1]
+            }
+            _ => self.lookup(x),
+        }
+    }
 }
 
 /// z(x, y) on a grid, bilinear between nodes; `z[i][j]` is at (x_i, y_j).
@@ -74,6 +88,16 @@ mod tests {
         }
         assert_relative_eq!(table.lookup(10.0, 5.0), table.lookup(3.0, 2.0));
         assert_relative_eq!(table.lookup(-10.0, -5.0), table.lookup(0.0, -1.0));
+    }
+
+    #[test]
+    fn a_lookup_in_a_given_cell_is_the_searched_lookup_to_the_bit() {
+        let table = Table1 { x: vec![0.0, 0.1, 0.35, 0.6, 1.0], y: vec![1.0, 0.93, 0.7, 0.41, 0.0] };
+        for x in [-0.5, 0.0, 0.05, 0.1, 0.2, 0.35, 0.599_999, 0.6, 0.8, 1.0, 1.5] {
+            for cell in 0..6 {
+                assert_eq!(table.lookup_in_cell(cell, x).to_bits(), table.lookup(x).to_bits(), "{cell} {x}");
+            }
+        }
     }
 
     #[test]

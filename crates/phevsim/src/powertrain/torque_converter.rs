@@ -70,17 +70,22 @@ impl TorqueConverterParams {
     /// Torques at pump speed `pump_radps` and turbine speed `turbine_radps`
     /// (both ≥ 0).
     pub fn torques(&self, pump_radps: f64, turbine_radps: f64) -> ConverterTorques {
+        self.torques_by(pump_radps, turbine_radps, |speed_ratio| self.pump_torque_fraction.lookup(speed_ratio))
+    }
+
+    /// [`Self::torques`] with λ read by `fraction`.
+    fn torques_by(&self, pump_radps: f64, turbine_radps: f64, fraction: impl Fn(f64) -> f64) -> ConverterTorques {
         if pump_radps <= 0.0 && turbine_radps <= 0.0 {
             return ConverterTorques { pump_nm: 0.0, turbine_nm: 0.0 };
         }
         let stall = self.stall_capacity_factor;
         if turbine_radps <= pump_radps {
             let speed_ratio = turbine_radps / pump_radps;
-            let pump = (pump_radps / stall).powi(2) * self.pump_torque_fraction.lookup(speed_ratio);
+            let pump = (pump_radps / stall).powi(2) * fraction(speed_ratio);
             ConverterTorques { pump_nm: pump, turbine_nm: self.torque_ratio(speed_ratio) * pump }
         } else {
             let reverse_ratio = pump_radps / turbine_radps;
-            let torque = -(turbine_radps / stall).powi(2) * self.pump_torque_fraction.lookup(reverse_ratio);
+            let torque = -(turbine_radps / stall).powi(2) * fraction(reverse_ratio);
             ConverterTorques { pump_nm: torque, turbine_nm: torque }
         }
     }
@@ -111,19 +116,24 @@ impl TorqueConverterParams {
         if at(max_pump_radps).turbine_nm < turbine_nm {
             return None;
         }
-        let (low, high) = match self.node_bracket(turbine, turbine_nm) {
-            Some(NodeBracket { low_pump_radps, high_pump_radps, coupled_segment: Some(segment) }) => {
+        let (low, high, cell) = match self.node_bracket(turbine, turbine_nm) {
+            Some(NodeBracket { low_pump_radps, high_pump_radps, coupled_segment: Some(segment), .. }) => {
                 let pump = (turbine / segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor))
                     .clamp(low_pump_radps, high_pump_radps.min(max_pump_radps));
                 return Some((pump, at(pump)));
             }
-            Some(bracket) => (bracket.low_pump_radps.max(turbine), bracket.high_pump_radps.min(max_pump_radps)),
-            None => (turbine, max_pump_radps),
+            Some(bracket) => {
+                (bracket.low_pump_radps.max(turbine), bracket.high_pump_radps.min(max_pump_radps), bracket.cell)
+            }
+            None => (turbine, max_pump_radps, 0),
         };
-        let excess = |pump: f64| at(pump).turbine_nm - turbine_nm;
+        // The iterates stay in the bracket's cell of the λ table: look there first.
+        let table = &self.pump_torque_fraction;
+        let in_cell = |pump: f64| self.torques_by(pump, turbine, |speed_ratio| table.lookup_in_cell(cell, speed_ratio));
+        let excess = |pump: f64| in_cell(pump).turbine_nm - turbine_nm;
         let width = 1e-13 * high;
         let (_, high) = crate::root::illinois(excess, (low, excess(low)), (high, excess(high)), width);
-        Some((high, at(high)))
+        Some((high, in_cell(high)))
     }
 
     /// The two neighbouring nodes of the λ table between which the turbine,
@@ -153,6 +163,7 @@ impl TorqueConverterParams {
                 return Some(NodeBracket {
                     low_pump_radps: turbine_radps / ratios[next],
                     high_pump_radps,
+                    cell: node,
                     coupled_segment,
                 });
             }
@@ -166,6 +177,8 @@ impl TorqueConverterParams {
 struct NodeBracket {
     low_pump_radps: f64,
     high_pump_radps: f64,
+    /// The λ table's cell between the two nodes.
+    cell: usize,
     /// The segment's λ line, where it lies above the coupling point.
     coupled_segment: Option<CoupledSegment>,
 }
