@@ -118,8 +118,11 @@ impl TorqueConverterParams {
         }
         let (low, high, cell) = match self.node_bracket(turbine, turbine_nm) {
             Some(NodeBracket { low_pump_radps, high_pump_radps, coupled_segment: Some(segment), .. }) => {
+                // Held to the bracket by min and max, which, unlike clamp,
+                // cannot panic on a bracket that rounding has closed.
                 let pump = (turbine / segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor))
-                    .clamp(low_pump_radps, high_pump_radps.min(max_pump_radps));
+                    .min(high_pump_radps.min(max_pump_radps))
+                    .max(low_pump_radps);
                 return Some((pump, at(pump)));
             }
             Some(bracket) => {
