@@ -188,6 +188,9 @@ fn unknown_names_and_usage_errors_exit_2() {
         assert_eq!(output.status.code(), Some(2), "{step}");
         assert!(stderr(&output).contains(&format!("fixed_step_s = {step}")), "{step}: {}", stderr(&output));
     }
+    let backward = phevsim(&["drive", "pacifica-stock", "udds", "--fixed-step-s", "0.01"]);
+    assert_eq!(backward.status.code(), Some(2));
+    assert!(stderr(&backward).contains("a backward run has no integrator"), "{}", stderr(&backward));
 }
 
 #[test]

@@ -47,6 +47,8 @@ def test_cycles_from_names_files_and_arrays():
     assert fixed.summary["fuel_used_kg"] == pytest.approx(adaptive.summary["fuel_used_kg"], rel=0.005)
     with pytest.raises(phevsim.InputError, match="fixed_step_s = 0"):
         phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, mode="forward", fixed_step_s=0.0)
+    with pytest.raises(phevsim.InputError, match="a backward run has no integrator"):
+        phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, fixed_step_s=0.01)
 
 
 def test_a_run_gives_its_summary_history_and_frame():

@@ -88,8 +88,8 @@ pub fn drive(
 /// [`drive`], with a forward run integrated by fixed-step classical
 /// Runge–Kutta at `fixed_step_s` where it is given (the control period,
 /// 10 ms, keeps UDDS fuel and final SOC within 0.03 % of tight adaptive
-/// runs: docs/PERFORMANCE.md). A backward run has no integrator and
-/// ignores it.
+/// runs: docs/PERFORMANCE.md). A backward run has no integrator: a step
+/// given to one is refused, not ignored.
 pub fn drive_with_fixed_step(
     spec: &VehicleSpec,
     drive_cycle: &DriveCycle,
@@ -97,12 +97,16 @@ pub fn drive_with_fixed_step(
     fixed_step_s: Option<f64>,
     progress: Option<std::sync::Arc<crate::solver::RunProgress>>,
 ) -> Result<DriveOutcome> {
-    let solver = match fixed_step_s {
-        Some(step_s) => {
-            crate::validate::Section::new("").within("fixed_step_s", step_s, 1e-6, 1.0)?;
+    let top = crate::validate::Section::new("");
+    let solver = match (fixed_step_s, mode) {
+        (Some(step_s), RunMode::Backward) => {
+            return Err(top.fail("fixed_step_s", step_s, "applies to forward runs: a backward run has no integrator"));
+        }
+        (Some(step_s), RunMode::Forward(_)) => {
+            top.within("fixed_step_s", step_s, 1e-6, 1.0)?;
             SolverSpec::RungeKutta4 { step_s, max_steps: crate::solver::DEFAULT_MAX_STEPS }
         }
-        None => SolverSpec::default(),
+        (None, _) => SolverSpec::default(),
     };
     let vehicle = Vehicle::from_spec(spec)?;
     let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();
