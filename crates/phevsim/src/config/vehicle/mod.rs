@@ -275,6 +275,15 @@ mod tests {
         BUILTINS[0].1
     }
 
+    /// The stock spec with `from` replaced by `to` is refused with an error
+    /// that contains `message`.
+    fn assert_edit_refused(from: &str, to: &str, message: &str) {
+        let text = stock_text();
+        assert!(text.contains(from), "{from}");
+        let error = VehicleSpec::from_toml("v.toml", &text.replace(from, to)).unwrap_err().to_string();
+        assert!(error.contains(message), "{error}");
+    }
+
     #[test]
     fn builtins_load_and_validate() {
         for name in builtin_names() {
@@ -342,10 +351,7 @@ mod tests {
                 "tires.wheel_inertia_kgm2 = 0.000000001: must be within [0.1, 50]",
             ),
         ] {
-            let text = stock_text();
-            assert!(text.contains(from), "{from}");
-            let message = VehicleSpec::from_toml("v.toml", &text.replace(from, to)).unwrap_err().to_string();
-            assert!(message.contains(key), "{message}");
+            assert_edit_refused(from, to, key);
         }
     }
 
@@ -378,10 +384,7 @@ mod tests {
                 "torque_converter.pump_torque_fractions = 2 values: must have one value per speed ratio (10)",
             ),
         ] {
-            let text = stock_text();
-            assert!(text.contains(from), "{from}");
-            let error = VehicleSpec::from_toml("v.toml", &text.replace(from, to)).unwrap_err().to_string();
-            assert!(error.contains(message), "{error}");
+            assert_edit_refused(from, to, message);
         }
     }
 
