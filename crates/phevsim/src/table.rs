@@ -12,7 +12,7 @@ pub struct Table1 {
 impl Table1 {
     pub fn lookup(&self, x: f64) -> f64 {
         let (i, s) = locate(&self.x, x);
-        (1.0 - s) * self.y[i] + s * self.y[i + 1]
+        self.interpolate(i, s)
     }
 
     /// [`Self::lookup`], trying the cell `cell` (nodes `cell` and
@@ -22,11 +22,15 @@ impl Table1 {
     pub fn lookup_in_cell(&self, cell: usize, x: f64) -> f64 {
         match (self.x.get(cell), self.x.get(cell + 1)) {
             (Some(&low), Some(&high)) if low <= x && x <= high => {
-                let s = (x - low) / (high - low);
-                (1.0 - s) * self.y[cell] + s * self.y[cell + 1]
+                self.interpolate(cell, fraction_across(&self.x, cell, x))
             }
             _ => self.lookup(x),
         }
+    }
+
+    /// The value the fraction `s` of the way across cell `i`.
+    fn interpolate(&self, i: usize, s: f64) -> f64 {
+        (1.0 - s) * self.y[i] + s * self.y[i + 1]
     }
 }
 
@@ -50,7 +54,12 @@ fn locate(axis: &[f64], value: f64) -> (usize, f64) {
     }
     let upper = axis.partition_point(|node| *node <= value).min(last);
     let lower = upper - 1;
-    (lower, (value - axis[lower]) / (axis[upper] - axis[lower]))
+    (lower, fraction_across(axis, lower, value))
+}
+
+/// How far `value` lies across the cell from `axis[lower]` to the next node.
+fn fraction_across(axis: &[f64], lower: usize, value: f64) -> f64 {
+    (value - axis[lower]) / (axis[lower + 1] - axis[lower])
 }
 
 impl Table2 {
