@@ -47,13 +47,13 @@ impl BatteryParams {
 
     /// Pack resistance for a current of this sign, Ω.
     pub fn resistance_ohm(&self, soc: f64, current_a: f64) -> f64 {
-        let table = if current_a >= 0.0 { &self.discharge_resistance_ohm } else { &self.charge_resistance_ohm };
+        let table = if discharging(current_a) { &self.discharge_resistance_ohm } else { &self.charge_resistance_ohm };
         self.cells_in_series * table.lookup(soc)
     }
 
     /// Terminal voltage at a current (eq. 2.4), V.
     pub fn terminal_voltage_v(&self, soc: f64, current_a: f64) -> f64 {
-        self.open_circuit_voltage_v(soc) - self.resistance_ohm(soc, current_a) * current_a
+        terminal_voltage_v(self.open_circuit_voltage_v(soc), self.resistance_ohm(soc, current_a), current_a)
     }
 
     /// The current that delivers `power_w` at the terminals (negative
@@ -101,7 +101,7 @@ pub struct PackCircuit {
 impl PackCircuit {
     /// The resistance for a current of this sign, Ω.
     pub fn resistance_ohm(&self, current_a: f64) -> f64 {
-        if current_a >= 0.0 {
+        if discharging(current_a) {
             self.discharge_resistance_ohm
         } else {
             self.charge_resistance_ohm
@@ -110,8 +110,19 @@ impl PackCircuit {
 
     /// The terminal power at a current, W (negative charging).
     pub fn terminal_power_w(&self, current_a: f64) -> f64 {
-        (self.open_circuit_voltage_v - self.resistance_ohm(current_a) * current_a) * current_a
+        terminal_voltage_v(self.open_circuit_voltage_v, self.resistance_ohm(current_a), current_a) * current_a
     }
+}
+
+/// Whether a current discharges the pack, so that the discharge
+/// resistance applies (zero counts as discharging).
+fn discharging(current_a: f64) -> bool {
+    current_a >= 0.0
+}
+
+/// Eq. 2.4: U = U_oc − R·I, V.
+fn terminal_voltage_v(open_circuit_voltage_v: f64, resistance_ohm: f64, current_a: f64) -> f64 {
+    open_circuit_voltage_v - resistance_ohm * current_a
 }
 
 #[cfg(test)]
