@@ -43,21 +43,32 @@ impl ShiftSchedule {
 
     /// v_up from `gear` to `gear` + 1 at `throttle`, m/s.
     pub fn upshift_speed_mps(&self, gear: usize, throttle: f64) -> f64 {
+        self.upshift_speed_at_share_mps(gear, self.full_throttle_share(throttle))
+    }
+
+    /// s: how far `throttle` moves the up-shift speeds from the light- to the
+    /// full-throttle schedule, the same for every gear.
+    fn full_throttle_share(&self, throttle: f64) -> f64 {
+        let limit = self.light_throttle_limit_fraction;
+        ((throttle.clamp(0.0, 1.0) - limit) / (1.0 - limit)).max(0.0)
+    }
+
+    fn upshift_speed_at_share_mps(&self, gear: usize, share: f64) -> f64 {
         let index = gear - 1;
         let (light, full) = (self.upshift_light_throttle_mps[index], self.upshift_full_throttle_mps[index]);
-        let limit = self.light_throttle_limit_fraction;
-        let share = ((throttle.clamp(0.0, 1.0) - limit) / (1.0 - limit)).max(0.0);
         light + share * (full - light)
     }
 
     /// The gear the schedule asks for at this speed and throttle, from the
     /// current one, ignoring the hold time.
     pub fn scheduled_gear(&self, gear: usize, speed_mps: f64, throttle: f64) -> usize {
-        let mut gear = gear.clamp(1, self.gear_count());
-        while gear < self.gear_count() && speed_mps > self.upshift_speed_mps(gear, throttle) {
+        let share = self.full_throttle_share(throttle);
+        let gear_count = self.gear_count();
+        let mut gear = gear.clamp(1, gear_count);
+        while gear < gear_count && speed_mps > self.upshift_speed_at_share_mps(gear, share) {
             gear += 1;
         }
-        while gear > 1 && speed_mps < self.upshift_speed_mps(gear - 1, throttle) - self.downshift_hysteresis_mps {
+        while gear > 1 && speed_mps < self.upshift_speed_at_share_mps(gear - 1, share) - self.downshift_hysteresis_mps {
             gear -= 1;
         }
         gear

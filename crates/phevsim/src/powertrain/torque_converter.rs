@@ -21,7 +21,9 @@
 
 use crate::table::Table1;
 
-/// Validated torque-converter parameters.
+/// Validated torque-converter parameters, made by [`TorqueConverterParams::new`],
+/// which derives the backward solve's constants from them: change them only
+/// by making new ones.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorqueConverterParams {
     /// K₀, (rad/s)/√(N·m).
@@ -34,6 +36,24 @@ pub struct TorqueConverterParams {
     pub turbine_inertia_kgm2: f64,
     /// Lowest gear (1-based) in which the lock-up clutch engages; 0 never.
     pub lockup_min_gear: usize,
+    /// The λ table's cells from SR 0 up, the one the coupling point falls
+    /// inside split there.
+    pieces: Vec<Piece>,
+}
+
+/// What the backward solve needs of a stretch of SR within one cell of the
+/// λ table, on one side of the coupling point, worked out once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Piece {
+    lower_speed_ratio: f64,
+    upper_speed_ratio: f64,
+    /// TR·λ/(K₀·SR)² at the lower end, (N·m)/(rad/s)²: times ω_t², the
+    /// turbine torque there (infinite at SR 0).
+    lower_delivery: f64,
+    /// The λ table's cell.
+    cell: usize,
+    /// The stretch's λ and TR lines, where both are straight across it.
+    segment: Option<LinearSegment>,
 }
 
 /// Pump and turbine torques at one operating point, N·m.
@@ -48,6 +68,58 @@ fn polynomial(coefficients: &[f64; 5], x: f64) -> f64 {
 }
 
 impl TorqueConverterParams {
+    /// From validated values (λ from 1 at SR 0 to 0 at SR 1, non-increasing;
+    /// TR's coefficients from the constant term up).
+    pub fn new(
+        stall_capacity_factor: f64,
+        pump_torque_fraction: Table1,
+        torque_ratio_coefficients: [f64; 5],
+        coupling_speed_ratio: f64,
+        impeller_inertia_kgm2: f64,
+        turbine_inertia_kgm2: f64,
+        lockup_min_gear: usize,
+    ) -> Self {
+        let mut params = TorqueConverterParams {
+            stall_capacity_factor,
+            pump_torque_fraction,
+            torque_ratio_coefficients,
+            coupling_speed_ratio,
+            impeller_inertia_kgm2,
+            turbine_inertia_kgm2,
+            lockup_min_gear,
+            pieces: Vec::new(),
+        };
+        let ratios = &params.pump_torque_fraction.x;
+        let coupling = params.coupling_speed_ratio;
+        let mut pieces = Vec::with_capacity(ratios.len());
+        for cell in 0..ratios.len().saturating_sub(1) {
+            let (low, high) = (ratios[cell], ratios[cell + 1]);
+            let ends: &[f64] = if low < coupling && coupling < high { &[low, coupling, high] } else { &[low, high] };
+            for pair in ends.windows(2) {
+                pieces.push(params.piece(cell, pair[0], pair[1]));
+            }
+        }
+        params.pieces = pieces;
+        params
+    }
+
+    /// The stretch [`lower`, `upper`] of SR within the λ table's `cell`.
+    fn piece(&self, cell: usize, lower: f64, upper: f64) -> Piece {
+        let lower_delivery = if lower > 0.0 {
+            self.torque_ratio(lower) * self.pump_torque_fraction.lookup_in_cell(cell, lower)
+                / (self.stall_capacity_factor * lower).powi(2)
+        } else {
+            f64::INFINITY
+        };
+        Piece {
+            lower_speed_ratio: lower,
+            upper_speed_ratio: upper,
+            lower_delivery,
+            cell,
+            segment: self.linear_segment(cell, lower, upper),
+        }
+    }
+
     /// K(SR) = K₀/√λ(SR), (rad/s)/√(N·m), SR clamped to [0, 1]; infinite at 1.
     pub fn capacity_factor(&self, speed_ratio: f64) -> f64 {
         self.stall_capacity_factor / self.pump_torque_fraction.lookup(speed_ratio.clamp(0.0, 1.0)).sqrt()
@@ -111,78 +183,74 @@ impl TorqueConverterParams {
     ) -> Option<(f64, ConverterTorques)> {
         let turbine = turbine_radps.max(0.0);
         let at = |pump: f64| self.torques(pump, turbine);
-        let coupled = at(turbine);
-        if turbine_nm <= coupled.turbine_nm {
-            return Some((turbine, coupled));
+        // Coupled (SR 1) the turbine delivers nothing, λ(1) being 0.
+        if turbine_nm <= 0.0 {
+            return Some((turbine, at(turbine)));
         }
-        if at(max_pump_radps).turbine_nm < turbine_nm {
+        let reachable = || at(max_pump_radps).turbine_nm >= turbine_nm;
+        let table = &self.pump_torque_fraction;
+        let Some(bracket) = self.bracket(turbine, turbine_nm) else {
+            if !reachable() {
+                return None;
+            }
+            let excess = |pump: f64| at(pump).turbine_nm - turbine_nm;
+            let width = 1e-13 * max_pump_radps;
+            let (_, high) = crate::root::illinois(
+                excess,
+                (turbine, excess(turbine)),
+                (max_pump_radps, excess(max_pump_radps)),
+                width,
+            );
+            return Some((high, at(high)));
+        };
+        // The answer is in the bracket's cell of the λ table: look there.
+        let cell = bracket.piece.cell;
+        let in_cell = |pump: f64| self.torques_by(pump, turbine, |speed_ratio| table.lookup_in_cell(cell, speed_ratio));
+        // The torque rises with the pump speed: the bracket's answer is past
+        // the largest only if the largest falls short.
+        if bracket.high_pump_radps > max_pump_radps && !reachable() {
             return None;
         }
-        let bracket = self.node_bracket(turbine, turbine_nm);
-        let closed_form = bracket.and_then(|bracket| {
-            let speed_ratio = bracket.segment?.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor)?;
+        let (low, high) = (bracket.low_pump_radps.max(turbine), bracket.high_pump_radps.min(max_pump_radps));
+        let closed_form = bracket.piece.segment.and_then(|segment| {
+            let speed_ratio = segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor)?;
             // Held to the bracket by min and max, which, unlike clamp,
             // cannot panic on a bracket that rounding has closed.
-            Some((turbine / speed_ratio).min(bracket.high_pump_radps.min(max_pump_radps)).max(bracket.low_pump_radps))
+            Some((turbine / speed_ratio).min(high).max(bracket.low_pump_radps))
         });
         if let Some(pump) = closed_form {
-            return Some((pump, at(pump)));
+            return Some((pump, in_cell(pump)));
         }
-        let (low, high, cell) = match bracket {
-            Some(bracket) => {
-                (bracket.low_pump_radps.max(turbine), bracket.high_pump_radps.min(max_pump_radps), bracket.cell)
-            }
-            None => (turbine, max_pump_radps, 0),
-        };
-        // The iterates stay in the bracket's cell of the λ table: look there first.
-        let table = &self.pump_torque_fraction;
-        let in_cell = |pump: f64| self.torques_by(pump, turbine, |speed_ratio| table.lookup_in_cell(cell, speed_ratio));
         let excess = |pump: f64| in_cell(pump).turbine_nm - turbine_nm;
         let width = 1e-13 * high;
         let (_, high) = crate::root::illinois(excess, (low, excess(low)), (high, excess(high)), width);
         Some((high, in_cell(high)))
     }
 
-    /// The two neighbouring nodes of the λ table between which the turbine,
-    /// at `turbine_radps` > 0, delivers `turbine_nm`, as pump speeds
-    /// ω_t/SR; `None` at a standing turbine. Scans from SR 1 down, where
-    /// cruising finds its answer first.
-    fn node_bracket(&self, turbine_radps: f64, turbine_nm: f64) -> Option<NodeBracket> {
+    /// The piece of the λ table across which the turbine, at
+    /// `turbine_radps` > 0, delivers `turbine_nm`, as pump speeds ω_t/SR;
+    /// `None` at a standing turbine. Scans from SR 1 down, where cruising
+    /// finds its answer first.
+    fn bracket(&self, turbine_radps: f64, turbine_nm: f64) -> Option<PumpBracket> {
         if turbine_radps <= 0.0 {
             return None;
         }
-        let (ratios, fractions) = (&self.pump_torque_fraction.x, &self.pump_torque_fraction.y);
-        let stall = self.stall_capacity_factor;
-        for node in (0..ratios.len() - 1).rev() {
-            let speed_ratio = ratios[node];
-            let delivered = if speed_ratio > 0.0 {
-                self.torque_ratio(speed_ratio) * fractions[node] * (turbine_radps / (stall * speed_ratio)).powi(2)
-            } else {
-                f64::INFINITY
-            };
-            if delivered >= turbine_nm {
-                let next = node + 1;
-                let high_pump_radps = if speed_ratio > 0.0 { turbine_radps / speed_ratio } else { f64::INFINITY };
-                return Some(NodeBracket {
-                    low_pump_radps: turbine_radps / ratios[next],
-                    high_pump_radps,
-                    cell: node,
-                    segment: self.linear_segment(node),
-                });
-            }
-        }
-        None
+        let turbine_squared = turbine_radps * turbine_radps;
+        let piece = *self.pieces.iter().rev().find(|piece| piece.lower_delivery * turbine_squared >= turbine_nm)?;
+        let lower = piece.lower_speed_ratio;
+        let high_pump_radps = if lower > 0.0 { turbine_radps / lower } else { f64::INFINITY };
+        Some(PumpBracket { low_pump_radps: turbine_radps / piece.upper_speed_ratio, high_pump_radps, piece })
     }
 
-    /// The λ table's cell `node` as a [`LinearSegment`], where TR is linear
-    /// across it: 1 from the coupling point up; below, a polynomial of first
-    /// degree that stays at or above 1 to the cell's upper node, itself at
-    /// or below the coupling point (else the cell's TR has a kink).
-    fn linear_segment(&self, node: usize) -> Option<LinearSegment> {
+    /// The stretch [`low`, `high`] of the λ table's `cell` as a
+    /// [`LinearSegment`], where TR is linear across it: 1 from the coupling
+    /// point up; below, a polynomial of first degree that stays at or above
+    /// 1 to `high`, itself at or below the coupling point (else TR has a
+    /// kink there).
+    fn linear_segment(&self, cell: usize, low: f64, high: f64) -> Option<LinearSegment> {
         let (ratios, fractions) = (&self.pump_torque_fraction.x, &self.pump_torque_fraction.y);
-        let (low, high) = (ratios[node], ratios[node + 1]);
-        let slope = (fractions[node + 1] - fractions[node]) / (high - low);
-        let intercept = fractions[node] - slope * low;
+        let slope = (fractions[cell + 1] - fractions[cell]) / (ratios[cell + 1] - ratios[cell]);
+        let intercept = fractions[cell] - slope * ratios[cell];
         let [constant, linear, rest @ ..] = self.torque_ratio_coefficients;
         let torque_ratio = if low >= self.coupling_speed_ratio {
             (1.0, 0.0)
@@ -199,20 +267,17 @@ impl TorqueConverterParams {
     }
 }
 
-/// Pump speeds at two neighbouring nodes of the λ table.
+/// Pump speeds at the two ends of a piece of the λ table.
 #[derive(Debug, Clone, Copy)]
-struct NodeBracket {
+struct PumpBracket {
     low_pump_radps: f64,
     high_pump_radps: f64,
-    /// The λ table's cell between the two nodes.
-    cell: usize,
-    /// The cell's λ and TR lines, where both are straight across it.
-    segment: Option<LinearSegment>,
+    piece: Piece,
 }
 
 /// One cell of the λ table where λ(SR) = intercept + slope·SR and
 /// TR(SR) = c₀ + c₁·SR (1 and 0 from the coupling point up).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct LinearSegment {
     intercept: f64,
     slope: f64,
@@ -222,10 +287,15 @@ struct LinearSegment {
 
 impl LinearSegment {
     /// The SR at which TR(SR)·λ(SR)·(ω_t/(K₀·SR))² = T_t: with
-    /// g = T_t·K₀²/ω_t², the positive root of
-    /// (c₁·slope − g)·SR² + (c₀·slope + c₁·intercept)·SR + c₀·intercept = 0,
-    /// in the form without cancellation. `None` where the quadratic has no
-    /// single positive root (the iteration then takes over).
+    /// g = T_t·K₀²/ω_t², the root in the piece of
+    /// h(SR) = (c₁·slope − g)·SR² + (c₀·slope + c₁·intercept)·SR + c₀·intercept,
+    /// in the form without cancellation. h falls across the piece, where
+    /// the delivered torque falls with SR, so the root there is the
+    /// quadratic's only positive root when its square term is negative, and
+    /// its smaller one when that term is positive (the piece lies before
+    /// the parabola's vertex; below the coupling point TR's negative slope
+    /// makes the term positive at light torque). `None` where neither
+    /// holds (the iteration then takes over).
     fn speed_ratio(&self, turbine_radps: f64, turbine_nm: f64, stall_capacity_factor: f64) -> Option<f64> {
         let g = turbine_nm * (stall_capacity_factor / turbine_radps).powi(2);
         let (constant_ratio, linear_ratio) = self.torque_ratio;
@@ -233,11 +303,17 @@ impl LinearSegment {
         let linear = constant_ratio * self.slope + linear_ratio * self.intercept;
         let constant = constant_ratio * self.intercept;
         let discriminant = linear * linear - 4.0 * quadratic * constant;
-        if !(quadratic < 0.0 && constant > 0.0 && discriminant.is_finite()) {
+        if !(constant > 0.0 && discriminant >= 0.0 && discriminant.is_finite()) {
             return None;
         }
         let root = discriminant.sqrt();
-        Some(if linear <= 0.0 { 2.0 * constant / (root - linear) } else { (-linear - root) / (2.0 * quadratic) })
+        if linear <= 0.0 && root - linear > 0.0 {
+            Some(2.0 * constant / (root - linear))
+        } else if quadratic < 0.0 {
+            Some((-linear - root) / (2.0 * quadratic))
+        } else {
+            None
+        }
     }
 }
 
@@ -350,24 +426,47 @@ mod tests {
     #[test]
     fn the_closed_form_below_coupling_is_the_iteration_s_root() {
         let linear = converter();
-        let mut curved = linear.clone();
-        curved.torque_ratio_coefficients[2] = 1e-300;
-        assert!(linear.linear_segment(3).is_some() && curved.linear_segment(3).is_none());
+        let mut coefficients = linear.torque_ratio_coefficients;
+        coefficients[2] = 1e-300;
+        let curved = TorqueConverterParams::new(
+            linear.stall_capacity_factor,
+            linear.pump_torque_fraction.clone(),
+            coefficients,
+            linear.coupling_speed_ratio,
+            linear.impeller_inertia_kgm2,
+            linear.turbine_inertia_kgm2,
+            linear.lockup_min_gear,
+        );
+        assert!(linear.pieces.iter().all(|piece| piece.segment.is_some()));
+        assert!(curved
+            .pieces
+            .iter()
+            .all(|piece| piece.segment.is_some() == (piece.lower_speed_ratio >= curved.coupling_speed_ratio)));
         let mut compared = 0;
-        for turbine in [20.0, 80.0, 150.0, 300.0] {
-            for torque in [60.0, 150.0, 250.0, 400.0, 550.0] {
+        // Light torques at speed put the root where TR's slope makes the
+        // quadratic's square term positive (its smaller root).
+        let mut light = 0;
+        for turbine in [20.0, 80.0, 150.0, 300.0, 450.0] {
+            for torque in [2.0, 5.0, 10.0, 20.0, 60.0, 150.0, 250.0, 400.0, 550.0] {
                 let (Some((closed, _)), Some((iterated, _))) = (
                     linear.pump_for_turbine_torque(turbine, torque, 700.0),
                     curved.pump_for_turbine_torque(turbine, torque, 700.0),
                 ) else {
                     continue;
                 };
-                if turbine / closed < linear.coupling_speed_ratio {
+                let speed_ratio = turbine / closed;
+                if speed_ratio < linear.coupling_speed_ratio {
                     compared += 1;
+                    let piece = linear.pieces.iter().rev().find(|piece| piece.lower_speed_ratio <= speed_ratio);
+                    let segment = piece.and_then(|piece| piece.segment).expect("a straight piece");
+                    let g = torque * (linear.stall_capacity_factor / turbine).powi(2);
+                    if segment.torque_ratio.1 * segment.slope - g > 0.0 {
+                        light += 1;
+                    }
                     assert_relative_eq!(closed, iterated, max_relative = 1e-11);
                 }
             }
         }
-        assert!(compared >= 10, "{compared} points below coupling");
+        assert!(compared >= 10 && light >= 2, "{compared} points below coupling, {light} of them light");
     }
 }

@@ -61,6 +61,17 @@ impl EngineDrive {
             * transmission.efficiency
     }
 
+    /// The backward run's pedal: `wheel_power_w` over the most any gear
+    /// could give at `speed_mps`, in [0, 1]; 0, without the full-load
+    /// search, when the wheels ask for no power.
+    pub fn pedal_fraction(&self, wheel_power_w: f64, speed_mps: f64) -> f64 {
+        if wheel_power_w > 0.0 {
+            (wheel_power_w / self.available_wheel_power_w(speed_mps)).min(1.0)
+        } else {
+            0.0
+        }
+    }
+
     /// The engine's point in `gear` for a wheel torque and speed, driving.
     pub fn driving(&self, gear: usize, wheel_nm: f64, speed_mps: f64, acceleration_mps2: f64) -> EngineOperatingPoint {
         let ratio = self.transmission.overall_ratio(gear);

@@ -60,7 +60,7 @@ pub(super) fn through_the_road(
         let motor_radps = motor.motor_speed_radps(wheel_radps);
         let range_nm = motor.torque_range_nm(motor_radps, &limits);
         let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, motor_radps, range_nm);
-        let pedal = (interval.wheel_power_w / engine.available_wheel_power_w(speed)).clamp(0.0, 1.0);
+        let pedal = engine.pedal_fraction(interval.wheel_power_w, speed);
         shift = engine.schedule.tick(shift, step, speed, pedal);
         let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
         let observation = HybridObservation {

@@ -49,18 +49,15 @@ pub fn engine(spec: &EngineSpec) -> EngineParams {
 /// From a spec that `VehicleSpec` validation has accepted (five torque-ratio
 /// coefficients, a pump-torque table from SR 0 to 1).
 pub fn torque_converter(spec: &TorqueConverterSpec) -> TorqueConverterParams {
-    TorqueConverterParams {
-        stall_capacity_factor: spec.stall_capacity_factor,
-        pump_torque_fraction: Table1 {
-            x: spec.pump_torque_speed_ratios.clone(),
-            y: spec.pump_torque_fractions.clone(),
-        },
-        torque_ratio_coefficients: five(&spec.torque_ratio_coefficients),
-        coupling_speed_ratio: spec.coupling_speed_ratio,
-        impeller_inertia_kgm2: spec.impeller_inertia_kgm2,
-        turbine_inertia_kgm2: spec.turbine_inertia_kgm2,
-        lockup_min_gear: spec.lockup_min_gear,
-    }
+    TorqueConverterParams::new(
+        spec.stall_capacity_factor,
+        Table1 { x: spec.pump_torque_speed_ratios.clone(), y: spec.pump_torque_fractions.clone() },
+        five(&spec.torque_ratio_coefficients),
+        spec.coupling_speed_ratio,
+        spec.impeller_inertia_kgm2,
+        spec.turbine_inertia_kgm2,
+        spec.lockup_min_gear,
+    )
 }
 
 pub fn transmission(spec: &TransmissionSpec) -> TransmissionParams {
