@@ -30,8 +30,38 @@ impl Table1 {
 
     /// The value the fraction `s` of the way across cell `i`.
     fn interpolate(&self, i: usize, s: f64) -> f64 {
-        (1.0 - s) * self.y[i] + s * self.y[i + 1]
+        interpolate(&self.y, i, s)
     }
+}
+
+/// Several tables on one axis: one search places `x` for all of them, and
+/// each value is bit for bit its own [`Table1::lookup`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SharedAxis {
+    pub x: Vec<f64>,
+}
+
+/// Where a value lies on a [`SharedAxis`]: its cell and the fraction across.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisPosition {
+    cell: usize,
+    fraction: f64,
+}
+
+impl SharedAxis {
+    pub fn position(&self, x: f64) -> AxisPosition {
+        let (cell, fraction) = locate(&self.x, x);
+        AxisPosition { cell, fraction }
+    }
+
+    /// The value of `y`, one per node of this axis, at `position`.
+    pub fn value(y: &[f64], position: AxisPosition) -> f64 {
+        interpolate(y, position.cell, position.fraction)
+    }
+}
+
+fn interpolate(y: &[f64], i: usize, s: f64) -> f64 {
+    (1.0 - s) * y[i] + s * y[i + 1]
 }
 
 /// z(x, y) on a grid, bilinear between nodes; `z[i][j]` is at (x_i, y_j).
@@ -97,6 +127,19 @@ mod tests {
         }
         assert_relative_eq!(table.lookup(10.0, 5.0), table.lookup(3.0, 2.0));
         assert_relative_eq!(table.lookup(-10.0, -5.0), table.lookup(0.0, -1.0));
+    }
+
+    #[test]
+    fn a_shared_axis_gives_each_table_s_own_lookup_to_the_bit() {
+        let axis = SharedAxis { x: vec![0.0, 0.1, 0.2, 0.3, 0.5, 1.0] };
+        let columns = [vec![3.0, 3.4, 3.55, 3.6, 3.7, 4.1], vec![0.004, 0.0031, 0.0027, 0.0025, 0.0024, 0.0022]];
+        for x in [-0.5, 0.0, 0.05, 0.1, 0.2999999, 0.3, 0.77, 1.0, 2.0] {
+            let position = axis.position(x);
+            for y in &columns {
+                let table = Table1 { x: axis.x.clone(), y: y.clone() };
+                assert_eq!(SharedAxis::value(y, position).to_bits(), table.lookup(x).to_bits(), "{x}");
+            }
+        }
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //! parameter. Signs: current and power positive discharging.
 
 use super::current_for_power_a;
-use crate::table::Table1;
+use crate::table::SharedAxis;
 
 /// Validated battery parameters, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,9 +28,17 @@ pub struct BatteryParams {
     pub temperature_k: f64,
     /// Per cell over SOC, at `temperature_k` (the spec's tables over
     /// temperature and SOC, sliced when the battery is built).
-    pub(crate) open_circuit_voltage_v: Table1,
-    pub(crate) discharge_resistance_ohm: Table1,
-    pub(crate) charge_resistance_ohm: Table1,
+    pub(crate) cell_tables: CellTables,
+}
+
+/// One cell's open-circuit voltage (V) and resistances (Ω), each a value
+/// per node of one SOC axis, so that one search serves all three.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CellTables {
+    pub soc: SharedAxis,
+    pub open_circuit_voltage_v: Vec<f64>,
+    pub discharge_resistance_ohm: Vec<f64>,
+    pub charge_resistance_ohm: Vec<f64>,
 }
 
 /// The battery's state.
@@ -42,13 +50,16 @@ pub struct BatteryState {
 impl BatteryParams {
     /// Pack open-circuit voltage U_oc(SOC), V.
     pub fn open_circuit_voltage_v(&self, soc: f64) -> f64 {
-        self.cells_in_series * self.open_circuit_voltage_v.lookup(soc)
+        let tables = &self.cell_tables;
+        self.cells_in_series * SharedAxis::value(&tables.open_circuit_voltage_v, tables.soc.position(soc))
     }
 
     /// Pack resistance for a current of this sign, Ω.
     pub fn resistance_ohm(&self, soc: f64, current_a: f64) -> f64 {
-        let table = if discharging(current_a) { &self.discharge_resistance_ohm } else { &self.charge_resistance_ohm };
-        self.cells_in_series * table.lookup(soc)
+        let tables = &self.cell_tables;
+        let values =
+            if discharging(current_a) { &tables.discharge_resistance_ohm } else { &tables.charge_resistance_ohm };
+        self.cells_in_series * SharedAxis::value(values, tables.soc.position(soc))
     }
 
     /// Terminal voltage at a current (eq. 2.4), V.
@@ -59,17 +70,19 @@ impl BatteryParams {
     /// The current that delivers `power_w` at the terminals (negative
     /// charging), A; `None` beyond what the pack can deliver.
     pub fn current_for_power_a(&self, soc: f64, power_w: f64) -> Option<f64> {
-        let voltage = self.open_circuit_voltage_v(soc);
-        current_for_power_a(voltage, self.resistance_ohm(soc, power_w), power_w)
+        self.circuit(soc).current_for_power_a(power_w)
     }
 
-    /// The pack's circuit at `soc`, each table looked up once, for a caller
-    /// that needs it at several currents.
+    /// The pack's circuit at `soc`, the SOC placed on the tables once, for
+    /// a caller that needs it at several currents.
     pub fn circuit(&self, soc: f64) -> PackCircuit {
+        let tables = &self.cell_tables;
+        let position = tables.soc.position(soc);
+        let pack = |values: &[f64]| self.cells_in_series * SharedAxis::value(values, position);
         PackCircuit {
-            open_circuit_voltage_v: self.open_circuit_voltage_v(soc),
-            discharge_resistance_ohm: self.resistance_ohm(soc, 1.0),
-            charge_resistance_ohm: self.resistance_ohm(soc, -1.0),
+            open_circuit_voltage_v: pack(&tables.open_circuit_voltage_v),
+            discharge_resistance_ohm: pack(&tables.discharge_resistance_ohm),
+            charge_resistance_ohm: pack(&tables.charge_resistance_ohm),
         }
     }
 
@@ -111,6 +124,12 @@ impl PackCircuit {
     /// The terminal power at a current, W (negative charging).
     pub fn terminal_power_w(&self, current_a: f64) -> f64 {
         terminal_voltage_v(self.open_circuit_voltage_v, self.resistance_ohm(current_a), current_a) * current_a
+    }
+
+    /// The current that delivers `power_w` at the terminals (negative
+    /// charging), A; `None` beyond what the pack can deliver.
+    pub fn current_for_power_a(&self, power_w: f64) -> Option<f64> {
+        current_for_power_a(self.open_circuit_voltage_v, self.resistance_ohm(power_w), power_w)
     }
 }
 

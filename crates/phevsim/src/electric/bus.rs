@@ -221,10 +221,9 @@ impl BusParams {
         if battery_bus_w != 0.0 {
             // Within the limits the current always exists; the fallback is the
             // linear estimate for an edge the root-finder rounds away.
-            let current = self
-                .battery
-                .current_for_power_a(soc, battery_bus_w)
-                .unwrap_or(battery_bus_w / self.battery.open_circuit_voltage_v(soc));
+            let circuit = self.battery.circuit(soc);
+            let current =
+                circuit.current_for_power_a(battery_bus_w).unwrap_or(battery_bus_w / circuit.open_circuit_voltage_v);
             flow.battery_current_a = current;
             flow.battery_power_w = battery_bus_w;
         }
@@ -248,8 +247,9 @@ impl BusParams {
         let battery = &self.battery;
         let (soc, current) = (state.battery.soc, flow.battery_current_a);
         let soc_next = soc + battery.soc_rate_per_s(current) * interval_s;
-        let open_circuit = battery.open_circuit_voltage_v(soc);
-        let resistance_loss = battery.resistance_ohm(soc, current) * current * current * interval_s;
+        let circuit = battery.circuit(soc);
+        let open_circuit = circuit.open_circuit_voltage_v;
+        let resistance_loss = circuit.resistance_ohm(current) * current * current * interval_s;
         let stored_charge = -(soc_next - soc) * battery.capacity_c;
         accounts.battery_charge_c += current * interval_s;
         accounts.battery_internal_energy_j += open_circuit * current * interval_s;

@@ -161,9 +161,12 @@ impl TireParams {
     }
 
     /// Longitudinal slip stiffness dF_x/dκ at zero slip, N per unit slip.
+    /// It is B·C·D per percent of slip, which the load sets alone: the
+    /// road's friction scales D and so B the other way.
     pub fn longitudinal_stiffness_n(&self, load_n: f64) -> f64 {
-        let shape = self.longitudinal_shape(load_n.max(MIN_LOAD_N));
-        100.0 * shape.stiffness * shape.shape * shape.peak
+        let b = &self.longitudinal;
+        let fz = load_n.max(MIN_LOAD_N) / 1000.0;
+        100.0 * (b[3] * fz * fz + b[4] * fz) * (-b[5] * fz).exp()
     }
 
     /// Cornering stiffness −dF_y/dα at zero slip angle, N/rad.
@@ -335,6 +338,9 @@ mod tests {
             dry.cornering_stiffness_n_per_rad(load),
             max_relative = 1e-12
         );
+        // The stiffness is the wet curve's own slope at the origin too.
+        let wet_slope = (wet.pure_longitudinal_force_n(load, 1e-6) - wet.pure_longitudinal_force_n(load, -1e-6)) / 2e-6;
+        assert_relative_eq!(wet_slope, wet.longitudinal_stiffness_n(load), max_relative = 1e-4);
         let (_, dry_peak) = first_peak(|slip| dry.pure_longitudinal_force_n(load, slip), 1.0);
         let (_, wet_peak) = first_peak(|slip| wet.pure_longitudinal_force_n(load, slip), 1.0);
         assert_relative_eq!(wet_peak, 0.5 * dry_peak, max_relative = 0.01);

@@ -153,6 +153,10 @@ impl Vehicle {
     /// its load, static plus the transfer m·a·h/L (D33). It is what the
     /// backward run adds to a driven wheel's speed, ω = v·(1 + κ)/r.
     pub fn slip_ratio(&self, wheels: &DrivenWheels, force_n: f64, acceleration_mps2: f64) -> f64 {
+        // No force, no slip: coasting, braking on the friction brakes, at rest.
+        if force_n == 0.0 {
+            return 0.0;
+        }
         let chassis = &self.chassis;
         let wheelbase = chassis.cg_to_front_axle_m + chassis.cg_to_rear_axle_m;
         let weight = chassis.mass_kg * crate::units::GRAVITY_MPS2;
@@ -161,22 +165,22 @@ impl Vehicle {
         let rear = 0.5 * (weight * chassis.cg_to_front_axle_m / wheelbase + transfer);
         // Both corners of an axle carry the same load: one stiffness each,
         // for the axles that drive.
-        let axle_stiffness = |load_n: f64, shares: &[f64]| {
-            if shares.iter().any(|share| *share > 0.0) {
-                self.tire.longitudinal_stiffness_n(load_n.max(1.0))
-            } else {
-                0.0
+        let axle = |left: f64, right: f64, load_n: f64| {
+            if left <= 0.0 && right <= 0.0 {
+                return 0.0;
             }
+            let stiffness = self.tire.longitudinal_stiffness_n(load_n.max(1.0));
+            let corner = |share: f64| {
+                if share > 0.0 {
+                    share * (share * force_n / stiffness).clamp(-MAX_BACKWARD_SLIP, MAX_BACKWARD_SLIP)
+                } else {
+                    0.0
+                }
+            };
+            corner(left) + corner(right)
         };
-        let stiffness = [axle_stiffness(front, &wheels.share[..2]), axle_stiffness(rear, &wheels.share[2..])];
-        (0..4)
-            .filter(|corner| wheels.share[*corner] > 0.0)
-            .map(|corner| {
-                let stiffness = stiffness[corner / 2];
-                let slip = (wheels.share[corner] * force_n / stiffness).clamp(-MAX_BACKWARD_SLIP, MAX_BACKWARD_SLIP);
-                wheels.share[corner] * slip
-            })
-            .sum()
+        let [front_left, front_right, rear_left, rear_right] = wheels.share;
+        axle(front_left, front_right, front) + axle(rear_left, rear_right, rear)
     }
 
     /// This vehicle with a hybrid's supervisor in EV mode (itself

@@ -9,10 +9,11 @@ use crate::config::vehicle::{
 use crate::control::abs::Abs;
 use crate::control::driver::SpeedTracker;
 use crate::control::shift_logic::ShiftSchedule;
+use crate::electric::battery::CellTables;
 use crate::electric::{BatteryParams, DcDcParams, MotorParams, UltracapacitorParams};
 use crate::powertrain::engine::FuelModel;
 use crate::powertrain::{EngineParams, TorqueConverterParams, TransmissionParams};
-use crate::table::{Table1, Table2};
+use crate::table::{SharedAxis, Table1, Table2};
 use crate::units::radps_from_rpm;
 
 /// From a spec that `VehicleSpec` validation has accepted.
@@ -81,9 +82,11 @@ pub fn brake_params(spec: &BrakeSpec) -> BrakeParams {
 }
 
 pub fn battery(spec: &BatterySpec) -> BatteryParams {
+    // Each table sliced at the pack's temperature, on the spec's one SOC axis.
     let table = |values: &Vec<Vec<f64>>| {
         Table2 { x: spec.tables.temperature_k.clone(), y: spec.tables.soc.clone(), z: values.clone() }
             .at_x(spec.temperature_k)
+            .y
     };
     BatteryParams {
         capacity_c: spec.capacity_ah * 3600.0,
@@ -95,9 +98,12 @@ pub fn battery(spec: &BatterySpec) -> BatteryParams {
         soc_min: spec.soc_min,
         soc_max: spec.soc_max,
         temperature_k: spec.temperature_k,
-        open_circuit_voltage_v: table(&spec.tables.open_circuit_voltage_v),
-        discharge_resistance_ohm: table(&spec.tables.discharge_resistance_ohm),
-        charge_resistance_ohm: table(&spec.tables.charge_resistance_ohm),
+        cell_tables: CellTables {
+            soc: SharedAxis { x: spec.tables.soc.clone() },
+            open_circuit_voltage_v: table(&spec.tables.open_circuit_voltage_v),
+            discharge_resistance_ohm: table(&spec.tables.discharge_resistance_ohm),
+            charge_resistance_ohm: table(&spec.tables.charge_resistance_ohm),
+        },
     }
 }
 
