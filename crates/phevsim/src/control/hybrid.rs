@@ -127,7 +127,7 @@ impl HybridController {
     pub fn bsfc_ratio(&self, state: &HybridState, battery_soc: f64, ultracapacitor_soc: f64) -> f64 {
         let battery = if self.sustaining(state, battery_soc) { self.band_position(battery_soc) } else { battery_soc };
         let base = self.battery_weight * battery + self.ultracapacitor_weight * ultracapacitor_soc;
-        base.max(1e-3).powf(self.shape_exponent)
+        power(base.max(1e-3), self.shape_exponent)
     }
 
     /// The battery's place in the sustaining band, 0 at its foot, 1 at its top.
@@ -199,9 +199,35 @@ impl HybridController {
     }
 }
 
+/// x^e for x > 0: by a product of powers and a square root where e is a
+/// multiple of ½ within ±16, as eq. 6.2's shape exponents are (−1.5 here),
+/// and `powf` otherwise; powf was 4 % of a hybrid's backward run.
+fn power(x: f64, exponent: f64) -> f64 {
+    let twice = 2.0 * exponent;
+    if twice != twice.round() || twice.abs() > 32.0 {
+        return x.powf(exponent);
+    }
+    // As an integer (|2e| ≤ 32, whole); the floor's power times √x for the half.
+    let whole = exponent.floor() as i32;
+    if exponent == f64::from(whole) {
+        x.powi(whole)
+    } else {
+        x.sqrt() * x.powi(whole)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_half_integer_power_is_powf_s() {
+        for exponent in [-3.5, -1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5, 2.0, 4.5, -0.3, 0.7] {
+            for x in [1e-3, 0.05, 0.3, 0.77, 1.0, 1.9] {
+                assert_relative_eq!(power(x, exponent), x.powf(exponent), max_relative = 1e-14);
+            }
+        }
+    }
     use approx::assert_relative_eq;
 
     fn controller(mode: OperatingMode) -> HybridController {

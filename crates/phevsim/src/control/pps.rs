@@ -184,8 +184,14 @@ impl PpsController {
     ) -> (PowerPlan, BusFlow, PpsLevels) {
         let demand = observation.demand_w;
         let plan = self.plan(physical, levels, observation);
-        let flow =
-            bus.flow(state, demand, plan.battery_w, plan.ultracapacitor_w, (plan.resistor_w, plan.unmet_w), interval_s);
+        let flow = bus.flow(
+            (state, physical),
+            demand,
+            plan.battery_w,
+            plan.ultracapacitor_w,
+            (plan.resistor_w, plan.unmet_w),
+            interval_s,
+        );
         (plan, flow, self.advance(levels, demand, interval_s))
     }
 
@@ -332,6 +338,12 @@ mod tests {
         battery_charge_w: 1.0e6,
         ultracapacitor_discharge_w: 1.0e6,
         ultracapacitor_charge_w: 1.0e6,
+        // No flow is found from these: the circuit is not read.
+        battery_circuit: crate::electric::PackCircuit {
+            open_circuit_voltage_v: 0.0,
+            discharge_resistance_ohm: 0.0,
+            charge_resistance_ohm: 0.0,
+        },
     };
 
     fn observe(battery_soc: f64, ultracapacitor_soc: f64, demand_w: f64) -> PpsObservation {

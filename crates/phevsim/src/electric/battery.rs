@@ -104,7 +104,7 @@ impl BatteryParams {
 
 /// The pack's equivalent circuit at one SOC (eq. 2.4): the same values as
 /// [`BatteryParams`]'s functions at that SOC.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PackCircuit {
     pub open_circuit_voltage_v: f64,
     pub discharge_resistance_ohm: f64,

@@ -19,7 +19,7 @@
 //! Signs: power and current positive discharging (out of a source, into
 //! the motor); a demand is positive when the motor draws.
 
-use super::{BatteryParams, BatteryState, DcDcParams, UltracapacitorParams, UltracapacitorState};
+use super::{BatteryParams, BatteryState, DcDcParams, PackCircuit, UltracapacitorParams, UltracapacitorState};
 
 /// The ultracapacitor and its converter.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,6 +62,8 @@ pub struct BusLimits {
     /// At the bus side of the converter.
     pub ultracapacitor_discharge_w: f64,
     pub ultracapacitor_charge_w: f64,
+    /// The pack's circuit at the state these were found at, for the flow.
+    pub battery_circuit: PackCircuit,
 }
 
 impl BusLimits {
@@ -83,6 +85,10 @@ pub struct BusFlow {
     pub battery_current_a: f64,
     /// At the battery's terminals, which are the bus.
     pub battery_power_w: f64,
+    /// The pack's open-circuit voltage, V, and its resistance for the
+    /// current's sign, Ω, where it carries a current (0 where it does not).
+    pub battery_open_circuit_voltage_v: f64,
+    pub battery_resistance_ohm: f64,
     pub ultracapacitor_current_a: f64,
     /// At the ultracapacitor's terminals.
     pub ultracapacitor_power_w: f64,
@@ -150,7 +156,7 @@ impl BusParams {
         let battery = &self.battery;
         let soc = state.battery.soc;
         let circuit = battery.circuit(soc);
-        let mut limits = BusLimits::default();
+        let mut limits = BusLimits { battery_circuit: circuit, ..BusLimits::default() };
         if soc > battery.soc_min {
             // The pack delivers at most V²/(4R); past that current the power falls.
             let resistance = circuit.discharge_resistance_ohm;
@@ -200,16 +206,17 @@ impl BusParams {
             let battery = (accepted - peaking).min(limits.battery_charge_w);
             (-battery, -peaking, accepted - peaking - battery, 0.0)
         };
-        self.flow(state, demand_w, battery_bus_w, peaking_bus_w, (resistor_w, unmet_w), interval_s)
+        self.flow((state, limits), demand_w, battery_bus_w, peaking_bus_w, (resistor_w, unmet_w), interval_s)
     }
 
     /// The currents and losses of a split chosen elsewhere (a PPS
     /// controller's): each source's bus-side power (positive out of it)
     /// and what goes to the resistor bank and is left unmet, W, each the
-    /// mean over the `interval_s` its currents are then held for.
+    /// mean over the `interval_s` its currents are then held for; `limits`
+    /// are this state's (their circuit is the pack's).
     pub fn flow(
         &self,
-        state: &BusState,
+        (state, limits): (&BusState, &BusLimits),
         demand_w: f64,
         battery_bus_w: f64,
         peaking_bus_w: f64,
@@ -217,15 +224,16 @@ impl BusParams {
         interval_s: f64,
     ) -> BusFlow {
         let mut flow = BusFlow { demand_w, resistor_power_w: resistor_w, unmet_power_w: unmet_w, ..BusFlow::default() };
-        let soc = state.battery.soc;
         if battery_bus_w != 0.0 {
             // Within the limits the current always exists; the fallback is the
             // linear estimate for an edge the root-finder rounds away.
-            let circuit = self.battery.circuit(soc);
+            let circuit = &limits.battery_circuit;
             let current =
                 circuit.current_for_power_a(battery_bus_w).unwrap_or(battery_bus_w / circuit.open_circuit_voltage_v);
             flow.battery_current_a = current;
             flow.battery_power_w = battery_bus_w;
+            flow.battery_open_circuit_voltage_v = circuit.open_circuit_voltage_v;
+            flow.battery_resistance_ohm = circuit.resistance_ohm(current);
         }
         if let (Some(peaking), Some(uc_state), true) = (&self.peaking, state.ultracapacitor, peaking_bus_w != 0.0) {
             let efficiency = peaking.converter.efficiency;
@@ -247,15 +255,17 @@ impl BusParams {
         let battery = &self.battery;
         let (soc, current) = (state.battery.soc, flow.battery_current_a);
         let soc_next = soc + battery.soc_rate_per_s(current) * interval_s;
-        let circuit = battery.circuit(soc);
-        let open_circuit = circuit.open_circuit_voltage_v;
-        let resistance_loss = circuit.resistance_ohm(current) * current * current * interval_s;
-        let stored_charge = -(soc_next - soc) * battery.capacity_c;
-        accounts.battery_charge_c += current * interval_s;
-        accounts.battery_internal_energy_j += open_circuit * current * interval_s;
-        accounts.battery_terminal_energy_j += flow.battery_power_w * interval_s;
-        accounts.battery_resistance_loss_j += resistance_loss;
-        accounts.battery_coulombic_loss_j += open_circuit * (stored_charge - current * interval_s);
+        // With no current every battery account would gain a zero.
+        if current != 0.0 {
+            let open_circuit = flow.battery_open_circuit_voltage_v;
+            let resistance_loss = flow.battery_resistance_ohm * current * current * interval_s;
+            let stored_charge = -(soc_next - soc) * battery.capacity_c;
+            accounts.battery_charge_c += current * interval_s;
+            accounts.battery_internal_energy_j += open_circuit * current * interval_s;
+            accounts.battery_terminal_energy_j += flow.battery_power_w * interval_s;
+            accounts.battery_resistance_loss_j += resistance_loss;
+            accounts.battery_coulombic_loss_j += open_circuit * (stored_charge - current * interval_s);
+        }
         let ultracapacitor = match (&self.peaking, state.ultracapacitor) {
             (Some(peaking), Some(uc_state)) => {
                 let uc = &peaking.ultracapacitor;
@@ -438,7 +448,7 @@ mod tests {
         };
         for power in [40_000.0, -40_000.0] {
             let mut accounts = BusAccounts::default();
-            let flow = bus.flow(&start, power, 0.0, power, (0.0, 0.0), 1.0);
+            let flow = bus.flow((&start, &bus.limits(&start, 1.0)), power, 0.0, power, (0.0, 0.0), 1.0);
             let next = bus.advance(&start, &flow, 1.0, &mut accounts);
             let stored_out =
                 uc.energy_j(&start.ultracapacitor.expect("uc")) - uc.energy_j(&next.ultracapacitor.expect("uc"));

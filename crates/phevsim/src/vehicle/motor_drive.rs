@@ -199,6 +199,12 @@ mod tests {
         battery_charge_w: 1.0e6,
         ultracapacitor_discharge_w: 0.0,
         ultracapacitor_charge_w: 0.0,
+        // No flow is found from these: the circuit is not read.
+        battery_circuit: crate::electric::PackCircuit {
+            open_circuit_voltage_v: 0.0,
+            discharge_resistance_ohm: 0.0,
+            charge_resistance_ohm: 0.0,
+        },
     };
 
     #[test]
