@@ -58,6 +58,24 @@ impl SharedAxis {
     pub fn value(y: &[f64], position: AxisPosition) -> f64 {
         interpolate(y, position.cell, position.fraction)
     }
+
+    /// ∫ y dx from `from` to `to` (negative backwards), exactly: y is
+    /// linear across each cell, so each cell's piece is a trapezoid, and
+    /// held at its end values beyond the axis, as lookups clamp it.
+    pub fn integral(&self, y: &[f64], from: f64, to: f64) -> f64 {
+        let (low, high, sign) = if from <= to { (from, to, 1.0) } else { (to, from, -1.0) };
+        let x = &self.x;
+        let last = x.len() - 1;
+        let at = |value: f64| Self::value(y, self.position(value));
+        let mut total = (x[0].min(high) - low).max(0.0) * y[0] + (high - x[last].max(low)).max(0.0) * y[last];
+        for cell in 0..last {
+            let (start, end) = (x[cell].max(low), x[cell + 1].min(high));
+            if start < end {
+                total += 0.5 * (end - start) * (at(start) + at(end));
+            }
+        }
+        sign * total
+    }
 }
 
 fn interpolate(y: &[f64], i: usize, s: f64) -> f64 {
@@ -140,6 +158,25 @@ mod tests {
                 assert_eq!(SharedAxis::value(y, position).to_bits(), table.lookup(x).to_bits(), "{x}");
             }
         }
+    }
+
+    #[test]
+    fn the_integral_on_an_axis_is_exact_for_the_piecewise_line() {
+        let axis = SharedAxis { x: vec![0.0, 0.1, 0.25, 0.6, 1.0] };
+        let y = [3.0, 3.5, 3.6, 3.8, 4.2];
+        let table = Table1 { x: axis.x.clone(), y: y.to_vec() };
+        // A fine midpoint sum of the lookups, beyond the axis at both ends.
+        let midpoint = |from: f64, to: f64| {
+            let steps = 200_000;
+            let step = (to - from) / f64::from(steps);
+            (0..steps).map(|i| table.lookup(from + (f64::from(i) + 0.5) * step) * step).sum::<f64>()
+        };
+        for (from, to) in [(0.0, 1.0), (0.05, 0.7), (0.3, 0.31), (-0.2, 1.3), (0.9, 0.2), (0.5, 0.5)] {
+            assert_relative_eq!(axis.integral(&y, from, to), midpoint(from, to), max_relative = 1e-9, epsilon = 1e-12);
+        }
+        // Over the axis: the trapezoids of the nodes.
+        let nodes = 0.05 * 6.5 + 0.075 * 7.1 + 0.175 * 7.4 + 0.2 * 8.0;
+        assert_relative_eq!(axis.integral(&y, 0.0, 1.0), nodes, max_relative = 1e-14);
     }
 
     #[test]

@@ -92,13 +92,13 @@ impl BatteryParams {
         -efficiency * current_a / self.capacity_c
     }
 
-    /// The pack's energy between two SOCs at open circuit, J: ∫U_oc dQ.
+    /// The pack's energy between two SOCs at open circuit, J: ∫U_oc dQ,
+    /// exactly on the piecewise-linear table (a 1000-step midpoint sum was
+    /// 3 % of a hybrid's backward run).
     pub fn energy_j(&self, soc_from: f64, soc_to: f64) -> f64 {
-        const STEPS: u32 = 1000;
-        let step = (soc_to - soc_from) / f64::from(STEPS);
-        (0..STEPS)
-            .map(|i| self.open_circuit_voltage_v(soc_from + (f64::from(i) + 0.5) * step) * step * self.capacity_c)
-            .sum()
+        let tables = &self.cell_tables;
+        let cell_integral = tables.soc.integral(&tables.open_circuit_voltage_v, soc_from, soc_to);
+        self.cells_in_series * cell_integral * self.capacity_c
     }
 }
 

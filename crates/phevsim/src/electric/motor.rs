@@ -112,11 +112,19 @@ impl MotorParams {
     /// P_dc ≤ target, within 10⁻¹² of the limit.
     pub fn torque_for_electrical_power_nm(&self, target_w: f64, speed_radps: f64, limit_nm: f64) -> f64 {
         let sign = if target_w >= 0.0 { 1.0 } else { -1.0 };
-        let excess = |magnitude: f64| sign * self.electrical_power_w(sign * magnitude, speed_radps) - target_w.abs();
-        let high_excess = excess(limit_nm);
+        let high_excess = sign * self.electrical_power_w(sign * limit_nm, speed_radps) - target_w.abs();
         if high_excess <= 0.0 {
             return sign * limit_nm;
         }
+        self.torque_short_of_limit_nm(target_w, speed_radps, limit_nm, high_excess)
+    }
+
+    /// [`Self::torque_for_electrical_power_nm`] where the limit is known to
+    /// overshoot: `high_excess` > 0 is how far, s·P_dc(s·limit) − |target|
+    /// with s the target's sign (the caller has P_dc at the limit already).
+    pub fn torque_short_of_limit_nm(&self, target_w: f64, speed_radps: f64, limit_nm: f64, high_excess: f64) -> f64 {
+        let sign = if target_w >= 0.0 { 1.0 } else { -1.0 };
+        let excess = |magnitude: f64| sign * self.electrical_power_w(sign * magnitude, speed_radps) - target_w.abs();
         if let Some(torque) = self.closed_form_torque_nm(target_w, speed_radps) {
             let magnitude = (sign * torque).clamp(0.0, limit_nm);
             // The feasible side of the root, as the bracket returns it.

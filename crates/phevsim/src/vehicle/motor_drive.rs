@@ -69,16 +69,20 @@ impl MotorDrive {
     pub fn torque_range_nm(&self, speed_radps: f64, bus: &BusLimits) -> (f64, f64) {
         let motor = &self.motor;
         let envelope = motor.max_torque_nm(speed_radps);
-        let drive = if motor.electrical_power_w(envelope, speed_radps) > bus.discharge_w() {
-            motor.torque_for_electrical_power_nm(bus.discharge_w(), speed_radps, envelope)
+        // Each solve starts from the power at the envelope found here.
+        let (discharge, charge) = (bus.discharge_w(), bus.charge_w());
+        let drawn_at_envelope = motor.electrical_power_w(envelope, speed_radps);
+        let drive = if drawn_at_envelope > discharge {
+            motor.torque_short_of_limit_nm(discharge, speed_radps, envelope, drawn_at_envelope - discharge.abs())
         } else {
             envelope
         };
         // Generating, P_dc ≥ −(what the storage accepts).
-        let brake = if motor.electrical_power_w(-envelope, speed_radps) < -bus.charge_w() {
-            motor.torque_for_electrical_power_nm(-bus.charge_w(), speed_radps, envelope)
-        } else {
-            -envelope
+        let fed_at_envelope = motor.electrical_power_w(-envelope, speed_radps);
+        let brake = match (fed_at_envelope < -charge, charge > 0.0) {
+            (false, _) => -envelope,
+            (true, true) => motor.torque_short_of_limit_nm(-charge, speed_radps, envelope, -fed_at_envelope - charge),
+            (true, false) => motor.torque_for_electrical_power_nm(-charge, speed_radps, envelope),
         };
         (brake.min(0.0), drive.max(0.0))
     }
