@@ -15,6 +15,9 @@ pub trait Record: Copy + Default {
     const COLUMNS: &'static [&'static str];
     /// The field values, in the order of [`Record::COLUMNS`].
     fn write_values(&self, out: &mut Vec<f64>);
+    /// Set once this type's columns have passed `History`'s name check,
+    /// so that a run does not check compile-time names again.
+    fn names_checked() -> &'static std::sync::OnceLock<()>;
 }
 
 /// Declares a record struct of `f64` fields and its [`Record`] table.
@@ -29,6 +32,10 @@ macro_rules! record {
             const COLUMNS: &'static [&'static str] = &[$(stringify!($field)),*];
             fn write_values(&self, out: &mut Vec<f64>) {
                 $(out.push(self.$field);)*
+            }
+            fn names_checked() -> &'static std::sync::OnceLock<()> {
+                static CHECKED: std::sync::OnceLock<()> = std::sync::OnceLock::new();
+                &CHECKED
             }
         }
     };
@@ -51,9 +58,13 @@ impl<R: Record> Recorder<R> {
     /// Room for a run of `duration_s` recorded every `output_interval_s`.
     /// `interval_key` names the option that set the interval, for errors.
     pub fn new(duration_s: f64, output_interval_s: f64, interval_key: &str) -> Result<Self> {
-        // The names are checked as History checks them.
-        let names: Vec<&str> = std::iter::once("time_s").chain(R::COLUMNS.iter().copied()).collect();
-        History::check_names(&names)?;
+        // The names are checked as History checks them, once per type.
+        if R::names_checked().get().is_none() {
+            let names: Vec<&str> = std::iter::once("time_s").chain(R::COLUMNS.iter().copied()).collect();
+            History::check_names(&names)?;
+            // Another thread may have set it first: either way, checked.
+            let _ = R::names_checked().set(());
+        }
         if !(output_interval_s.is_finite() && output_interval_s > 0.0) {
             return Err(Error::invalid(interval_key, output_interval_s, "must be > 0"));
         }

@@ -178,7 +178,7 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
     for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
         let speed = interval.mean_speed_mps;
         let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius } else { 0.0 };
-        let pedal = drive.pedal_fraction(interval.wheel_power_w, speed);
+        let pedal = drive.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
         shift = drive.schedule.tick(shift, interval.step_s, speed, pedal);
         // Driving, the engine's wheels turn faster than the road by their slip.
         let slip = vehicle.slip_ratio(&drive.wheels, wheel_nm.max(0.0) / radius, interval.acceleration_mps2);

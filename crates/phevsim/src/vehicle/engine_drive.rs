@@ -51,14 +51,40 @@ impl EngineDrive {
     pub fn available_wheel_power_w(&self, speed_mps: f64) -> f64 {
         let (engine, transmission) = (&self.engine, &self.transmission);
         let wheel_radps = speed_mps / self.rolling_radius_m;
-        (1..=transmission.gear_count())
-            .map(|gear| {
-                let engine_radps = (wheel_radps * transmission.overall_ratio(gear))
-                    .clamp(engine.idle_speed_radps, engine.redline_radps);
-                engine.full_load_torque_nm(engine_radps) * engine_radps
-            })
-            .fold(0.0, f64::max)
-            * transmission.efficiency
+        let mut best = 0.0_f64;
+        for gear in 1..=transmission.gear_count() {
+            best = best.max(Self::full_load_power_w(engine, wheel_radps * transmission.overall_ratio(gear)));
+        }
+        best * transmission.efficiency
+    }
+
+    /// The full-load power at the engine speed a gear gives, held within
+    /// idle and redline, W.
+    fn full_load_power_w(engine: &EngineParams, engine_radps: f64) -> f64 {
+        let engine_radps = engine_radps.clamp(engine.idle_speed_radps, engine.redline_radps);
+        engine.full_load_torque_nm(engine_radps) * engine_radps
+    }
+
+    /// The pedal as the shift schedule reads it in `gear`
+    /// (`ShiftSchedule::tick`): [`Self::pedal_fraction`] wherever it is
+    /// above the schedule's light-throttle limit θ₀. At or below θ₀ the
+    /// schedule's speeds do not depend on it, so where the power `gear`
+    /// alone could give shows the pedal to be at most θ₀, θ₀ is returned
+    /// without the search over every gear (most of a city cycle).
+    pub fn schedule_pedal_fraction(&self, wheel_power_w: f64, speed_mps: f64, gear: usize) -> f64 {
+        if wheel_power_w <= 0.0 {
+            return 0.0;
+        }
+        let (engine, transmission) = (&self.engine, &self.transmission);
+        let limit = self.schedule.light_throttle_limit_fraction;
+        let wheel_radps = speed_mps / self.rolling_radius_m;
+        let in_gear_w =
+            Self::full_load_power_w(engine, wheel_radps * transmission.overall_ratio(gear)) * transmission.efficiency;
+        if wheel_power_w <= limit * in_gear_w {
+            limit
+        } else {
+            self.pedal_fraction(wheel_power_w, speed_mps)
+        }
     }
 
     /// The backward run's pedal: `wheel_power_w` over the most any gear
@@ -136,5 +162,40 @@ impl EngineDrive {
     /// The throttle that gives the point's torque at its speed, in [0, 1].
     pub fn throttle_fraction(&self, point: &EngineOperatingPoint) -> f64 {
         self.engine.throttle_for_torque(point.engine_torque_nm, point.engine_speed_radps)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::control::shift_logic::ShiftState;
+    use crate::vehicle::{Powertrain, Vehicle};
+
+    /// The schedule's pedal, where it stops short of the search, leaves
+    /// every shift as the exact pedal makes it, and is exact where it does
+    /// not stop short.
+    #[test]
+    fn the_schedule_s_pedal_shifts_as_the_exact_pedal_does() {
+        let vehicle = Vehicle::builtin("pacifica-stock").expect("builds");
+        let Powertrain::Conventional { engine: drive } = &vehicle.powertrain else { panic!("conventional") };
+        let (mut short, mut exact) = (0, 0);
+        for gear in 1..=4 {
+            for speed in [0.5, 3.0, 8.0, 12.0, 17.0, 24.0, 31.0, 38.0] {
+                for power in [-5e3, 0.0, 2e3, 8e3, 20e3, 45e3, 80e3, 120e3, 160e3] {
+                    let full = drive.pedal_fraction(power, speed);
+                    let read = drive.schedule_pedal_fraction(power, speed, gear);
+                    let state = ShiftState { gear, time_in_gear_s: 10.0 };
+                    let (with_full, with_read) =
+                        (drive.schedule.tick(state, 1.0, speed, full), drive.schedule.tick(state, 1.0, speed, read));
+                    assert_eq!(with_full, with_read, "gear {gear}, {speed} m/s, {power} W: {full} against {read}");
+                    if read == full {
+                        exact += 1;
+                    } else {
+                        assert!(full <= read && read == drive.schedule.light_throttle_limit_fraction);
+                        short += 1;
+                    }
+                }
+            }
+        }
+        assert!(short > 20 && exact > 20, "{short} stopped short, {exact} exact");
     }
 }

@@ -60,7 +60,7 @@ pub(super) fn through_the_road(
         let motor_radps = motor.motor_speed_radps(wheel_radps);
         let range_nm = motor.torque_range_nm(motor_radps, &limits);
         let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, motor_radps, range_nm);
-        let pedal = engine.pedal_fraction(interval.wheel_power_w, speed);
+        let pedal = engine.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
         shift = engine.schedule.tick(shift, step, speed, pedal);
         let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
         let observation = HybridObservation {
