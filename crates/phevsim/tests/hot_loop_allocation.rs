@@ -129,9 +129,12 @@ fn cycle_runs_allocate_the_same_for_a_short_and_a_long_cycle() {
         progress: None,
     };
     for cycle in [&short, &udds] {
-        // Warm up whatever a first call sets up lazily.
+        // Warm up whatever a first call sets up lazily (each record type's
+        // column names are checked on its first run).
         run_backward(&stock, cycle, None).expect("runs");
     }
+    run_forward_cycle(&stock, &short, VehicleModel::Longitudinal, &options(&short), None).expect("runs");
+    drop(run_electric_range(&phev, &short, 1));
     for vehicle in [&stock, &phev] {
         let backward = [&short, &udds].map(|cycle| allocations_in(|| drop(run_backward(vehicle, cycle, None))));
         assert_eq!(backward[0], backward[1], "backward, {}: {backward:?}", vehicle.name);
