@@ -469,4 +469,37 @@ mod tests {
         }
         assert!(compared >= 10 && light >= 2, "{compared} points below coupling, {light} of them light");
     }
+    /// A coupling point inside a cell of the λ table splits it in two
+    /// pieces, each solved in closed form, on either side of it.
+    #[test]
+    fn a_coupling_point_inside_a_cell_splits_it_and_both_sides_solve() {
+        let stock = converter();
+        let coupling = 0.87;
+        let split = TorqueConverterParams::new(
+            stock.stall_capacity_factor,
+            stock.pump_torque_fraction.clone(),
+            [2.0, -1.0 / coupling, 0.0, 0.0, 0.0],
+            coupling,
+            stock.impeller_inertia_kgm2,
+            stock.turbine_inertia_kgm2,
+            stock.lockup_min_gear,
+        );
+        assert_eq!(split.pieces.len(), stock.pieces.len() + 1);
+        assert!(split.pieces.iter().all(|piece| piece.segment.is_some()));
+        let (mut below, mut above) = (0, 0);
+        for turbine in [100.0, 250.0, 400.0] {
+            for speed_ratio in [0.851, 0.86, 0.869, 0.871, 0.88, 0.899] {
+                let torque = split.torques(turbine / speed_ratio, turbine).turbine_nm;
+                let (pump, torques) = split.pump_for_turbine_torque(turbine, torque, 1000.0).expect("reachable");
+                assert_relative_eq!(pump, turbine / speed_ratio, max_relative = 1e-11);
+                assert_relative_eq!(torques.turbine_nm, torque, max_relative = 1e-11);
+                if speed_ratio < coupling {
+                    below += 1;
+                } else {
+                    above += 1;
+                }
+            }
+        }
+        assert!(below == 9 && above == 9);
+    }
 }
