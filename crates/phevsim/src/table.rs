@@ -49,6 +49,7 @@ pub struct AxisPosition {
 }
 
 impl SharedAxis {
+    /// Where `x` lies, held to the axis's ends.
     pub fn position(&self, x: f64) -> AxisPosition {
         let (cell, fraction) = locate(&self.x, x);
         AxisPosition { cell, fraction }

@@ -207,7 +207,7 @@ fn power(x: f64, exponent: f64) -> f64 {
     if twice != twice.round() || twice.abs() > 32.0 {
         return x.powf(exponent);
     }
-    // As an integer (|2e| ≤ 32, whole); the floor's power times √x for the half.
+    // The floor's power, times √x for a half.
     let whole = exponent.floor() as i32;
     if exponent == f64::from(whole) {
         x.powi(whole)
@@ -219,6 +219,7 @@ fn power(x: f64, exponent: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_relative_eq;
 
     #[test]
     fn the_half_integer_power_is_powf_s() {
@@ -228,7 +229,6 @@ mod tests {
             }
         }
     }
-    use approx::assert_relative_eq;
 
     fn controller(mode: OperatingMode) -> HybridController {
         HybridController {
