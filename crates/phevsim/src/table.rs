@@ -11,8 +11,7 @@ pub struct Table1 {
 
 impl Table1 {
     pub fn lookup(&self, x: f64) -> f64 {
-        let (i, s) = locate(&self.x, x);
-        self.interpolate(i, s)
+        interpolate_at(&self.x, &self.y, x)
     }
 
     /// [`Self::lookup`], trying the cell `cell` (nodes `cell` and
@@ -77,6 +76,14 @@ impl SharedAxis {
         }
         sign * total
     }
+}
+
+/// y at `value` on the strictly increasing nodes `x`, linear between them
+/// and held at the ends: [`Table1::lookup`] on borrowed slices (a recorded
+/// series, say).
+pub fn interpolate_at(x: &[f64], y: &[f64], value: f64) -> f64 {
+    let (i, s) = locate(x, value);
+    interpolate(y, i, s)
 }
 
 fn interpolate(y: &[f64], i: usize, s: f64) -> f64 {

@@ -187,36 +187,30 @@ impl TorqueConverterParams {
         if turbine_nm <= 0.0 {
             return Some((turbine, at(turbine)));
         }
+        // The torque rises with the pump speed: the answer is past the
+        // largest only if the largest falls short.
         let reachable = || at(max_pump_radps).turbine_nm >= turbine_nm;
-        let table = &self.pump_torque_fraction;
-        let Some(bracket) = self.bracket(turbine, turbine_nm) else {
-            if !reachable() {
-                return None;
+        // The answer's piece of the λ table; a standing turbine has none,
+        // and the iteration then searches from the turbine's speed up.
+        let (low, high, cell, segment) = match self.bracket(turbine, turbine_nm) {
+            Some(bracket) => {
+                if bracket.high_pump_radps > max_pump_radps && !reachable() {
+                    return None;
+                }
+                let piece = bracket.piece;
+                (bracket.low_pump_radps, bracket.high_pump_radps.min(max_pump_radps), piece.cell, piece.segment)
             }
-            let excess = |pump: f64| at(pump).turbine_nm - turbine_nm;
-            let width = 1e-13 * max_pump_radps;
-            let (_, high) = crate::root::illinois(
-                excess,
-                (turbine, excess(turbine)),
-                (max_pump_radps, excess(max_pump_radps)),
-                width,
-            );
-            return Some((high, at(high)));
+            None if reachable() => (turbine, max_pump_radps, 0, None),
+            None => return None,
         };
-        // The answer is in the bracket's cell of the λ table: look there.
-        let cell = bracket.piece.cell;
+        // Read λ in the piece's cell first (the searched lookup elsewhere).
+        let table = &self.pump_torque_fraction;
         let in_cell = |pump: f64| self.torques_by(pump, turbine, |speed_ratio| table.lookup_in_cell(cell, speed_ratio));
-        // The torque rises with the pump speed: the bracket's answer is past
-        // the largest only if the largest falls short.
-        if bracket.high_pump_radps > max_pump_radps && !reachable() {
-            return None;
-        }
-        let (low, high) = (bracket.low_pump_radps.max(turbine), bracket.high_pump_radps.min(max_pump_radps));
-        let closed_form = bracket.piece.segment.and_then(|segment| {
+        let closed_form = segment.and_then(|segment| {
             let speed_ratio = segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor)?;
             // Held to the bracket by min and max, which, unlike clamp,
             // cannot panic on a bracket that rounding has closed.
-            Some((turbine / speed_ratio).min(high).max(bracket.low_pump_radps))
+            Some((turbine / speed_ratio).min(high).max(low))
         });
         if let Some(pump) = closed_form {
             return Some((pump, in_cell(pump)));

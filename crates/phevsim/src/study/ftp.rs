@@ -37,11 +37,9 @@ pub(super) fn metrics(
             format!("must end before the cycle, which lasts {} s", end - start),
         ));
     }
-    let total = fuel_used_kg.last().copied().unwrap_or(0.0) - fuel_used_kg.first().copied().unwrap_or(0.0);
-    let upper = time_s.partition_point(|time| *time <= bag_end);
-    let (t0, t1) = (time_s[upper - 1], time_s[upper]);
-    let (f0, f1) = (fuel_used_kg[upper - 1], fuel_used_kg[upper]);
-    let in_bag = f0 + (f1 - f0) * (bag_end - t0) / (t1 - t0) - fuel_used_kg[0];
+    let first = fuel_used_kg.first().copied().unwrap_or(0.0);
+    let total = fuel_used_kg.last().copied().unwrap_or(0.0) - first;
+    let in_bag = crate::table::interpolate_at(time_s, fuel_used_kg, bag_end) - first;
     let share = if total > 0.0 { in_bag / total } else { 0.0 };
     let excess = COLD_START_TEST_WEIGHT * (spec.cold_to_hot_fuel_ratio - 1.0) * share;
     Ok(vec![
