@@ -28,7 +28,7 @@ use super::params::ChassisParams;
 use super::road_loads::{aero_drag_force_n, rolling_resistance_moment_nm};
 use super::state::{StateIndex as S, STATE_DIMENSION};
 use crate::solver::OdeSystem;
-use crate::tire::{low_speed_damping_force_n, slip_angle_state_rate, slip_ratio_rate, TireParams};
+use crate::tire::{low_speed_damping_force_n, slip_angle_state_rate, slip_ratio_rate, TireForces, TireParams};
 use crate::units::GRAVITY_MPS2;
 
 /// Which body model the plant integrates.
@@ -267,8 +267,12 @@ impl VehiclePlant {
         let (mut force_x, mut force_y, mut moment_z) = (0.0, 0.0, 0.0);
         let (mut slip_power, mut torque_power, mut road_power) = (0.0, 0.0, 0.0);
         // The front wheels steer together, the rear not at all: sin 0 and
-        // cos 0 are exactly 0 and 1.
-        let front_steer = steer.sin_cos();
+        // cos 0 are exactly 0 and 1, so that steering straight needs no call.
+        let front_steer = if steer == 0.0 { (steer, 1.0) } else { steer.sin_cos() };
+        // The tire's inputs and forces at the axle's left wheel: its right
+        // wheel, given the same (straight ahead, both alike), gets the same
+        // forces without evaluating the curve again.
+        let mut left_tire = ([u64::MAX; 3], TireForces::default());
         for wheel in 0..4 {
             let (x, y) = positions[wheel];
             let (sin, cos) = if wheel < 2 { front_steer } else { (0.0, 1.0) };
@@ -280,7 +284,15 @@ impl VehiclePlant {
             let slip_state = if lateral { state[S::SLIP_ANGLE_STATE + wheel] } else { 0.0 };
             // atan(±0) is ±0: rolling straight skips the call.
             let slip_angle = if slip_state == 0.0 { slip_state } else { slip_state.atan() };
-            let forces = tire.forces(loads[wheel], slip_ratio, slip_angle);
+            // Compared bit for bit, so that even a zero's sign is the same.
+            let inputs = [loads[wheel].to_bits(), slip_ratio.to_bits(), slip_angle.to_bits()];
+            let forces = if wheel % 2 == 1 && left_tire.0 == inputs {
+                left_tire.1
+            } else {
+                let forces = tire.forces(loads[wheel], slip_ratio, slip_angle);
+                left_tire = (inputs, forces);
+                forces
+            };
             let slip_velocity = omega * radius - along;
             let mode = state[S::BRAKE_MODE + wheel];
             // A wheel its brake holds cannot turn: the tread's spring then
@@ -552,6 +564,35 @@ mod tests {
             assert!(force.abs() <= peak * (1.0 + 1e-9), "wheel {wheel}: {force} N on {load} N (peak {peak} N)");
         }
         assert!(evaluation.longitudinal_force_n[0] > 1000.0, "the spinning wheel still pushes");
+    }
+
+    /// The right wheel of an axle takes the left's forces only when its
+    /// load, slip and slip angle are the same to the bit: each wheel's force
+    /// is the tire's own at its inputs, whether the two are alike (straight
+    /// ahead) or differ in the last bit of the slip.
+    #[test]
+    fn each_wheel_s_force_is_the_tire_s_at_its_own_inputs() {
+        let spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        let plant = VehiclePlant::new(build::chassis(&spec), build::tire(&spec).expect("tire"), VehicleModel::Ers);
+        let mut state = plant.initial_state(12.0);
+        for wheel in 0..4 {
+            state[S::SLIP_RATIO + wheel] = 0.02;
+        }
+        let mut rates = [0.0; STATE_DIMENSION];
+        let alike = plant.evaluate(&state, &mut rates);
+        assert_eq!(alike.longitudinal_force_n[0], alike.longitudinal_force_n[1]);
+        state[S::SLIP_RATIO + 1] = 0.02_f64.next_up();
+        state[S::SLIP_RATIO + 3] = -0.02;
+        let differ = plant.evaluate(&state, &mut rates);
+        assert_ne!(differ.longitudinal_force_n[0], differ.longitudinal_force_n[1]);
+        for evaluation in [alike, differ] {
+            for wheel in 0..4 {
+                let slip = if evaluation == alike { 0.02 } else { [0.02, 0.02_f64.next_up(), 0.02, -0.02][wheel] };
+                let own = plant.tire.forces(evaluation.load_n[wheel], slip, 0.0).longitudinal_n;
+                // The low-speed damping adds nothing on a wheel turning with its slip.
+                assert_eq!(evaluation.longitudinal_force_n[wheel].to_bits(), own.to_bits(), "wheel {wheel}");
+            }
+        }
     }
 
     /// A moving car, its wheels slipping a little, the rear left held by
