@@ -343,18 +343,30 @@ impl ConventionalDriveline {
         if self.state.locked && held_ratio.is_some() {
             engine_radps = input_radps;
         }
+        // Locked with the input held by a gear, the engine turns with the
+        // input, whose speed the tick does not move: every substep's midpoint
+        // is the same point, and the start's rates are not read.
+        let held_and_locked = self.state.locked && !matches!(self.state.phase, ShiftPhase::Inertia { .. });
+        let mut held_point = None;
         for _ in 0..SUBSTEPS {
             let at = |this: &Self, omega_e: f64, omega_in: f64| {
                 let omega_e = if this.state.locked { omega_in } else { omega_e };
                 this.evaluate(throttle, wheel, (omega_e, omega_in), engaging)
             };
-            let start = at(self, engine_radps, input_radps);
             let free_input = matches!(self.state.phase, ShiftPhase::Inertia { .. });
-            let middle_engine = (engine_radps + 0.5 * step * start.engine_rate_radps2).max(0.0);
-            let middle_input =
-                if free_input { (input_radps + 0.5 * step * start.input_rate_radps2).max(0.0) } else { input_radps };
-            let middle = at(self, middle_engine, middle_input);
-            let omega_e = if self.state.locked { middle_input } else { middle_engine };
+            let (middle, omega_e) = if held_and_locked {
+                (*held_point.get_or_insert_with(|| at(self, input_radps, input_radps)), input_radps)
+            } else {
+                let start = at(self, engine_radps, input_radps);
+                let middle_engine = (engine_radps + 0.5 * step * start.engine_rate_radps2).max(0.0);
+                let middle_input = if free_input {
+                    (input_radps + 0.5 * step * start.input_rate_radps2).max(0.0)
+                } else {
+                    input_radps
+                };
+                let omega_e = if self.state.locked { middle_input } else { middle_engine };
+                (at(self, middle_engine, middle_input), omega_e)
+            };
             energy.engine_work_j += middle.engine_nm * omega_e * step;
             energy.converter_loss_j += middle.converter_loss_w * step;
             energy.clutch_loss_j += middle.clutch_heat_w * step;
@@ -528,6 +540,30 @@ mod tests {
         let ratio = driveline.drive.transmission.overall_ratio(2);
         assert_relative_eq!(driveline.state.turbine_speed_radps, wheel * ratio, max_relative = 1e-9);
         assert!(driveline.state.energy.clutch_loss_j > 0.0);
+    }
+
+    /// Locked in a gear, the engine turns with the wheels: a tick's output
+    /// is the crankshaft's torque less the accessories' through the gear,
+    /// and its work is that torque at that speed over the whole tick.
+    #[test]
+    fn a_locked_tick_passes_the_crankshaft_s_torque_through_the_gear() {
+        let mut driveline = driveline();
+        let wheel = 20.0 / 0.432;
+        driveline.state.shift = ShiftState { gear: 4, time_in_gear_s: 10.0 };
+        driveline.state.locked = true;
+        let ratio = driveline.drive.transmission.overall_ratio(4);
+        driveline.state.engine.speed_radps = wheel * ratio;
+        let speed = wheel * ratio;
+        let output = driveline.tick(0.01, 0.3, wheel, 20.0);
+        let engine = &driveline.drive.engine;
+        let crank_nm = engine.torque_at_throttle_nm(0.3, speed);
+        let shaft_nm = crank_nm - engine.accessory_torque_nm(speed);
+        let efficiency = driveline.drive.transmission.efficiency;
+        assert_eq!(driveline.state.shift.gear, 4);
+        assert_eq!(driveline.state.engine.speed_radps, speed);
+        assert_relative_eq!(output.engine_torque_nm, crank_nm, max_relative = 1e-12);
+        assert_relative_eq!(output.wheel_torque_nm, shaft_nm * ratio * efficiency, max_relative = 1e-12);
+        assert_relative_eq!(driveline.state.energy.engine_work_j, crank_nm * speed * 0.01, max_relative = 1e-12);
     }
 
     #[test]
