@@ -74,18 +74,18 @@ pub struct Interval {
 
 /// The intervals of `cycle` under `road_load`, in time order.
 pub fn intervals<'a>(cycle: &'a DriveCycle, road_load: &'a RoadLoad) -> impl Iterator<Item = Interval> + 'a {
-    let time = cycle.time_s();
-    let speed = cycle.speed_mps();
-    let grade = cycle.grade_fraction();
-    (0..cycle.len() - 1).map(move |i| {
-        let step_s = time[i + 1] - time[i];
-        let mean_speed_mps = 0.5 * (speed[i] + speed[i + 1]);
-        let acceleration_mps2 = (speed[i + 1] - speed[i]) / step_s;
-        let mean_grade_fraction = 0.5 * (grade[i] + grade[i + 1]);
+    // Each sample beside the next, so that no index is checked.
+    let pairs = |values: &'a [f64]| values.iter().zip(values.iter().skip(1)).map(|(&start, &end)| (start, end));
+    let samples = pairs(cycle.time_s()).zip(pairs(cycle.speed_mps())).zip(pairs(cycle.grade_fraction()));
+    samples.map(move |((time, speed), grade)| {
+        let step_s = time.1 - time.0;
+        let mean_speed_mps = 0.5 * (speed.0 + speed.1);
+        let acceleration_mps2 = (speed.1 - speed.0) / step_s;
+        let mean_grade_fraction = 0.5 * (grade.0 + grade.1);
         Interval {
-            start_time_s: time[i],
+            start_time_s: time.0,
             step_s,
-            start_speed_mps: speed[i],
+            start_speed_mps: speed.0,
             mean_speed_mps,
             acceleration_mps2,
             mean_grade_fraction,

@@ -189,7 +189,7 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
             drive.not_driving(shift.gear, speed)
         };
         let engine = &drive.engine;
-        let fuel_rate = engine.fuel_rate_kg_per_s(point.engine_speed_radps, point.engine_torque_nm);
+        let fuel_rate = drive.fuel_rate_kg_per_s(&point);
         run.fuel_kg += fuel_rate * interval.step_s;
         if !point.met {
             run.unmet_time_s += interval.step_s;
@@ -219,7 +219,7 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
                 gear_index: point.gear as f64,
                 engine_speed_radps: point.engine_speed_radps,
                 engine_torque_nm: point.engine_torque_nm,
-                throttle_fraction: drive.throttle_fraction(&point),
+                throttle_fraction: point.throttle_fraction,
                 converter_speed_ratio: point.speed_ratio,
                 fuel_rate_kg_per_s: fuel_rate,
                 fuel_used_kg: run.fuel_kg,

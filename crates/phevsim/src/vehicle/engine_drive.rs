@@ -42,6 +42,10 @@ pub struct EngineOperatingPoint {
     pub met: bool,
     /// The accessories' power in the engine's torque, W (none while motored).
     pub accessory_w: f64,
+    /// The throttle that gives the torque at the speed, in [0, 1].
+    pub throttle_fraction: f64,
+    /// Turned by the wheels above the fuel cut-off speed: no fuel burns.
+    pub fuel_cut: bool,
 }
 
 impl EngineDrive {
@@ -124,13 +128,17 @@ impl EngineDrive {
         let accessory_nm = engine.accessory_torque_nm(pump_radps);
         let engine_nm = pump_nm + (engine.inertia_kgm2 + self.converter.impeller_inertia_kgm2) * spin_up + accessory_nm;
         let limit = engine.full_load_torque_nm(pump_radps);
+        let engine_torque_nm = engine_nm.min(limit);
         EngineOperatingPoint {
             gear,
             engine_speed_radps: pump_radps,
-            engine_torque_nm: engine_nm.min(limit),
+            engine_torque_nm,
             speed_ratio,
             met: engine_nm <= limit,
             accessory_w: accessory_nm * pump_radps,
+            // EngineParams::throttle_for_torque, with the full load in hand.
+            throttle_fraction: if limit > 0.0 { (engine_torque_nm / limit).clamp(0.0, 1.0) } else { 0.0 },
+            fuel_cut: false,
         }
     }
 
@@ -139,16 +147,18 @@ impl EngineDrive {
     pub fn not_driving(&self, gear: usize, speed_mps: f64) -> EngineOperatingPoint {
         let turbine_radps = speed_mps / self.rolling_radius_m * self.transmission.overall_ratio(gear);
         let idle = self.engine.idle_speed_radps;
-        let (engine_speed_radps, engine_torque_nm, accessory_w) =
-            if turbine_radps > radps_from_rpm(FUEL_CUT_OFF_SPEED_RPM) {
-                // Driven by the wheels: motored, no fuel; the wheels turn the
-                // accessories as they turn the friction (neither charged, D49).
-                (turbine_radps, -self.engine.friction_torque_nm(turbine_radps), 0.0)
-            } else {
-                let accessory_nm = self.engine.accessory_torque_nm(idle);
-                let pump_nm = self.converter.torques(idle, turbine_radps).pump_nm.max(0.0);
-                (idle, pump_nm + accessory_nm, accessory_nm * idle)
-            };
+        let fuel_cut = turbine_radps > radps_from_rpm(FUEL_CUT_OFF_SPEED_RPM);
+        let (engine_speed_radps, engine_torque_nm, accessory_w, throttle_fraction) = if fuel_cut {
+            // Driven by the wheels: motored, no fuel, the throttle closed; the
+            // wheels turn the accessories as they turn the friction (neither
+            // charged, D49).
+            (turbine_radps, -self.engine.friction_torque_nm(turbine_radps), 0.0, 0.0)
+        } else {
+            let accessory_nm = self.engine.accessory_torque_nm(idle);
+            let pump_nm = self.converter.torques(idle, turbine_radps).pump_nm.max(0.0);
+            let torque_nm = pump_nm + accessory_nm;
+            (idle, torque_nm, accessory_nm * idle, self.engine.throttle_for_torque(torque_nm, idle))
+        };
         EngineOperatingPoint {
             gear,
             engine_speed_radps,
@@ -156,12 +166,18 @@ impl EngineDrive {
             speed_ratio: (turbine_radps / engine_speed_radps).min(1.0),
             met: true,
             accessory_w,
+            throttle_fraction,
+            fuel_cut,
         }
     }
 
-    /// The throttle that gives the point's torque at its speed, in [0, 1].
-    pub fn throttle_fraction(&self, point: &EngineOperatingPoint) -> f64 {
-        self.engine.throttle_for_torque(point.engine_torque_nm, point.engine_speed_radps)
+    /// The fuel rate at the point, kg/s: the map's, none at fuel cut-off.
+    pub fn fuel_rate_kg_per_s(&self, point: &EngineOperatingPoint) -> f64 {
+        if point.fuel_cut {
+            0.0
+        } else {
+            self.engine.fuel_rate_kg_per_s(point.engine_speed_radps, point.engine_torque_nm)
+        }
     }
 }
 
@@ -169,6 +185,30 @@ impl EngineDrive {
 mod tests {
     use crate::control::shift_logic::ShiftState;
     use crate::vehicle::{Powertrain, Vehicle};
+
+    /// A point's throttle is the engine's for its torque at its speed, and
+    /// a point at fuel cut-off burns what the map gives a motored engine:
+    /// nothing.
+    #[test]
+    fn a_point_s_throttle_and_fuel_are_the_engine_s() {
+        let vehicle = Vehicle::builtin("pacifica-stock").expect("builds");
+        let Powertrain::Conventional { engine: drive } = &vehicle.powertrain else { panic!("conventional") };
+        let engine = &drive.engine;
+        let mut cut = 0;
+        for gear in 1..=4 {
+            for speed in [0.0, 0.5, 3.0, 12.0, 25.0, 38.0] {
+                let mut points = vec![drive.not_driving(gear, speed)];
+                points.extend([50.0, 400.0, 1500.0, 4000.0].map(|wheel_nm| drive.driving(gear, wheel_nm, speed, 0.3)));
+                for point in points {
+                    let (torque, radps) = (point.engine_torque_nm, point.engine_speed_radps);
+                    assert_eq!(point.throttle_fraction, engine.throttle_for_torque(torque, radps), "{point:?}");
+                    assert_eq!(drive.fuel_rate_kg_per_s(&point), engine.fuel_rate_kg_per_s(radps, torque), "{point:?}");
+                    cut += usize::from(point.fuel_cut);
+                }
+            }
+        }
+        assert!(cut >= 8, "{cut} points at fuel cut-off");
+    }
 
     /// The schedule's pedal, where it stops short of the search, leaves
     /// every shift as the exact pedal makes it, and is exact where it does

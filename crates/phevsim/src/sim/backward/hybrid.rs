@@ -93,8 +93,7 @@ pub(super) fn through_the_road(
             }
             (true, false) => Some(engine.not_driving(shift.gear, speed)),
         };
-        let fuel_rate = engine_point
-            .map_or(0.0, |point| engine.engine.fuel_rate_kg_per_s(point.engine_speed_radps, point.engine_torque_nm));
+        let fuel_rate = engine_point.map_or(0.0, |point| engine.fuel_rate_kg_per_s(&point));
         let start_fuel_kg = if command.started { controls.engine_start_fuel_kg } else { 0.0 };
         run.fuel_kg += fuel_rate * step + start_fuel_kg;
         run.energy.engine_loss_j += start_fuel_kg * engine.engine.lower_heating_value_j_per_kg;
@@ -152,7 +151,7 @@ pub(super) fn through_the_road(
                 gear_index: gear,
                 engine_speed_radps: engine_speed,
                 engine_torque_nm: engine_torque,
-                throttle_fraction: engine_point.map_or(0.0, |point| engine.throttle_fraction(&point)),
+                throttle_fraction: engine_point.map_or(0.0, |point| point.throttle_fraction),
                 converter_speed_ratio: engine_point.map_or(0.0, |point| point.speed_ratio),
                 fuel_rate_kg_per_s: fuel_rate,
                 fuel_used_kg: run.fuel_kg,
