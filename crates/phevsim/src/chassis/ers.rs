@@ -24,11 +24,12 @@
 //! axle lateral transfer (K_axle·φ + C_axle·p + m_s,axle·a_y·h_rc +
 //! m_u,axle·a_y·r)/t, with a_x, a_y lagged by a first-order filter.
 
+use super::corner::{corner, wheel_spin_rate_radps2, wheel_torque_power_w, Corner, CornerInputs};
 use super::params::ChassisParams;
-use super::road_loads::{aero_drag_force_n, rolling_resistance_moment_nm};
+use super::road_loads::aero_drag_force_n;
 use super::state::{StateIndex as S, STATE_DIMENSION};
 use crate::solver::OdeSystem;
-use crate::tire::{low_speed_damping_force_n, slip_angle_state_rate, slip_ratio_rate, TireForces, TireParams};
+use crate::tire::TireParams;
 use crate::units::GRAVITY_MPS2;
 
 /// Which body model the plant integrates.
@@ -251,7 +252,6 @@ impl VehiclePlant {
         let (state, rates) = (&state[..STATE_DIMENSION], &mut rates[..STATE_DIMENSION]);
         let c = &self.chassis;
         let tire = &self.tire;
-        let radius = c.rolling_radius_m;
         let lateral = self.model == VehicleModel::Ers;
         let (vx, vy, r) = if lateral {
             (state[S::SPEED_X], state[S::SPEED_Y], state[S::YAW_RATE])
@@ -260,8 +260,6 @@ impl VehiclePlant {
         };
         let loads = self.loads(state);
         let positions = c.corner_positions_m();
-        let wheel_mass_kg = c.wheel_inertia_kgm2 / (radius * radius);
-        let corner_mass_kg = 0.25 * c.mass_kg;
         let steer = if lateral { self.command.steer_angle_rad } else { 0.0 };
         let mut evaluation = Evaluation { load_n: loads, ..Evaluation::default() };
         let (mut force_x, mut force_y, mut moment_z) = (0.0, 0.0, 0.0);
@@ -269,95 +267,47 @@ impl VehiclePlant {
         // The front wheels steer together, the rear not at all: sin 0 and
         // cos 0 are exactly 0 and 1, so that steering straight needs no call.
         let front_steer = if steer == 0.0 { (steer, 1.0) } else { steer.sin_cos() };
-        // The tire's inputs and forces at the axle's left wheel: its right
-        // wheel, given the same (straight ahead, both alike), gets the same
-        // forces without evaluating the curve again.
-        let mut left_tire = ([u64::MAX; 3], TireForces::default());
+        // An axle's right wheel whose inputs are its left's to the bit
+        // (straight ahead, both alike) takes the left's corner as it is.
+        let mut left: Option<(CornerInputs, Corner)> = None;
         for wheel in 0..4 {
             let (x, y) = positions[wheel];
             let (sin, cos) = if wheel < 2 { front_steer } else { (0.0, 1.0) };
             let (contact_x, contact_y) = (vx - r * y, vy + r * x);
-            let along = contact_x * cos + contact_y * sin;
-            let across = -contact_x * sin + contact_y * cos;
-            let omega = state[S::WHEEL_SPEED + wheel];
-            let slip_ratio = state[S::SLIP_RATIO + wheel];
-            let slip_state = if lateral { state[S::SLIP_ANGLE_STATE + wheel] } else { 0.0 };
-            // atan(±0) is ±0: rolling straight skips the call.
-            let slip_angle = if slip_state == 0.0 { slip_state } else { slip_state.atan() };
-            // Compared bit for bit, so that even a zero's sign is the same.
-            let inputs = [loads[wheel].to_bits(), slip_ratio.to_bits(), slip_angle.to_bits()];
-            let forces = if wheel % 2 == 1 && left_tire.0 == inputs {
-                left_tire.1
-            } else {
-                let forces = tire.forces(loads[wheel], slip_ratio, slip_angle);
-                left_tire = (inputs, forces);
-                forces
+            let inputs = CornerInputs {
+                load_n: loads[wheel],
+                wheel_speed_radps: state[S::WHEEL_SPEED + wheel],
+                slip_ratio: state[S::SLIP_RATIO + wheel],
+                slip_angle_state: if lateral { state[S::SLIP_ANGLE_STATE + wheel] } else { 0.0 },
+                brake_mode: state[S::BRAKE_MODE + wheel],
+                along_mps: contact_x * cos + contact_y * sin,
+                across_mps: -contact_x * sin + contact_y * cos,
+                drive_torque_nm: self.command.drive_torque_nm[wheel],
+                brake_torque_nm: self.command.brake_torque_nm[wheel],
+                inertia_kgm2: self.wheel_inertia_kgm2(&self.command, wheel),
+                lateral,
             };
-            let slip_velocity = omega * radius - along;
-            let mode = state[S::BRAKE_MODE + wheel];
-            // A wheel its brake holds cannot turn: the tread's spring then
-            // carries the car's corner, not the wheel, and that mode is the
-            // one to damp.
-            let damped_mass_kg = if mode == 0.0 { corner_mass_kg } else { wheel_mass_kg };
-            // The mode exists while the tread sticks: fade the damping out
-            // between the sliding slip κ_s and 2·κ_s, so that a sliding tire
-            // gives its Magic Formula force alone.
-            let sliding = forces.sliding_slip_ratio();
-            let sticking = if sliding > 0.0 { (2.0 - slip_ratio.abs() / sliding).clamp(0.0, 1.0) } else { 0.0 };
-            let damping = sticking
-                * low_speed_damping_force_n(
-                    tire.low_speed_damping_ratio,
-                    tire.low_speed_damping_speed_mps,
-                    forces.longitudinal_stiffness_n,
-                    tire.longitudinal_relaxation_length_m,
-                    damped_mass_kg,
-                    along,
-                    slip_velocity,
-                );
-            // The damping acts through the contact patch, so friction bounds
-            // it too: a wheel spun up while the car slides sideways past
-            // v_x = 0 once drew 1 MN from it.
-            let bound = forces.longitudinal_limit_n.max(forces.longitudinal_n.abs());
-            let longitudinal = (forces.longitudinal_n + damping).clamp(-bound, bound);
-            let lateral_force = if lateral { forces.lateral_n } else { 0.0 };
-            let body_x = longitudinal * cos - lateral_force * sin;
-            let body_y = longitudinal * sin + lateral_force * cos;
+            let result = match left {
+                Some((left_inputs, left_corner)) if wheel % 2 == 1 && left_inputs.same_bits(&inputs) => left_corner,
+                _ => corner(c, tire, &inputs),
+            };
+            left = Some((inputs, result));
+            let body_x = result.longitudinal_n * cos - result.lateral_n * sin;
+            let body_y = result.longitudinal_n * sin + result.lateral_n * cos;
             force_x += body_x;
             force_y += body_y;
             moment_z += x * body_y - y * body_x;
-            slip_power += longitudinal * slip_velocity - lateral_force * across;
-            // Wheel spin (eq. 3.2), with a brake that holds a stopped wheel.
-            let rolling = rolling_resistance_moment_nm(
-                tire.rolling_resistance_coefficient,
-                loads[wheel],
-                radius,
-                omega,
-                c.rolling_resistance_fade_speed_mps,
-            );
-            let drive = self.command.drive_torque_nm[wheel];
-            let brake = self.command.brake_torque_nm[wheel];
-            let other = drive - radius * longitudinal - rolling;
+            slip_power += result.slip_power_w;
+            torque_power += result.torque_power_w;
+            road_power -= result.rolling_power_w;
             rates[S::BRAKE_MODE + wheel] = 0.0;
-            evaluation.wheel_torque_nm[wheel] = other;
-            rates[S::WHEEL_SPEED + wheel] = self.wheel_spin_rate(&self.command, wheel, other, mode);
-            torque_power += wheel_torque_power_w(omega, drive, brake, mode);
-            road_power -= omega * rolling;
-            rates[S::SLIP_RATIO + wheel] = slip_ratio_rate(
-                tire.longitudinal_relaxation_length_m,
-                tire.low_speed_damping_speed_mps,
-                along,
-                omega * radius,
-                slip_ratio,
-                sliding,
-            );
-            rates[S::SLIP_ANGLE_STATE + wheel] = if lateral {
-                slip_angle_state_rate(tire.lateral_relaxation_length_m, along, across, slip_state)
-            } else {
-                0.0
-            };
-            evaluation.longitudinal_force_n[wheel] = longitudinal;
-            evaluation.lateral_force_n[wheel] = lateral_force;
-            evaluation.slip_angle_rad[wheel] = slip_angle;
+            rates[S::WHEEL_SPEED + wheel] = result.wheel_speed_rate_radps2;
+            rates[S::SLIP_RATIO + wheel] = result.slip_ratio_rate_per_s;
+            rates[S::SLIP_ANGLE_STATE + wheel] = result.slip_angle_state_rate_per_s;
+            evaluation.wheel_torque_nm[wheel] = result.wheel_torque_nm;
+            evaluation.longitudinal_force_n[wheel] = result.longitudinal_n;
+            evaluation.lateral_force_n[wheel] = result.lateral_n;
+            evaluation.slip_angle_rad[wheel] = result.slip_angle_rad;
         }
         let aero = aero_drag_force_n(c.air_density_kgpm3, c.drag_area_m2, vx);
         let grade = -c.mass_kg * GRAVITY_MPS2 * self.grade.sin;
@@ -407,17 +357,6 @@ impl VehiclePlant {
     fn wheel_inertia_kgm2(&self, command: &WheelCommand, wheel: usize) -> f64 {
         self.chassis.wheel_inertia_kgm2 + command.driveline_inertia_kgm2[wheel]
     }
-
-    /// Wheel spin (eq. 3.2): dω/dt for the torque `other_nm` on it besides
-    /// its brake, with a brake that holds a stopped wheel (`mode` 0).
-    fn wheel_spin_rate(&self, command: &WheelCommand, wheel: usize, other_nm: f64, mode: f64) -> f64 {
-        (other_nm - command.brake_torque_nm[wheel] * mode) / self.wheel_inertia_kgm2(command, wheel) * mode.abs()
-    }
-}
-
-/// The power the drive and the brake put into a wheel, W.
-fn wheel_torque_power_w(omega_radps: f64, drive_nm: f64, brake_nm: f64, mode: f64) -> f64 {
-    omega_radps * (drive_nm - brake_nm * mode)
 }
 
 /// What the plant holds between ticks: the wheel commands and the grade.
@@ -462,11 +401,12 @@ impl OdeSystem for VehiclePlant {
             let (omega, mode) = (state[S::WHEEL_SPEED + wheel], state[S::BRAKE_MODE + wheel]);
             let (drive, brake) = (now.drive_torque_nm[wheel], now.brake_torque_nm[wheel]);
             if mode != 0.0 {
-                // The inverse of wheel_spin_rate under the old commands.
+                // The inverse of wheel_spin_rate_radps2 under the old commands.
                 let other_then = rates[S::WHEEL_SPEED + wheel] * self.wheel_inertia_kgm2(then, wheel)
                     + then.brake_torque_nm[wheel] * mode;
                 let other = other_then - then.drive_torque_nm[wheel] + drive;
-                rates[S::WHEEL_SPEED + wheel] = self.wheel_spin_rate(now, wheel, other, mode);
+                rates[S::WHEEL_SPEED + wheel] =
+                    wheel_spin_rate_radps2(other, brake, self.wheel_inertia_kgm2(now, wheel), mode);
             }
             torque_power += wheel_torque_power_w(omega, drive, brake, mode);
         }
@@ -566,10 +506,10 @@ mod tests {
         assert!(evaluation.longitudinal_force_n[0] > 1000.0, "the spinning wheel still pushes");
     }
 
-    /// The right wheel of an axle takes the left's forces only when its
-    /// load, slip and slip angle are the same to the bit: each wheel's force
-    /// is the tire's own at its inputs, whether the two are alike (straight
-    /// ahead) or differ in the last bit of the slip.
+    /// The right wheel of an axle takes the left's corner only when its
+    /// inputs are the same to the bit: each wheel's force is the tire's own
+    /// at its inputs, whether the two are alike (straight ahead) or differ
+    /// in the last bit of the slip.
     #[test]
     fn each_wheel_s_force_is_the_tire_s_at_its_own_inputs() {
         let spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");

@@ -11,6 +11,7 @@
 //! the left side up (the body leans right in a left turn); yaw rate r is
 //! positive turning left; steer δ is positive to the left.
 
+mod corner;
 mod ers;
 mod params;
 mod road_loads;
