@@ -189,8 +189,15 @@ impl DriveCycle {
         if t_s >= times[last] {
             return (self.speed_mps[last], self.grade_fraction[last]);
         }
-        // First index whose time exceeds t_s; it is in 1..=last here.
-        let upper = times.partition_point(|&time| time <= t_s);
+        // First index whose time exceeds t_s; it is in 1..=last here. On an
+        // evenly sampled cycle (every built-in one) the sample's place
+        // guesses it, checked against its neighbours; else it is searched.
+        let guess = ((t_s - times[0]) / (times[last] - times[0]) * last as f64) as usize + 1;
+        let upper = if guess <= last && times[guess - 1] <= t_s && t_s < times[guess] {
+            guess
+        } else {
+            times.partition_point(|&time| time <= t_s)
+        };
         let lower = upper - 1;
         let weight = (t_s - times[lower]) / (times[upper] - times[lower]);
         let lerp = |values: &[f64]| values[lower] + weight * (values[upper] - values[lower]);
@@ -250,6 +257,37 @@ mod tests {
         assert_relative_eq!(cycle.sample_at(-1.0).0, 0.0);
         assert_relative_eq!(cycle.sample_at(25.0).0, 0.0);
         assert_relative_eq!(cycle.sample_at(10.0).0, 10.0);
+    }
+
+    /// The guessed sample is the searched one to the bit, on an evenly
+    /// sampled cycle and on a ragged one, at the samples and between them.
+    #[test]
+    fn the_guessed_sample_is_the_searched_one() {
+        let reference = |cycle: &DriveCycle, t_s: f64| {
+            let times = cycle.time_s();
+            let upper = times.iter().position(|&time| time > t_s).expect("inside");
+            let weight = (t_s - times[upper - 1]) / (times[upper] - times[upper - 1]);
+            let speed = cycle.speed_mps();
+            speed[upper - 1] + weight * (speed[upper] - speed[upper - 1])
+        };
+        let even = triangle().resample(0.1).unwrap();
+        let times = vec![0.0, 0.3, 0.31, 2.0, 2.5, 7.0, 7.01, 9.0];
+        let ragged = DriveCycle::new("ragged", times, vec![0.0, 1.0, 1.01, 4.0, 3.0, 8.0, 8.02, 0.0], None).unwrap();
+        for cycle in [&even, &ragged] {
+            let end = cycle.duration_s();
+            let mut checked = 0;
+            for step in 1..4000 {
+                let t_s = end * step as f64 / 4000.0;
+                if t_s < end {
+                    assert_eq!(cycle.sample_at(t_s).0.to_bits(), reference(cycle, t_s).to_bits(), "{t_s} s");
+                    checked += 1;
+                }
+            }
+            for &t_s in &cycle.time_s()[1..cycle.len() - 1] {
+                assert_eq!(cycle.sample_at(t_s).0.to_bits(), reference(cycle, t_s).to_bits(), "{t_s} s");
+            }
+            assert!(checked > 3000);
+        }
     }
 
     #[test]
