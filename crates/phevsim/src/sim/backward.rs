@@ -175,6 +175,9 @@ pub fn run_backward(vehicle: &Vehicle, drive_cycle: &DriveCycle, charge: Option<
 fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle, run: &mut BackwardRun) {
     let mut shift = ShiftState::default();
     let radius = drive.rolling_radius_m;
+    // At rest (+0 m/s) the engine idles against the standing turbine: the
+    // point and its fuel depend on the gear alone, so are worked out once.
+    let mut at_rest: Option<(crate::vehicle::EngineOperatingPoint, f64)> = None;
     for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
         let speed = interval.mean_speed_mps;
         let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius } else { 0.0 };
@@ -183,13 +186,22 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
         // Driving, the engine's wheels turn faster than the road by their slip.
         let slip = vehicle.slip_ratio(&drive.wheels, wheel_nm.max(0.0) / radius, interval.acceleration_mps2);
         let wheel_speed = speed * (1.0 + slip);
-        let point = if wheel_nm > 0.0 {
-            driving_with_kick_down(drive, &mut shift, wheel_nm, wheel_speed, interval.acceleration_mps2)
+        let (point, fuel_rate) = if wheel_nm > 0.0 {
+            let point = driving_with_kick_down(drive, &mut shift, wheel_nm, wheel_speed, interval.acceleration_mps2);
+            (point, drive.fuel_rate_kg_per_s(&point))
+        } else if speed.to_bits() == 0 {
+            match at_rest {
+                Some((point, fuel_rate)) if point.gear == shift.gear => (point, fuel_rate),
+                _ => {
+                    let point = drive.not_driving(shift.gear, 0.0);
+                    *at_rest.insert((point, drive.fuel_rate_kg_per_s(&point)))
+                }
+            }
         } else {
-            drive.not_driving(shift.gear, speed)
+            let point = drive.not_driving(shift.gear, speed);
+            (point, drive.fuel_rate_kg_per_s(&point))
         };
         let engine = &drive.engine;
-        let fuel_rate = drive.fuel_rate_kg_per_s(&point);
         run.fuel_kg += fuel_rate * interval.step_s;
         if !point.met {
             run.unmet_time_s += interval.step_s;

@@ -143,3 +143,35 @@ fn an_empty_ultracapacitor_and_a_weak_battery_leave_a_hard_launch_unmet() {
     assert!(end.ultracapacitor.map(|uc: UltracapacitorState| uc.voltage_v).expect("uc") > 0.0);
     assert!(run.records.rows().iter().all(|row| row.unmet_power_w.is_finite() && row.battery_soc.is_finite()));
 }
+
+/// At rest the engine's point and fuel are worked out once and reused
+/// while the gear holds: every standing interval's are those of its own
+/// gear, as the drive gives them, both while a hard stop has left the box
+/// in second and after its shift down to first.
+#[test]
+fn every_standing_interval_idles_in_its_own_gear() {
+    let mut vehicle = vehicle("pacifica-stock");
+    // A box that holds each gear 2 s, so that a hard stop leaves it in a
+    // higher gear, standing, for a while.
+    let Powertrain::Conventional { engine } = &mut vehicle.powertrain else { panic!("conventional") };
+    engine.schedule.min_time_in_gear_s = 2.0;
+    // Quarter-second samples: up to 18 m/s, a stop at 18 m/s², 5 s at rest.
+    let time: Vec<f64> = (0..=140).map(|quarter| f64::from(quarter) * 0.25).collect();
+    let speed: Vec<f64> = time
+        .iter()
+        .map(|&t| if t < 25.0 { (1.5 * t).min(18.0) } else { (18.0 - 18.0 * (t - 25.0)).max(0.0) })
+        .collect();
+    let cycle = DriveCycle::new("stop", time, speed, None).expect("valid");
+    let run = run_backward(&vehicle, &cycle, None).expect("runs");
+    let drive = vehicle.powertrain.engine().expect("an engine");
+    let mut standing_gears = Vec::new();
+    for row in run.records.rows().iter().filter(|row| row.speed_mps.to_bits() == 0) {
+        let gear = row.gear_index as usize;
+        let point = drive.not_driving(gear, 0.0);
+        assert_eq!((row.engine_speed_radps, row.engine_torque_nm), (point.engine_speed_radps, point.engine_torque_nm));
+        assert_eq!(row.fuel_rate_kg_per_s, drive.fuel_rate_kg_per_s(&point), "gear {gear}");
+        standing_gears.push(gear);
+    }
+    standing_gears.dedup();
+    assert!(standing_gears.len() >= 2, "standing in gears {standing_gears:?}");
+}
