@@ -542,17 +542,24 @@ mod tests {
         assert!(driveline.state.energy.clutch_loss_j > 0.0);
     }
 
+    /// The driveline locked in `gear`, held there `time_in_gear_s`, with the
+    /// engine turning with wheels rolling at `speed_mps`; and their spin.
+    fn locked(gear: usize, speed_mps: f64, time_in_gear_s: f64) -> (ConventionalDriveline, f64) {
+        let mut driveline = driveline();
+        let wheel = speed_mps / 0.432;
+        driveline.state.shift = ShiftState { gear, time_in_gear_s };
+        driveline.state.locked = true;
+        driveline.state.engine.speed_radps = wheel * driveline.drive.transmission.overall_ratio(gear);
+        (driveline, wheel)
+    }
+
     /// Locked in a gear, the engine turns with the wheels: a tick's output
     /// is the crankshaft's torque less the accessories' through the gear,
     /// and its work is that torque at that speed over the whole tick.
     #[test]
     fn a_locked_tick_passes_the_crankshaft_s_torque_through_the_gear() {
-        let mut driveline = driveline();
-        let wheel = 20.0 / 0.432;
-        driveline.state.shift = ShiftState { gear: 4, time_in_gear_s: 10.0 };
-        driveline.state.locked = true;
+        let (mut driveline, wheel) = locked(4, 20.0, 10.0);
         let ratio = driveline.drive.transmission.overall_ratio(4);
-        driveline.state.engine.speed_radps = wheel * ratio;
         let speed = wheel * ratio;
         let output = driveline.tick(0.01, 0.3, wheel, 20.0);
         let engine = &driveline.drive.engine;
@@ -572,11 +579,7 @@ mod tests {
         // the floor, the engine's share of the most power any gear gives was
         // under the light-throttle line, and the box never shifted down.
         let hold = |throttle: f64| {
-            let mut driveline = driveline();
-            let wheel = 13.0 / 0.432;
-            driveline.state.shift = ShiftState { gear: 3, time_in_gear_s: 1.0 };
-            driveline.state.locked = true;
-            driveline.state.engine.speed_radps = wheel * driveline.drive.transmission.overall_ratio(3);
+            let (mut driveline, wheel) = locked(3, 13.0, 1.0);
             for _ in 0..20 {
                 driveline.tick(0.01, throttle, wheel, 13.0);
             }
@@ -591,11 +594,7 @@ mod tests {
         // At 30 m/s in 4th a pedal of 0.75 kicks down to 3rd, while 0.6
         // would shift back up: the PID driver's pedal swinging between the
         // two shifted the box every half second on HWFET (15 reversals).
-        let mut driveline = driveline();
-        let wheel = 30.0 / 0.432;
-        driveline.state.shift = ShiftState { gear: 4, time_in_gear_s: 1.0 };
-        driveline.state.locked = true;
-        driveline.state.engine.speed_radps = wheel * driveline.drive.transmission.overall_ratio(4);
+        let (mut driveline, wheel) = locked(4, 30.0, 1.0);
         let mut gears = vec![4];
         for tick in 0..400 {
             let pedal = if (tick / 50) % 2 == 0 { 0.75 } else { 0.6 };
