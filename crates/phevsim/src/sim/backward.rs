@@ -176,7 +176,8 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
     let mut shift = ShiftState::default();
     let radius = drive.rolling_radius_m;
     // At rest (+0 m/s) the engine idles against the standing turbine: the
-    // point and its fuel depend on the gear alone, so are worked out once.
+    // point and its fuel depend on the gear alone, so are worked out again
+    // only when the gear changes.
     let mut at_rest: Option<(crate::vehicle::EngineOperatingPoint, f64)> = None;
     for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
         let speed = interval.mean_speed_mps;
