@@ -35,6 +35,16 @@ pub struct BusParams {
     pub peaking: Option<PeakingSource>,
 }
 
+/// An interval over which the sources' currents are held
+/// ([`BusParams::held_interval`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldInterval {
+    pub interval_s: f64,
+    /// e^(−Δt/τ), τ = R_L·C the ultracapacitor's leakage time constant (1
+    /// without one).
+    pub leakage_decay: f64,
+}
+
 /// The energy the sources store.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BusState {
@@ -249,9 +259,32 @@ impl BusParams {
         flow
     }
 
+    /// An interval of `interval_s` over which currents are held, with the
+    /// ultracapacitor's leakage decay over it: a run whose intervals are
+    /// alike works the exponential out once.
+    pub fn held_interval(&self, interval_s: f64) -> HeldInterval {
+        let leakage_decay = self.peaking.as_ref().map_or(1.0, |peaking| {
+            let uc = &peaking.ultracapacitor;
+            (-interval_s / (uc.leakage_resistance_ohm * uc.capacitance_f)).exp()
+        });
+        HeldInterval { interval_s, leakage_decay }
+    }
+
     /// The state after `interval_s` with the flow's currents held, and the
     /// accounts updated.
     pub fn advance(&self, state: &BusState, flow: &BusFlow, interval_s: f64, accounts: &mut BusAccounts) -> BusState {
+        self.advance_over(state, flow, &self.held_interval(interval_s), accounts)
+    }
+
+    /// [`Self::advance`] over an interval made by [`Self::held_interval`].
+    pub fn advance_over(
+        &self,
+        state: &BusState,
+        flow: &BusFlow,
+        held: &HeldInterval,
+        accounts: &mut BusAccounts,
+    ) -> BusState {
+        let interval_s = held.interval_s;
         let battery = &self.battery;
         let (soc, current) = (state.battery.soc, flow.battery_current_a);
         let soc_next = soc + battery.soc_rate_per_s(current) * interval_s;
@@ -271,8 +304,8 @@ impl BusParams {
                 let uc = &peaking.ultracapacitor;
                 let current = flow.ultracapacitor_current_a;
                 // Eq. 5.2 with i held: V_c(t) = (V_c0 + i·R_L)·e^(−t/τ) − i·R_L.
-                let (leakage, tau) = (uc.leakage_resistance_ohm, uc.leakage_resistance_ohm * uc.capacitance_f);
-                let voltage = (uc_state.voltage_v + current * leakage) * (-interval_s / tau).exp() - current * leakage;
+                let leakage = uc.leakage_resistance_ohm;
+                let voltage = (uc_state.voltage_v + current * leakage) * held.leakage_decay - current * leakage;
                 let next = UltracapacitorState { voltage_v: voltage };
                 let stored_out = uc.energy_j(&uc_state) - uc.energy_j(&next);
                 let mean_voltage = 0.5 * (uc_state.voltage_v + voltage);
@@ -458,5 +491,31 @@ mod tests {
             // 200 A for 1 s: the old error was 40000/197 = 203 J.
             assert!((stored_out - given).abs() < 2.0, "{power}: {stored_out} vs {given}");
         }
+    }
+
+    /// Left alone, the ultracapacitor's voltage decays as e^(−t/R_L·C), and
+    /// an interval made once gives the same state as one made each time.
+    #[test]
+    fn a_held_interval_carries_the_leakage_decay_once_and_advances_alike() {
+        let bus = bus();
+        let uc = &bus.peaking.as_ref().expect("ultracapacitor").ultracapacitor;
+        let start = full(&bus);
+        let held = bus.held_interval(3600.0);
+        let tau_s = uc.leakage_resistance_ohm * uc.capacitance_f;
+        assert_relative_eq!(held.leakage_decay, (-3600.0 / tau_s).exp(), max_relative = 1e-15);
+        let idle = BusFlow::default();
+        let next = bus.advance_over(&start, &idle, &held, &mut BusAccounts::default());
+        let voltage = |state: &BusState| state.ultracapacitor.expect("uc").voltage_v;
+        assert_relative_eq!(voltage(&next), uc.max_voltage_v * held.leakage_decay, max_relative = 1e-15);
+        assert!(voltage(&next) < uc.max_voltage_v);
+        for power in [30_000.0, -30_000.0] {
+            let flow = bus.flow((&start, &bus.limits(&start, 1.0)), power, 0.0, power, (0.0, 0.0), 1.0);
+            let (mut once, mut each) = (BusAccounts::default(), BusAccounts::default());
+            let by_held = bus.advance_over(&start, &flow, &bus.held_interval(1.0), &mut once);
+            assert_eq!(by_held, bus.advance(&start, &flow, 1.0, &mut each));
+            assert_eq!(once, each);
+        }
+        let battery_only = BusParams { peaking: None, ..bus.clone() };
+        assert_eq!(battery_only.held_interval(1.0).leakage_decay, 1.0);
     }
 }

@@ -306,6 +306,8 @@ fn electric(
     let radius = drive.rolling_radius_m;
     let mut state = start;
     let mut electrical = ElectricalRun::starting(start);
+    // The cycle's intervals are mostly alike: one leakage decay for each run of them.
+    let mut held = bus.held_interval(drive_cycle.shortest_step_s());
     for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
         let speed = interval.mean_speed_mps;
         let step = interval.step_s;
@@ -339,7 +341,10 @@ fn electric(
         energy.friction_brake_j += friction_power * step;
         energy.unmet_work_j += ((wheel_nm - point.wheel_torque_nm) * wheel_radps).max(0.0) * step;
         audit_motor(energy, &point, met, point.wheel_torque_nm * wheel_radps, step);
-        state = bus.advance(&state, &flow, step, &mut electrical.accounts);
+        if held.interval_s.to_bits() != step.to_bits() {
+            held = bus.held_interval(step);
+        }
+        state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
         run.records.record(
             interval.start_time_s,
             BackwardRecord {

@@ -48,6 +48,8 @@ pub(super) fn through_the_road(
     let mut supervisor = HybridState::default();
     let mut pps_levels = None;
     let mut electrical = ElectricalRun::starting(start);
+    // The cycle's intervals are mostly alike: one leakage decay for each run of them.
+    let mut held = bus.held_interval(drive_cycle.shortest_step_s());
     for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
         let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
         let request_n = if speed > 0.0 { interval.wheel_power_w / speed } else { 0.0 };
@@ -139,7 +141,10 @@ pub(super) fn through_the_road(
             let powers = EnginePowers { crank_w, accessory_w: point.accessory_w, ground_w: given_w };
             audit_engine(energy, &engine.engine, fuel_rate, powers, step);
         }
-        state = bus.advance(&state, &flow, step, &mut electrical.accounts);
+        if held.interval_s.to_bits() != step.to_bits() {
+            held = bus.held_interval(step);
+        }
+        state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
         let (gear, engine_speed, engine_torque) = engine_point
             .map_or((0.0, 0.0, 0.0), |point| (point.gear as f64, point.engine_speed_radps, point.engine_torque_nm));
         run.records.record(
