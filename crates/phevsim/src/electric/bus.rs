@@ -270,6 +270,17 @@ impl BusParams {
         HeldInterval { interval_s, leakage_decay }
     }
 
+    /// [`Self::held_interval`] for `interval_s`: `previous` itself when it
+    /// is for the same interval to the bit, so that a run of alike
+    /// intervals works the decay out once.
+    pub fn held_interval_after(&self, previous: HeldInterval, interval_s: f64) -> HeldInterval {
+        if previous.interval_s.to_bits() == interval_s.to_bits() {
+            previous
+        } else {
+            self.held_interval(interval_s)
+        }
+    }
+
     /// The state after `interval_s` with the flow's currents held, and the
     /// accounts updated.
     pub fn advance(&self, state: &BusState, flow: &BusFlow, interval_s: f64, accounts: &mut BusAccounts) -> BusState {
@@ -515,6 +526,9 @@ mod tests {
             assert_eq!(by_held, bus.advance(&start, &flow, 1.0, &mut each));
             assert_eq!(once, each);
         }
+        let reused = bus.held_interval_after(held, 3600.0);
+        assert_eq!(reused, held);
+        assert_eq!(bus.held_interval_after(held, 1.0), bus.held_interval(1.0));
         let battery_only = BusParams { peaking: None, ..bus.clone() };
         assert_eq!(battery_only.held_interval(1.0).leakage_decay, 1.0);
     }

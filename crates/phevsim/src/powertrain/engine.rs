@@ -133,9 +133,14 @@ impl EngineParams {
     /// The throttle that asks for `torque_nm` at `speed_radps`, the
     /// inverse of [`Self::torque_at_throttle_nm`], in [0, 1].
     pub fn throttle_for_torque(&self, torque_nm: f64, speed_radps: f64) -> f64 {
-        let full_load = self.full_load_torque_nm(speed_radps);
-        if full_load > 0.0 {
-            (torque_nm / full_load).clamp(0.0, 1.0)
+        Self::throttle_for_full_load(torque_nm, self.full_load_torque_nm(speed_radps))
+    }
+
+    /// [`Self::throttle_for_torque`] with the full-load torque at the speed
+    /// already in hand.
+    pub fn throttle_for_full_load(torque_nm: f64, full_load_nm: f64) -> f64 {
+        if full_load_nm > 0.0 {
+            (torque_nm / full_load_nm).clamp(0.0, 1.0)
         } else {
             0.0
         }

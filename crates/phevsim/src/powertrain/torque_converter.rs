@@ -463,6 +463,7 @@ mod tests {
         }
         assert!(compared >= 10 && light >= 2, "{compared} points below coupling, {light} of them light");
     }
+
     /// A coupling point inside a cell of the λ table splits it in two
     /// pieces, each solved in closed form, on either side of it.
     #[test]

@@ -341,9 +341,7 @@ fn electric(
         energy.friction_brake_j += friction_power * step;
         energy.unmet_work_j += ((wheel_nm - point.wheel_torque_nm) * wheel_radps).max(0.0) * step;
         audit_motor(energy, &point, met, point.wheel_torque_nm * wheel_radps, step);
-        if held.interval_s.to_bits() != step.to_bits() {
-            held = bus.held_interval(step);
-        }
+        held = bus.held_interval_after(held, step);
         state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
         run.records.record(
             interval.start_time_s,

@@ -136,8 +136,7 @@ impl EngineDrive {
             speed_ratio,
             met: engine_nm <= limit,
             accessory_w: accessory_nm * pump_radps,
-            // EngineParams::throttle_for_torque, with the full load in hand.
-            throttle_fraction: if limit > 0.0 { (engine_torque_nm / limit).clamp(0.0, 1.0) } else { 0.0 },
+            throttle_fraction: EngineParams::throttle_for_full_load(engine_torque_nm, limit),
             fuel_cut: false,
         }
     }

@@ -141,9 +141,7 @@ pub(super) fn through_the_road(
             let powers = EnginePowers { crank_w, accessory_w: point.accessory_w, ground_w: given_w };
             audit_engine(energy, &engine.engine, fuel_rate, powers, step);
         }
-        if held.interval_s.to_bits() != step.to_bits() {
-            held = bus.held_interval(step);
-        }
+        held = bus.held_interval_after(held, step);
         state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
         let (gear, engine_speed, engine_torque) = engine_point
             .map_or((0.0, 0.0, 0.0), |point| (point.gear as f64, point.engine_speed_radps, point.engine_torque_nm));
