@@ -51,7 +51,9 @@ impl CornerInputs {
             ]
             .map(f64::to_bits)
         };
-        self.lateral == other.lateral && bits(self) == bits(other)
+        // XORs folded, not an array compare: that was a memcmp call.
+        let differing = bits(self).iter().zip(bits(other)).fold(0, |any, (a, b)| any | (a ^ b));
+        self.lateral == other.lateral && differing == 0
     }
 }
 

@@ -230,20 +230,21 @@ impl VehiclePlant {
         let momentum_y = m * vy - coupling * p;
         let roll_moment = (coupling * GRAVITY_MPS2 - c.roll_stiffness_nm_per_rad()) * roll
             - (c.roll_damping_front_nms_per_rad + c.roll_damping_rear_nms_per_rad) * p;
-        let ixz = c.roll_yaw_product_of_inertia_kgm2;
-        let matrix = [
-            [m, 0.0, coupling * roll, 0.0],
-            [0.0, m, 0.0, -coupling],
-            [coupling * roll, 0.0, c.yaw_inertia_kgm2, -ixz],
-            [0.0, -coupling, -ixz, c.roll_inertia_kgm2],
-        ];
         let right = [
             force_x + r * momentum_y - coupling * p * r,
             force_y - r * momentum_x,
             moment_z - vx * momentum_y + vy * momentum_x - coupling * p * vx,
             roll_moment + coupling * r * vx,
         ];
-        solve4(matrix, right)
+        let mass = BodyMass {
+            mass_kg: m,
+            yaw_coupling_kgm: coupling * roll,
+            roll_coupling_kgm: coupling,
+            yaw_inertia_kgm2: c.yaw_inertia_kgm2,
+            roll_inertia_kgm2: c.roll_inertia_kgm2,
+            product_of_inertia_kgm2: c.roll_yaw_product_of_inertia_kgm2,
+        };
+        mass.solve(right)
     }
 
     /// Computes the rates into `rates` and returns the evaluation.
@@ -450,32 +451,55 @@ impl OdeSystem for VehiclePlant {
     }
 }
 
-/// Solves a 4×4 system by Gaussian elimination with partial pivoting. The
-/// ERS mass matrix is symmetric positive definite for small roll angles.
-fn solve4(mut matrix: [[f64; 4]; 4], mut right: [f64; 4]) -> [f64; 4] {
-    for column in 0..4 {
-        let pivot =
-            (column..4).max_by(|&a, &b| matrix[a][column].abs().total_cmp(&matrix[b][column].abs())).unwrap_or(column);
-        matrix.swap(column, pivot);
-        right.swap(column, pivot);
-        let pivot_row = matrix[column];
-        for row in column + 1..4 {
-            let factor = matrix[row][column] / pivot_row[column];
-            for (entry, pivot_entry) in matrix[row][column..].iter_mut().zip(&pivot_row[column..]) {
-                *entry -= factor * pivot_entry;
-            }
-            right[row] -= factor * right[column];
-        }
+/// The ERS mass matrix in (v̇_x, v̇_y, ṙ, ṗ):
+///
+///   | m      0      a      0    |      a = m_s·h·φ (yaw coupling)
+///   | 0      m      0     −c    |      c = m_s·h   (roll coupling)
+///   | a      0      I_zz  −I_xz |
+///   | 0     −c     −I_xz   I_xx |
+///
+/// symmetric and positive definite (it is the kinetic energy's Hessian).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BodyMass {
+    mass_kg: f64,
+    yaw_coupling_kgm: f64,
+    roll_coupling_kgm: f64,
+    yaw_inertia_kgm2: f64,
+    roll_inertia_kgm2: f64,
+    product_of_inertia_kgm2: f64,
+}
+
+impl BodyMass {
+    /// Solves M·x = `right` by its structure: v̇_x and v̇_y are eliminated
+    /// through the first two rows, which leaves a 2×2 system in (ṙ, ṗ)
+    /// whose matrix, a Schur complement of M, is positive definite too, so
+    /// no pivoting is needed. About 30 operations, against some 200 for
+    /// Gaussian elimination with partial pivoting, which this replaced.
+    fn solve(&self, right: [f64; 4]) -> [f64; 4] {
+        let (m, a, c, ixz) =
+            (self.mass_kg, self.yaw_coupling_kgm, self.roll_coupling_kgm, self.product_of_inertia_kgm2);
+        let [r0, r1, r2, r3] = right;
+        let yaw = self.yaw_inertia_kgm2 - a * a / m;
+        let roll = self.roll_inertia_kgm2 - c * c / m;
+        let (yaw_right, roll_right) = (r2 - a * r0 / m, r3 + c * r1 / m);
+        let determinant = yaw * roll - ixz * ixz;
+        let yaw_acceleration = (yaw_right * roll + ixz * roll_right) / determinant;
+        let roll_acceleration = (yaw * roll_right + ixz * yaw_right) / determinant;
+        [(r0 - a * yaw_acceleration) / m, (r1 + c * roll_acceleration) / m, yaw_acceleration, roll_acceleration]
     }
-    let mut solution = [0.0; 4];
-    for row in (0..4).rev() {
-        let mut sum = right[row];
-        for k in row + 1..4 {
-            sum -= matrix[row][k] * solution[k];
-        }
-        solution[row] = sum / matrix[row][row];
+
+    /// M·x, for the tests.
+    #[cfg(test)]
+    fn times(&self, x: [f64; 4]) -> [f64; 4] {
+        let (m, a, c, ixz) =
+            (self.mass_kg, self.yaw_coupling_kgm, self.roll_coupling_kgm, self.product_of_inertia_kgm2);
+        [
+            m * x[0] + a * x[2],
+            m * x[1] - c * x[3],
+            a * x[0] + self.yaw_inertia_kgm2 * x[2] - ixz * x[3],
+            -c * x[1] - ixz * x[2] + self.roll_inertia_kgm2 * x[3],
+        ]
     }
-    solution
 }
 
 #[cfg(test)]
@@ -625,14 +649,37 @@ mod tests {
         approx::assert_relative_eq!(rear(loads) - static_rear, drag * height / wheelbase, max_relative = 1e-9);
     }
 
-    #[test]
-    fn solve4_solves() {
-        let matrix = [[4.0, 1.0, 0.0, 0.0], [1.0, 3.0, 0.5, 0.0], [0.0, 0.5, 2.0, 0.1], [0.0, 0.0, 0.1, 1.0]];
-        let expected = [1.0, -2.0, 3.0, 0.5];
-        let right: Vec<f64> = matrix.iter().map(|row| row.iter().zip(&expected).map(|(a, x)| a * x).sum()).collect();
-        let solution = solve4(matrix, [right[0], right[1], right[2], right[3]]);
-        for (a, b) in solution.iter().zip(&expected) {
-            assert!((a - b).abs() < 1e-12);
+    proptest::proptest! {
+        /// The structured solve inverts the mass matrix over the range of
+        /// cars and roll angles (|φ| up to 0.3 rad): M·x gives back the
+        /// right-hand side.
+        #[test]
+        fn the_body_mass_solve_inverts_the_mass_matrix(
+            mass_kg in 500.0..5000.0_f64,
+            sprung_share in 0.7..0.95_f64,
+            roll_arm_m in 0.2..0.8_f64,
+            roll_rad in -0.3..0.3_f64,
+            yaw_radius_m in 1.0..1.6_f64,
+            roll_radius_m in 0.4..0.7_f64,
+            product_share in -0.1..0.1_f64,
+            right in proptest::array::uniform4(-1.0e5..1.0e5_f64),
+        ) {
+            let coupling = mass_kg * sprung_share * roll_arm_m;
+            let roll_inertia = mass_kg * sprung_share * roll_radius_m * roll_radius_m + coupling * roll_arm_m;
+            let yaw_inertia = mass_kg * yaw_radius_m * yaw_radius_m;
+            let mass = BodyMass {
+                mass_kg,
+                yaw_coupling_kgm: coupling * roll_rad,
+                roll_coupling_kgm: coupling,
+                yaw_inertia_kgm2: yaw_inertia,
+                roll_inertia_kgm2: roll_inertia,
+                product_of_inertia_kgm2: product_share * (yaw_inertia * roll_inertia).sqrt(),
+            };
+            let back = mass.times(mass.solve(right));
+            let scale = right.iter().fold(1.0_f64, |most, value| most.max(value.abs()));
+            for (got, want) in back.iter().zip(&right) {
+                proptest::prop_assert!((got - want).abs() <= 1e-9 * scale, "{back:?} against {right:?}");
+            }
         }
     }
 }
