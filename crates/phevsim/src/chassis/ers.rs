@@ -268,31 +268,10 @@ impl VehiclePlant {
         // The front wheels steer together, the rear not at all: sin 0 and
         // cos 0 are exactly 0 and 1, so that steering straight needs no call.
         let front_steer = if steer == 0.0 { (steer, 1.0) } else { steer.sin_cos() };
-        // An axle's right wheel whose inputs are its left's to the bit
-        // (straight ahead, both alike) takes the left's corner as it is.
-        let mut left: Option<(CornerInputs, Corner)> = None;
-        for wheel in 0..4 {
+        let body = BodyMotion { speed_x_mps: vx, speed_y_mps: vy, yaw_rate_radps: r, front_steer, lateral };
+        let mut add = |wheel: usize, result: &Corner| {
             let (x, y) = positions[wheel];
-            let (sin, cos) = if wheel < 2 { front_steer } else { (0.0, 1.0) };
-            let (contact_x, contact_y) = (vx - r * y, vy + r * x);
-            let inputs = CornerInputs {
-                load_n: loads[wheel],
-                wheel_speed_radps: state[S::WHEEL_SPEED + wheel],
-                slip_ratio: state[S::SLIP_RATIO + wheel],
-                slip_angle_state: if lateral { state[S::SLIP_ANGLE_STATE + wheel] } else { 0.0 },
-                brake_mode: state[S::BRAKE_MODE + wheel],
-                along_mps: contact_x * cos + contact_y * sin,
-                across_mps: -contact_x * sin + contact_y * cos,
-                drive_torque_nm: self.command.drive_torque_nm[wheel],
-                brake_torque_nm: self.command.brake_torque_nm[wheel],
-                inertia_kgm2: self.wheel_inertia_kgm2(&self.command, wheel),
-                lateral,
-            };
-            let result = match left {
-                Some((left_inputs, left_corner)) if wheel % 2 == 1 && left_inputs.same_bits(&inputs) => left_corner,
-                _ => corner(c, tire, &inputs),
-            };
-            left = Some((inputs, result));
+            let (sin, cos) = body.steer(wheel);
             let body_x = result.longitudinal_n * cos - result.lateral_n * sin;
             let body_y = result.longitudinal_n * sin + result.lateral_n * cos;
             force_x += body_x;
@@ -309,6 +288,20 @@ impl VehiclePlant {
             evaluation.longitudinal_force_n[wheel] = result.longitudinal_n;
             evaluation.lateral_force_n[wheel] = result.lateral_n;
             evaluation.slip_angle_rad[wheel] = result.slip_angle_rad;
+        };
+        // Axle by axle, left wheel first: a right wheel whose inputs are its
+        // left's to the bit (straight ahead, both alike) takes the left's
+        // corner as it is, by reference rather than copied.
+        for left_wheel in [0, 2] {
+            let left_inputs = self.corner_inputs(state, &loads, &positions, &body, left_wheel);
+            let left = corner(c, tire, &left_inputs);
+            add(left_wheel, &left);
+            let right_inputs = self.corner_inputs(state, &loads, &positions, &body, left_wheel + 1);
+            if right_inputs.same_bits(&left_inputs) {
+                add(left_wheel + 1, &left);
+            } else {
+                add(left_wheel + 1, &corner(c, tire, &right_inputs));
+            }
         }
         let aero = aero_drag_force_n(c.air_density_kgpm3, c.drag_area_m2, vx);
         let grade = -c.mass_kg * GRAVITY_MPS2 * self.grade.sin;
@@ -352,7 +345,61 @@ impl VehiclePlant {
     }
 }
 
+/// The body's motion as a corner sees it.
+struct BodyMotion {
+    speed_x_mps: f64,
+    speed_y_mps: f64,
+    yaw_rate_radps: f64,
+    /// sin and cos of the front wheels' steer.
+    front_steer: (f64, f64),
+    lateral: bool,
+}
+
+impl BodyMotion {
+    /// sin and cos of `wheel`'s steer: the front wheels steer together,
+    /// the rear not at all.
+    #[inline(always)]
+    fn steer(&self, wheel: usize) -> (f64, f64) {
+        if wheel < 2 {
+            self.front_steer
+        } else {
+            (0.0, 1.0)
+        }
+    }
+}
+
 impl VehiclePlant {
+    /// What `wheel`'s corner reads: its load, its states, the contact
+    /// point's speed in the wheel's frame, and its commands.
+    #[inline(always)]
+    fn corner_inputs(
+        &self,
+        state: &[f64],
+        loads: &[f64; 4],
+        positions: &[(f64, f64); 4],
+        body: &BodyMotion,
+        wheel: usize,
+    ) -> CornerInputs {
+        let (x, y) = positions[wheel];
+        let (sin, cos) = body.steer(wheel);
+        let (contact_x, contact_y) =
+            (body.speed_x_mps - body.yaw_rate_radps * y, body.speed_y_mps + body.yaw_rate_radps * x);
+        let lateral = body.lateral;
+        CornerInputs {
+            load_n: loads[wheel],
+            wheel_speed_radps: state[S::WHEEL_SPEED + wheel],
+            slip_ratio: state[S::SLIP_RATIO + wheel],
+            slip_angle_state: if lateral { state[S::SLIP_ANGLE_STATE + wheel] } else { 0.0 },
+            brake_mode: state[S::BRAKE_MODE + wheel],
+            along_mps: contact_x * cos + contact_y * sin,
+            across_mps: -contact_x * sin + contact_y * cos,
+            drive_torque_nm: self.command.drive_torque_nm[wheel],
+            brake_torque_nm: self.command.brake_torque_nm[wheel],
+            inertia_kgm2: self.wheel_inertia_kgm2(&self.command, wheel),
+            lateral,
+        }
+    }
+
     /// The inertia turning with `wheel` under `command`: its own and the
     /// driveline's reflected to it, kg·m².
     fn wheel_inertia_kgm2(&self, command: &WheelCommand, wheel: usize) -> f64 {
