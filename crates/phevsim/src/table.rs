@@ -27,6 +27,12 @@ impl Table1 {
         }
     }
 
+    /// The cell [`Self::lookup`] reads at `x`: a hint for
+    /// [`Self::lookup_in_cell`] at nearby values.
+    pub fn cell_at(&self, x: f64) -> usize {
+        locate(&self.x, x).0
+    }
+
     /// The value the fraction `s` of the way across cell `i`.
     fn interpolate(&self, i: usize, s: f64) -> f64 {
         interpolate(&self.y, i, s)

@@ -145,6 +145,25 @@ impl TorqueConverterParams {
         self.torques_by(pump_radps, turbine_radps, |speed_ratio| self.pump_torque_fraction.lookup(speed_ratio))
     }
 
+    /// [`Self::torques`], bit for bit, reading λ in the table's cell `cell`
+    /// first (`Table1::lookup_in_cell`): for a caller whose speed ratio
+    /// stays near the one [`Self::cell_at`] placed.
+    pub fn torques_near(&self, cell: usize, pump_radps: f64, turbine_radps: f64) -> ConverterTorques {
+        let table = &self.pump_torque_fraction;
+        self.torques_by(pump_radps, turbine_radps, |speed_ratio| table.lookup_in_cell(cell, speed_ratio))
+    }
+
+    /// The λ table's cell that [`Self::torques`] reads at these speeds.
+    pub fn cell_at(&self, pump_radps: f64, turbine_radps: f64) -> usize {
+        let ratio = if turbine_radps <= pump_radps { turbine_radps / pump_radps } else { pump_radps / turbine_radps };
+        // 0/0 at standstill: torques reads nothing there, and any cell is a hint.
+        if ratio.is_nan() {
+            0
+        } else {
+            self.pump_torque_fraction.cell_at(ratio)
+        }
+    }
+
     /// [`Self::torques`] with λ read by `fraction`.
     fn torques_by(&self, pump_radps: f64, turbine_radps: f64, fraction: impl Fn(f64) -> f64) -> ConverterTorques {
         if pump_radps <= 0.0 && turbine_radps <= 0.0 {
@@ -382,6 +401,28 @@ mod tests {
         let torques: Vec<f64> =
             (0..=300).map(|step| converter.torques(pump, pump * step as f64 / 150.0).pump_nm).collect();
         assert!(torques.windows(2).all(|pair| pair[1] <= pair[0]), "monotone in turbine speed");
+    }
+
+    /// The driveline's tick reads λ from the start's cell first: whatever
+    /// the hint, and on either side of SR 1 and at standstill, the torques
+    /// are `torques`' to the bit.
+    #[test]
+    fn torques_near_any_cell_are_the_searched_torques_to_the_bit() {
+        let converter = converter();
+        let cells = converter.pump_torque_fraction.x.len() - 1;
+        let speeds = [0.0, 1.0, 40.0, 83.7, 150.0, 260.0, 400.0, 600.0];
+        for pump in speeds {
+            for turbine in speeds.iter().map(|speed| speed * 0.97) {
+                let searched = converter.torques(pump, turbine);
+                let own = converter.cell_at(pump, turbine);
+                assert!(own < cells, "cell {own} at {pump}, {turbine}");
+                for cell in 0..cells + 2 {
+                    let near = converter.torques_near(cell, pump, turbine);
+                    assert_eq!(near.pump_nm.to_bits(), searched.pump_nm.to_bits(), "{pump}, {turbine}, cell {cell}");
+                    assert_eq!(near.turbine_nm.to_bits(), searched.turbine_nm.to_bits());
+                }
+            }
+        }
     }
 
     #[test]

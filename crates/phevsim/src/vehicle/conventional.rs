@@ -254,7 +254,16 @@ impl ConventionalDriveline {
 
     /// The engine side and gearbox input at engine speed `engine_radps`
     /// and input speed `input_radps`.
-    fn evaluate(&self, throttle: f64, wheel_radps: f64, speeds: (f64, f64), engaging: bool) -> Evaluation {
+    /// `converter_cell` is where the converter's λ table is read first
+    /// (`TorqueConverterParams::torques_near`).
+    fn evaluate(
+        &self,
+        throttle: f64,
+        wheel_radps: f64,
+        speeds: (f64, f64),
+        engaging: bool,
+        converter_cell: usize,
+    ) -> Evaluation {
         let (engine_radps, input_radps) = speeds;
         let drive = &self.drive;
         let converter = &drive.converter;
@@ -267,7 +276,7 @@ impl ConventionalDriveline {
         let (mut evaluation, input_nm) = if self.state.locked {
             (Evaluation { engine_nm, accessory_w: accessory_nm * engine_radps, ..Evaluation::default() }, shaft_nm)
         } else {
-            let torques = converter.torques(engine_radps, input_radps);
+            let torques = converter.torques_near(converter_cell, engine_radps, input_radps);
             let lockup = if engaging {
                 let remaining = (LOCKUP_ENGAGEMENT_S - self.state.lockup_elapsed_s).max(MIN_REMAINING_S);
                 let net = shaft_nm - torques.pump_nm;
@@ -348,10 +357,13 @@ impl ConventionalDriveline {
         // is the same point, and the start's rates are not read.
         let held_and_locked = self.state.locked && !matches!(self.state.phase, ShiftPhase::Inertia { .. });
         let mut held_point = None;
+        // The substeps' speed ratios stay near the start's: one search of
+        // the λ table a tick, then its cell first.
+        let converter_cell = converter.cell_at(engine_radps, input_radps);
         for _ in 0..SUBSTEPS {
             let at = |this: &Self, omega_e: f64, omega_in: f64| {
                 let omega_e = if this.state.locked { omega_in } else { omega_e };
-                this.evaluate(throttle, wheel, (omega_e, omega_in), engaging)
+                this.evaluate(throttle, wheel, (omega_e, omega_in), engaging, converter_cell)
             };
             let free_input = matches!(self.state.phase, ShiftPhase::Inertia { .. });
             let (middle, omega_e) = if held_and_locked {
