@@ -82,6 +82,12 @@ pub struct EngineWindow {
     pub full_load_n: f64,
 }
 
+impl EngineWindow {
+    /// An engine with no window: its BSFC nowhere acceptable, no force.
+    pub const NONE: EngineWindow =
+        EngineWindow { acceptable_min_n: f64::INFINITY, acceptable_max_n: 0.0, full_load_n: 0.0 };
+}
+
 /// What the controller reads each tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HybridObservation {
@@ -94,7 +100,10 @@ pub struct HybridObservation {
     /// The most the motor can drive with and regenerate now, N, ≥ 0.
     pub motor_drive_n: f64,
     pub motor_regenerate_n: f64,
-    pub engine: EngineWindow,
+    /// The engine's window; `None` where the tick does not read it
+    /// ([`HybridController::reads_engine_window`]), which spares the caller
+    /// the window's BSFC search (most of an EV-mode run).
+    pub engine: Option<EngineWindow>,
 }
 
 /// The tick's command.
@@ -142,6 +151,16 @@ impl HybridController {
         deficit * self.charging_power_w / speed_mps.max(1.0)
     }
 
+    /// Whether [`Self::tick`] reads the engine's window from this state at
+    /// this speed: where the engine may run (not EV mode above its
+    /// depletion SOC, fast enough) or runs already (its minimum on-time).
+    /// Elsewhere the tick's command leaves the engine off whatever the
+    /// window.
+    pub fn reads_engine_window(&self, state: &HybridState, battery_soc: f64, speed_mps: f64) -> bool {
+        let permitted = self.mode != OperatingMode::Ev || self.sustaining(state, battery_soc);
+        state.engine_on || (permitted && speed_mps >= self.engine_on_min_speed_mps)
+    }
+
     /// One tick.
     pub fn tick(
         &self,
@@ -152,7 +171,8 @@ impl HybridController {
         let sustaining = self.sustaining(&state, observation.battery_soc);
         let permitted = self.mode != OperatingMode::Ev || sustaining;
         let request = observation.request_n;
-        let window = observation.engine;
+        // Given no window, the engine has none: nowhere acceptable, no force.
+        let window = observation.engine.unwrap_or(EngineWindow::NONE);
         let hysteresis = 1.0 + self.on_off_hysteresis;
         let fast_enough = observation.speed_mps >= self.engine_on_min_speed_mps;
         let short_of_motor = request > observation.motor_drive_n;
@@ -258,7 +278,7 @@ mod tests {
             request_n,
             motor_drive_n: 5000.0,
             motor_regenerate_n: 5000.0,
-            engine: WINDOW,
+            engine: Some(WINDOW),
         }
     }
 
@@ -366,5 +386,51 @@ mod tests {
         let (command, _) = blend.tick(HybridState::default(), 0.01, &observe(-7000.0, 0.8));
         assert_eq!(command.engine_n, 0.0);
         assert_relative_eq!(command.motor_n, -5000.0);
+    }
+
+    proptest::proptest! {
+        /// Where the tick does not read the engine's window, the caller may
+        /// leave it out: the command and the next state are the same with
+        /// no window as with any.
+        #[test]
+        fn without_a_window_it_does_not_read_the_tick_is_the_same(
+            mode_index in 0..3_usize,
+            engine_on: bool,
+            sustaining: bool,
+            time_in_state_s in 0.0..5.0_f64,
+            speed_mps in 0.0..40.0_f64,
+            battery_soc in 0.1..1.0_f64,
+            request_n in -8000.0..12000.0_f64,
+            acceptable_min_n in 0.0..6000.0_f64,
+            width_n in 0.0..6000.0_f64,
+        ) {
+            let mode = [OperatingMode::Ev, OperatingMode::Blend, OperatingMode::ChargeSustaining][mode_index];
+            let hybrid = controller(mode);
+            let state = HybridState { engine_on, time_in_state_s, sustaining };
+            let window = EngineWindow {
+                acceptable_min_n,
+                acceptable_max_n: acceptable_min_n + width_n,
+                full_load_n: acceptable_min_n + 2.0 * width_n,
+            };
+            let with = HybridObservation { speed_mps, request_n, engine: Some(window), ..observe(0.0, battery_soc) };
+            let without = HybridObservation { engine: None, ..with };
+            if !hybrid.reads_engine_window(&state, battery_soc, speed_mps) {
+                proptest::prop_assert_eq!(hybrid.tick(state, 0.01, &with), hybrid.tick(state, 0.01, &without));
+            }
+        }
+    }
+
+    /// EV mode above its depletion SOC, engine off: no window is read, at
+    /// any speed; blend mode at speed reads it, and a running engine always.
+    #[test]
+    fn the_window_is_read_where_the_engine_may_run_or_runs() {
+        let off = HybridState::default();
+        let running = HybridState { engine_on: true, ..off };
+        assert!(!controller(OperatingMode::Ev).reads_engine_window(&off, 0.8, 30.0));
+        assert!(controller(OperatingMode::Ev).reads_engine_window(&off, 0.2, 30.0));
+        assert!(controller(OperatingMode::Blend).reads_engine_window(&off, 0.8, 30.0));
+        assert!(!controller(OperatingMode::Blend).reads_engine_window(&off, 0.8, 1.0));
+        assert!(controller(OperatingMode::Blend).reads_engine_window(&running, 0.8, 1.0));
+        assert!(controller(OperatingMode::Ev).reads_engine_window(&running, 0.8, 1.0));
     }
 }

@@ -3,7 +3,7 @@
 //! 1. limits: what the bus gives and takes, so what the motor can drive
 //!    with and regenerate; the gear, from the schedule at the request's
 //!    share of the engine's best wheel power; the engine's window in that
-//!    gear at eq. 6.2's tolerated BSFC;
+//!    gear at eq. 6.2's tolerated BSFC, where the supervisor reads it;
 //! 2. the supervisor's tick (control::hybrid): engine on or off, and the
 //!    split of a driving request;
 //! 3. braking, the regenerative-braking controller (control::regen) shares
@@ -64,7 +64,11 @@ pub(super) fn through_the_road(
         let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, motor_radps, range_nm);
         let pedal = engine.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
         shift = engine.schedule.tick(shift, step, speed, pedal);
-        let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
+        let supervisor_controller = &controls.supervisor;
+        let window = supervisor_controller.reads_engine_window(&supervisor, battery_soc, speed).then(|| {
+            let ratio = supervisor_controller.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
+            controls.engine_window(engine, shift.gear, speed, ratio)
+        });
         let observation = HybridObservation {
             speed_mps: speed,
             battery_soc,
@@ -72,7 +76,7 @@ pub(super) fn through_the_road(
             request_n,
             motor_drive_n,
             motor_regenerate_n,
-            engine: controls.engine_window(engine, shift.gear, speed, ratio),
+            engine: window,
         };
         let (command, next) = controls.supervisor.tick(supervisor, step, &observation);
         supervisor = next;

@@ -2,7 +2,8 @@
 //! (vehicle::HybridControls), in every mode:
 //! 1. limits: the bus's, so what the motor can drive with and regenerate
 //!    (none while a rear wheel's ABS releases); the engine's window in its
-//!    gear at eq. 6.2's tolerated BSFC;
+//!    gear at eq. 6.2's tolerated BSFC, where the request or the
+//!    supervisor reads it;
 //! 2. the request of eq. 6.1, T_req = pedal·T_max, with T_max the most the
 //!    machines the mode permits could give (the motor alone before EV mode
 //!    ends; the engine's full load in its gear and the motor's envelope
@@ -79,11 +80,18 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
     let motor_regenerate_n = if rear_abs || tick.neutral { 0.0 } else { motor_regenerate_n };
     let driveline = work.driveline.as_mut().expect("a hybrid has an engine");
     let supervisor = &controls.supervisor;
-    let ratio = supervisor.bsfc_ratio(&work.hybrid.supervisor, battery_soc, ultracapacitor_soc);
-    let window = controls.engine_window(engine, driveline.state.shift.gear, speed, ratio);
     let motor_most_n = motor.wheel_torque_nm(motor.motor.max_torque_nm(motor_radps), motor_radps) / radius;
     let electric_only = supervisor.mode == OperatingMode::Ev && !work.hybrid.supervisor.sustaining;
-    let most_n = if electric_only { motor_most_n } else { motor_most_n + window.full_load_n };
+    // The pedal's scale reads the window too, unless the car is electric only.
+    let window =
+        (!electric_only || supervisor.reads_engine_window(&work.hybrid.supervisor, battery_soc, speed)).then(|| {
+            let ratio = supervisor.bsfc_ratio(&work.hybrid.supervisor, battery_soc, ultracapacitor_soc);
+            controls.engine_window(engine, driveline.state.shift.gear, speed, ratio)
+        });
+    let most_n = match window {
+        Some(window) if !electric_only => motor_most_n + window.full_load_n,
+        _ => motor_most_n,
+    };
     let request_n = if tick.neutral { 0.0 } else { pedal.max(0.0) * most_n };
     let observation = HybridObservation {
         speed_mps: speed,
