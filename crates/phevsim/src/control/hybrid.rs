@@ -157,8 +157,14 @@ impl HybridController {
     /// Elsewhere the tick's command leaves the engine off whatever the
     /// window.
     pub fn reads_engine_window(&self, state: &HybridState, battery_soc: f64, speed_mps: f64) -> bool {
-        let permitted = self.mode != OperatingMode::Ev || self.sustaining(state, battery_soc);
-        state.engine_on || (permitted && speed_mps >= self.engine_on_min_speed_mps)
+        state.engine_on || self.engine_may_run(self.sustaining(state, battery_soc), speed_mps)
+    }
+
+    /// Whether the mode lets the engine run (EV mode only once it sustains)
+    /// and the car is fast enough for it: every way the tick turns the
+    /// engine on, or keeps it on past its minimum time, asks this first.
+    fn engine_may_run(&self, sustaining: bool, speed_mps: f64) -> bool {
+        (self.mode != OperatingMode::Ev || sustaining) && speed_mps >= self.engine_on_min_speed_mps
     }
 
     /// One tick.
@@ -169,20 +175,16 @@ impl HybridController {
         observation: &HybridObservation,
     ) -> (HybridCommand, HybridState) {
         let sustaining = self.sustaining(&state, observation.battery_soc);
-        let permitted = self.mode != OperatingMode::Ev || sustaining;
+        let may_run = self.engine_may_run(sustaining, observation.speed_mps);
         let request = observation.request_n;
         // Given no window, the engine has none: nowhere acceptable, no force.
         let window = observation.engine.unwrap_or(EngineWindow::NONE);
         let hysteresis = 1.0 + self.on_off_hysteresis;
-        let fast_enough = observation.speed_mps >= self.engine_on_min_speed_mps;
         let short_of_motor = request > observation.motor_drive_n;
         let must_charge =
             sustaining && observation.battery_soc < self.charge_sustaining_soc - self.charge_sustaining_band;
-        let wants_on = permitted
-            && fast_enough
-            && (request >= window.acceptable_min_n * hysteresis || short_of_motor || must_charge);
-        let may_stay_on = permitted
-            && fast_enough
+        let wants_on = may_run && (request >= window.acceptable_min_n * hysteresis || short_of_motor || must_charge);
+        let may_stay_on = may_run
             && (request >= window.acceptable_min_n / hysteresis
                 || short_of_motor
                 || (sustaining && observation.battery_soc < self.charge_sustaining_soc));
@@ -190,7 +192,7 @@ impl HybridController {
         let waited = state.time_in_state_s >= dwell;
         let engine_on = match (state.engine_on, waited) {
             (false, true) => wants_on,
-            (false, false) => permitted && fast_enough && short_of_motor,
+            (false, false) => may_run && short_of_motor,
             (true, true) => may_stay_on,
             (true, false) => true,
         };

@@ -27,7 +27,7 @@ use crate::electric::{BusAccounts, BusFlow, BusParams, BusState};
 use crate::error::Result;
 use crate::powertrain::EngineParams;
 use crate::results::Recorder;
-use crate::vehicle::{EngineDrive, MotorDrive, MotorOperatingPoint, Powertrain, Vehicle};
+use crate::vehicle::{EngineDrive, EngineOperatingPoint, MotorDrive, MotorOperatingPoint, Powertrain, Vehicle};
 
 use crate::control::shift_logic::ShiftState;
 
@@ -178,7 +178,7 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
     // At rest (+0 m/s) the engine idles against the standing turbine: the
     // point and its fuel depend on the gear alone, so are worked out again
     // only when the gear changes.
-    let mut at_rest: Option<(crate::vehicle::EngineOperatingPoint, f64)> = None;
+    let mut at_rest: Option<(EngineOperatingPoint, f64)> = None;
     for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
         let speed = interval.mean_speed_mps;
         let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius } else { 0.0 };
@@ -277,7 +277,7 @@ pub(super) fn driving_with_kick_down(
     wheel_nm: f64,
     wheel_speed_mps: f64,
     acceleration_mps2: f64,
-) -> crate::vehicle::EngineOperatingPoint {
+) -> EngineOperatingPoint {
     let scheduled = drive.driving(shift.gear, wheel_nm, wheel_speed_mps, acceleration_mps2);
     if scheduled.met {
         return scheduled;

@@ -358,8 +358,9 @@ impl ConventionalDriveline {
         let held_and_locked = self.state.locked && !matches!(self.state.phase, ShiftPhase::Inertia { .. });
         let mut held_point = None;
         // The substeps' speed ratios stay near the start's: one search of
-        // the λ table a tick, then its cell first.
-        let converter_cell = converter.cell_at(engine_radps, input_radps);
+        // the λ table a tick, then its cell first (a hint only: locked, the
+        // converter is not read, and a cell the ratio leaves is searched).
+        let converter_cell = if self.state.locked { 0 } else { converter.cell_at(engine_radps, input_radps) };
         for _ in 0..SUBSTEPS {
             let at = |this: &Self, omega_e: f64, omega_in: f64| {
                 let omega_e = if this.state.locked { omega_in } else { omega_e };

@@ -64,9 +64,8 @@ pub(super) fn through_the_road(
         let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, motor_radps, range_nm);
         let pedal = engine.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
         shift = engine.schedule.tick(shift, step, speed, pedal);
-        let supervisor_controller = &controls.supervisor;
-        let window = supervisor_controller.reads_engine_window(&supervisor, battery_soc, speed).then(|| {
-            let ratio = supervisor_controller.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
+        let window = controls.supervisor.reads_engine_window(&supervisor, battery_soc, speed).then(|| {
+            let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
             controls.engine_window(engine, shift.gear, speed, ratio)
         });
         let observation = HybridObservation {
