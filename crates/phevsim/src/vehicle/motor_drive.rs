@@ -67,24 +67,38 @@ impl MotorDrive {
     /// Limits: the electromagnetic torques the motor's envelope and the bus
     /// allow at this speed, (most braking ≤ 0, most driving ≥ 0), N·m.
     pub fn torque_range_nm(&self, speed_radps: f64, bus: &BusLimits) -> (f64, f64) {
+        (self.most_braking_torque_nm(speed_radps, bus), self.most_driving_torque_nm(speed_radps, bus))
+    }
+
+    /// The driving end of [`Self::torque_range_nm`], ≥ 0, for a caller that
+    /// needs only it (each end may take a solve).
+    pub fn most_driving_torque_nm(&self, speed_radps: f64, bus: &BusLimits) -> f64 {
         let motor = &self.motor;
         let envelope = motor.max_torque_nm(speed_radps);
-        // Each solve starts from the power at the envelope found here.
-        let (discharge, charge) = (bus.discharge_w(), bus.charge_w());
+        // The solve starts from the power at the envelope found here.
+        let discharge = bus.discharge_w();
         let drawn_at_envelope = motor.electrical_power_w(envelope, speed_radps);
         let drive = if drawn_at_envelope > discharge {
             motor.torque_short_of_limit_nm(discharge, speed_radps, envelope, drawn_at_envelope - discharge.abs())
         } else {
             envelope
         };
-        // Generating, P_dc ≥ −(what the storage accepts).
+        drive.max(0.0)
+    }
+
+    /// The braking end of [`Self::torque_range_nm`], ≤ 0: generating,
+    /// P_dc ≥ −(what the storage accepts).
+    pub fn most_braking_torque_nm(&self, speed_radps: f64, bus: &BusLimits) -> f64 {
+        let motor = &self.motor;
+        let envelope = motor.max_torque_nm(speed_radps);
+        let charge = bus.charge_w();
         let fed_at_envelope = motor.electrical_power_w(-envelope, speed_radps);
         let brake = match (fed_at_envelope < -charge, charge > 0.0) {
             (false, _) => -envelope,
             (true, true) => motor.torque_short_of_limit_nm(-charge, speed_radps, envelope, -fed_at_envelope - charge),
             (true, false) => motor.torque_for_electrical_power_nm(-charge, speed_radps, envelope),
         };
-        (brake.min(0.0), drive.max(0.0))
+        brake.min(0.0)
     }
 
     /// The torque on the axle for an electromagnetic torque, N·m.
@@ -138,12 +152,12 @@ impl MotorDrive {
         }
         let spin_up_nm =
             self.motor.rotor_inertia_kgm2 * acceleration_mps2 / self.rolling_radius_m * self.motor.gear_ratio;
-        let (most_braking, most_driving) = self.torque_range_nm(speed_radps, bus);
         let needed = self.torque_for_wheel_nm(wheel_nm, speed_radps) + spin_up_nm;
+        // Only the end of the range on the side asked is solved for.
         let torque_nm = if needed >= 0.0 {
-            needed.min(most_driving)
+            needed.min(self.most_driving_torque_nm(speed_radps, bus))
         } else if self.may_regenerate(speed_mps) {
-            needed.max(most_braking)
+            needed.max(self.most_braking_torque_nm(speed_radps, bus))
         } else {
             0.0
         };
@@ -170,16 +184,19 @@ impl MotorDrive {
         full_brake_wheel_nm: f64,
         wheel_lock_risk: bool,
     ) -> EvCommand {
-        let (most_braking, most_driving) = self.torque_range_nm(speed_radps, bus);
         if pedal >= 0.0 {
             let asked = pedal * self.motor.max_torque_nm(speed_radps);
-            return EvCommand { torque_nm: asked.min(most_driving), friction_pedal: 0.0 };
+            return EvCommand {
+                torque_nm: asked.min(self.most_driving_torque_nm(speed_radps, bus)),
+                friction_pedal: 0.0,
+            };
         }
         let brake_pedal = (-pedal).min(1.0);
         if !self.may_regenerate(speed_mps) || wheel_lock_risk {
             return EvCommand { torque_nm: 0.0, friction_pedal: brake_pedal };
         }
         let asked_wheel_nm = brake_pedal * full_brake_wheel_nm;
+        let most_braking = self.most_braking_torque_nm(speed_radps, bus);
         let regenerated_nm = self.torque_for_wheel_nm(-asked_wheel_nm, speed_radps).max(most_braking).min(0.0);
         let regenerated_wheel_nm = -self.wheel_torque_nm(regenerated_nm, speed_radps);
         let friction_share = (1.0 - regenerated_wheel_nm / asked_wheel_nm).clamp(0.0, 1.0);
