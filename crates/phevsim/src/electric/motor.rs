@@ -127,8 +127,11 @@ impl MotorParams {
         let excess = |magnitude: f64| sign * self.electrical_power_w(sign * magnitude, speed_radps) - target_w.abs();
         if let Some(torque) = self.closed_form_torque_nm(target_w, speed_radps) {
             let magnitude = (sign * torque).clamp(0.0, limit_nm);
+            if excess(magnitude) <= 0.0 {
+                return sign * magnitude;
+            }
             // The feasible side of the root, as the bracket returns it.
-            let magnitude = if excess(magnitude) > 0.0 { magnitude * (1.0 - 1e-12) } else { magnitude };
+            let magnitude = magnitude * (1.0 - 1e-12);
             if excess(magnitude) <= 0.0 {
                 return sign * magnitude;
             }

@@ -221,8 +221,11 @@ impl ConventionalDriveline {
         let previous = self.state.shift.gear;
         let asked_w = self.drive.engine.torque_at_throttle_nm(throttle, self.state.engine.speed_radps).max(0.0)
             * self.state.engine.speed_radps;
-        let available_w = self.drive.available_wheel_power_w(vehicle_speed_mps);
-        let demand = (asked_w * self.drive.transmission.efficiency / available_w).clamp(0.0, 1.0);
+        let wheel_w = asked_w * self.drive.transmission.efficiency;
+        // The engine's power share as the schedule reads it: θ₀ where the
+        // engaged gear shows it to be at most θ₀, without the search over
+        // every gear; the kick-down below reads the share itself.
+        let demand = self.drive.schedule_pedal_fraction(wheel_w, vehicle_speed_mps, previous);
         // The pedal is a request (eq. 6.1): the schedule reads the larger of
         // it and the engine's power share, so that a pedal the gear engaged
         // cannot answer kicks down (D55). A kick-down holds its pedal until
@@ -237,7 +240,7 @@ impl ConventionalDriveline {
         if gear == previous {
             return;
         }
-        if gear < previous && pedal > demand {
+        if gear < previous && pedal > self.drive.pedal_fraction(wheel_w, vehicle_speed_mps) {
             // Kicked down by the pedal: hold it.
             self.state.kick_down_pedal = pedal;
         }
