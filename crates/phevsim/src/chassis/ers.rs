@@ -249,6 +249,16 @@ impl VehiclePlant {
 
     /// Computes the rates into `rates` and returns the evaluation.
     pub fn evaluate(&self, state: &[f64], rates: &mut [f64]) -> Evaluation {
+        let mut evaluation = Evaluation::default();
+        self.evaluate_into(state, rates, &mut evaluation);
+        evaluation
+    }
+
+    /// Computes the rates into `rates`, and shows `observer` the loads,
+    /// tire forces and accelerations they come from: an [`Evaluation`]
+    /// keeps them, `()` (the integrator's right-hand side) does not, so
+    /// that none of them is stored there.
+    fn evaluate_into<O: EvaluationObserver>(&self, state: &[f64], rates: &mut [f64], observer: &mut O) {
         // One length check here, so that the constant indices below need none.
         let (state, rates) = (&state[..STATE_DIMENSION], &mut rates[..STATE_DIMENSION]);
         let c = &self.chassis;
@@ -262,7 +272,7 @@ impl VehiclePlant {
         let loads = self.loads(state);
         let positions = c.corner_positions_m();
         let steer = if lateral { self.command.steer_angle_rad } else { 0.0 };
-        let mut evaluation = Evaluation { load_n: loads, ..Evaluation::default() };
+        observer.loads(&loads);
         let (mut force_x, mut force_y, mut moment_z) = (0.0, 0.0, 0.0);
         let (mut slip_power, mut torque_power, mut road_power) = (0.0, 0.0, 0.0);
         // The front wheels steer together, the rear not at all: sin 0 and
@@ -284,10 +294,7 @@ impl VehiclePlant {
             rates[S::WHEEL_SPEED + wheel] = result.wheel_speed_rate_radps2;
             rates[S::SLIP_RATIO + wheel] = result.slip_ratio_rate_per_s;
             rates[S::SLIP_ANGLE_STATE + wheel] = result.slip_angle_state_rate_per_s;
-            evaluation.wheel_torque_nm[wheel] = result.wheel_torque_nm;
-            evaluation.longitudinal_force_n[wheel] = result.longitudinal_n;
-            evaluation.lateral_force_n[wheel] = result.lateral_n;
-            evaluation.slip_angle_rad[wheel] = result.slip_angle_rad;
+            observer.corner(wheel, result);
         };
         // Axle by axle, left wheel first: a right wheel whose inputs are its
         // left's to the bit (straight ahead, both alike) takes the left's
@@ -338,11 +345,42 @@ impl VehiclePlant {
         rates[S::WHEEL_TORQUE_WORK] = torque_power;
         rates[S::ROAD_LOAD_WORK] = road_power;
         rates[S::ROLL_DAMPING_ENERGY] = if lateral { roll_damping * state[S::ROLL_RATE].powi(2) } else { 0.0 };
-        evaluation.acceleration_x_mps2 = acceleration_x;
-        evaluation.acceleration_y_mps2 = acceleration_y;
-        evaluation.tire_slip_power_w = slip_power;
-        evaluation
+        observer.body(acceleration_x, acceleration_y, slip_power);
     }
+}
+
+/// What sees an evaluation's intermediate values (rapier's injected
+/// observers): wheels ordered front left, front right, rear left, rear right.
+trait EvaluationObserver {
+    fn loads(&mut self, load_n: &[f64; 4]);
+    fn corner(&mut self, wheel: usize, corner: &Corner);
+    fn body(&mut self, acceleration_x_mps2: f64, acceleration_y_mps2: f64, tire_slip_power_w: f64);
+}
+
+impl EvaluationObserver for Evaluation {
+    fn loads(&mut self, load_n: &[f64; 4]) {
+        self.load_n = *load_n;
+    }
+
+    fn corner(&mut self, wheel: usize, corner: &Corner) {
+        self.wheel_torque_nm[wheel] = corner.wheel_torque_nm;
+        self.longitudinal_force_n[wheel] = corner.longitudinal_n;
+        self.lateral_force_n[wheel] = corner.lateral_n;
+        self.slip_angle_rad[wheel] = corner.slip_angle_rad;
+    }
+
+    fn body(&mut self, acceleration_x_mps2: f64, acceleration_y_mps2: f64, tire_slip_power_w: f64) {
+        self.acceleration_x_mps2 = acceleration_x_mps2;
+        self.acceleration_y_mps2 = acceleration_y_mps2;
+        self.tire_slip_power_w = tire_slip_power_w;
+    }
+}
+
+/// The right-hand side's observer: it keeps nothing.
+impl EvaluationObserver for () {
+    fn loads(&mut self, _load_n: &[f64; 4]) {}
+    fn corner(&mut self, _wheel: usize, _corner: &Corner) {}
+    fn body(&mut self, _acceleration_x_mps2: f64, _acceleration_y_mps2: f64, _tire_slip_power_w: f64) {}
 }
 
 /// The body's motion as a corner sees it.
@@ -426,7 +464,7 @@ impl OdeSystem for VehiclePlant {
     }
 
     fn derivatives(&self, _time_s: f64, state: &[f64], rates: &mut [f64]) {
-        self.evaluate(state, rates);
+        self.evaluate_into(state, rates, &mut ());
     }
 
     /// With the steer and the grade unchanged, the tires, loads and body
@@ -440,7 +478,7 @@ impl OdeSystem for VehiclePlant {
         let same_road = then.steer_angle_rad.to_bits() == now.steer_angle_rad.to_bits()
             && before.grade_fraction.to_bits() == self.grade.fraction.to_bits();
         if !same_road {
-            self.evaluate(state, rates);
+            self.evaluate_into(state, rates, &mut ());
             return;
         }
         let (state, rates) = (&state[..STATE_DIMENSION], &mut rates[..STATE_DIMENSION]);
@@ -575,6 +613,41 @@ mod tests {
             assert!(force.abs() <= peak * (1.0 + 1e-9), "wheel {wheel}: {force} N on {load} N (peak {peak} N)");
         }
         assert!(evaluation.longitudinal_force_n[0] > 1000.0, "the spinning wheel still pushes");
+    }
+
+    /// The integrator's right-hand side keeps none of the evaluation, and
+    /// its rates are `evaluate`'s to the bit: straight, and steering with
+    /// roll, slip angles and a held wheel, on both models.
+    #[test]
+    fn the_right_hand_side_s_rates_are_the_evaluation_s() {
+        let spec = crate::config::vehicle::VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        for model in [VehicleModel::Ers, VehicleModel::Longitudinal] {
+            let mut plant = VehiclePlant::new(build::chassis(&spec), build::tire(&spec).expect("tire"), model);
+            let mut straight = plant.initial_state(15.0);
+            straight[S::SLIP_RATIO] = 0.01;
+            straight[S::SLIP_RATIO + 1] = 0.01;
+            let mut turning = straight;
+            turning[S::SPEED_Y] = 0.4;
+            turning[S::YAW_RATE] = 0.2;
+            turning[S::ROLL] = 0.03;
+            turning[S::ROLL_RATE] = -0.1;
+            turning[S::HEADING] = 0.5;
+            turning[S::SLIP_RATIO..S::SLIP_RATIO + 4].copy_from_slice(&[0.03, -0.01, 0.002, 0.0]);
+            turning[S::SLIP_ANGLE_STATE..S::SLIP_ANGLE_STATE + 4].copy_from_slice(&[0.02, 0.025, -0.01, 0.0]);
+            turning[S::BRAKE_MODE + 3] = 1.0;
+            for (steer, state) in [(0.0, &straight), (0.05, &turning)] {
+                plant.command.steer_angle_rad = steer;
+                plant.command.drive_torque_nm = [300.0, 300.0, 0.0, 0.0];
+                plant.command.brake_torque_nm = [0.0, 0.0, 50.0, 80.0];
+                let (mut evaluated, mut derived) = ([0.0; STATE_DIMENSION], [1.0; STATE_DIMENSION]);
+                let evaluation = plant.evaluate(state, &mut evaluated);
+                plant.derivatives(0.0, state, &mut derived);
+                assert!(evaluation.longitudinal_force_n.iter().any(|force| force.abs() > 100.0), "{model:?}");
+                for (index, (ours, theirs)) in evaluated.iter().zip(&derived).enumerate() {
+                    assert_eq!(ours.to_bits(), theirs.to_bits(), "{model:?} steer {steer}: rate {index}");
+                }
+            }
+        }
     }
 
     /// The right wheel of an axle takes the left's corner only when its
