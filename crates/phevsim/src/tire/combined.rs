@@ -25,25 +25,67 @@ const MAX_PEAK_SLIP_ANGLE_RAD: f64 = 1.396;
 /// κ_eq on the driving side when σ* asks for more than infinite slip.
 const MAX_EQUIVALENT_SLIP_RATIO: f64 = 1.0e3;
 
+/// Where a curve of shape factor C peaks: its arctangent reaches π/(2C)
+/// there, so the argument B·x − E·(B·x − atan B·x) reaches
+/// tan(π/(2C)) (held at the knee 0.45π where C ≤ 1). That tangent and its
+/// arctangent depend on C alone: a tire works them out once, not at every
+/// peak solve (two libm calls of each solve's seven).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakTarget {
+    shape: f64,
+    tan: f64,
+    atan_of_tan: f64,
+}
+
+impl PeakTarget {
+    pub fn new(shape: f64) -> Self {
+        let tan = (std::f64::consts::FRAC_PI_2 / shape.max(1.0)).min(0.45 * std::f64::consts::PI).tan();
+        PeakTarget { shape, tan, atan_of_tan: tan.atan() }
+    }
+
+    /// This target where it was worked out for `shape` (to the bit), else
+    /// the one for `shape`: a stale target costs time, never accuracy.
+    pub fn for_shape(self, shape: f64) -> Self {
+        if self.shape.to_bits() == shape.to_bits() {
+            self
+        } else {
+            Self::new(shape)
+        }
+    }
+}
+
+/// Below this E the residual at the far end of the search, u = 10³, is
+/// positive without working it out: (1 − E)·10³ ≥ 10 exceeds any target
+/// (at most tan 0.45π ≈ 6.3), and E·atan 10³ ≥ 0 for E ≥ 0, while for
+/// E < 0 the residual exceeds 10³ − 6.3.
+const FAR_END_POSITIVE_CURVATURE: f64 = 0.99;
+
 impl Shape {
     /// The input x > 0 (from the shift) of the curve's first maximum on the
     /// side `side` (±1), as |x|. Where the curve has no maximum (C ≤ 1, or a
     /// double-humped E > 1 set whose first hump falls short of D), the first
     /// local maximum, or the knee at 0.45π of the arctangent's range.
     pub fn peak_input(&self, side: f64) -> f64 {
-        let target = (std::f64::consts::FRAC_PI_2 / self.shape.max(1.0)).min(0.45 * std::f64::consts::PI).tan();
+        let PeakTarget { tan: target, atan_of_tan: target_atan, .. } = self.peak_target.for_shape(self.shape);
         let curvature = self.curvature;
-        let residual = |u: f64| (1.0 - curvature) * u + curvature * u.atan() - target;
+        let residual_at = |u: f64, atan_u: f64| (1.0 - curvature) * u + curvature * atan_u - target;
+        let residual = |u: f64| residual_at(u, u.atan());
         let slope = |u: f64| (1.0 - curvature) + curvature / (1.0 + u * u);
         // With E > 1 the argument B·x − E·(B·x − atan B·x) peaks at
         // u = 1/√(E − 1): the first hump lies at or before it.
         let mut high = if curvature > 1.0 { (curvature - 1.0).recip().sqrt() } else { 1.0e3 };
-        let u = if residual(high) <= 0.0 {
+        let high_residual = (curvature > FAR_END_POSITIVE_CURVATURE).then(|| residual(high));
+        let u = if high_residual.is_some_and(|value| value <= 0.0) {
             high
         } else {
             let (mut low, mut u) = (0.0, target.min(high));
+            // The first iterate's residual is known already: at the target
+            // by the tire's arctangent, at the far end just above.
+            let mut value = match high_residual {
+                Some(value) if u.to_bits() == high.to_bits() => value,
+                _ => residual_at(u, target_atan),
+            };
             for _ in 0..40 {
-                let value = residual(u);
                 if value > 0.0 {
                     high = u;
                 } else {
@@ -55,6 +97,7 @@ impl Shape {
                 // Newton, kept inside the bracket.
                 let next = u - value / slope(u);
                 u = if next > low && next < high { next } else { 0.5 * (low + high) };
+                value = residual(u);
             }
             u
         };

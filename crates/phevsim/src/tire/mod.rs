@@ -27,7 +27,7 @@ mod combined;
 mod slip;
 
 pub use coefficients::{lateral_set, longitudinal_set, BAKKER_1987_LATERAL, BAKKER_1987_LONGITUDINAL, THESIS_TABLE_A2};
-pub use combined::normalised_slip_forces;
+pub use combined::{normalised_slip_forces, PeakTarget};
 pub use slip::{low_speed_damping_force_n, slip_angle_state_rate, slip_ratio_rate};
 
 /// Below this load (N) a tire carries no force: it has left the road.
@@ -42,6 +42,8 @@ pub struct Shape {
     pub curvature: f64,
     pub horizontal_shift: f64,
     pub vertical_shift: f64,
+    /// The peak solve's constants for this shape factor.
+    pub peak_target: PeakTarget,
 }
 
 impl Shape {
@@ -81,6 +83,24 @@ pub struct TireParams {
     /// measured on (the Magic Formula's λ_μ): it scales the peaks and keeps
     /// the slip stiffnesses.
     pub road_friction_scale: f64,
+    /// The two curves' peak-solve constants, from b0 and a0
+    /// ([`PeakTargets::of`]); one that no longer matches its shape factor
+    /// is worked out again where it is read.
+    pub peak_targets: PeakTargets,
+}
+
+/// The longitudinal and lateral curves' [`PeakTarget`]s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakTargets {
+    pub longitudinal: PeakTarget,
+    pub lateral: PeakTarget,
+}
+
+impl PeakTargets {
+    /// For the shape factors b0 and a0 of these coefficients.
+    pub fn of(longitudinal: &[f64; 14], lateral: &[f64; 9]) -> Self {
+        PeakTargets { longitudinal: PeakTarget::new(longitudinal[0]), lateral: PeakTarget::new(lateral[0]) }
+    }
 }
 
 /// Forces of one tire, N.
@@ -125,6 +145,7 @@ impl TireParams {
             curvature: b[6] * fz * fz + b[7] * fz + b[8],
             horizontal_shift,
             vertical_shift: (b[11] * fz + b[12]) * self.road_friction_scale,
+            peak_target: self.peak_targets.longitudinal,
         }
     }
 
@@ -141,6 +162,7 @@ impl TireParams {
             curvature: a[6] * fz * fz + a[7] * fz + a[8],
             horizontal_shift: 0.0,
             vertical_shift: 0.0,
+            peak_target: self.peak_targets.lateral,
         }
     }
 
@@ -256,6 +278,7 @@ mod tests {
             rolling_resistance_coefficient: 0.009,
             combined_slip: CombinedSlip::NormalisedSlip,
             road_friction_scale: 1.0,
+            peak_targets: PeakTargets::of(&THESIS_TABLE_A2, &BAKKER_1987_LATERAL),
         }
     }
 
@@ -344,6 +367,73 @@ mod tests {
         let (_, dry_peak) = first_peak(|slip| dry.pure_longitudinal_force_n(load, slip), 1.0);
         let (_, wet_peak) = first_peak(|slip| wet.pure_longitudinal_force_n(load, slip), 1.0);
         assert_relative_eq!(wet_peak, 0.5 * dry_peak, max_relative = 0.01);
+    }
+
+    /// The peak solve as it was before its constants were cached and its
+    /// far end's residual skipped where it is known to be positive.
+    fn plain_peak_input(shape: &Shape, side: f64) -> f64 {
+        let target = (std::f64::consts::FRAC_PI_2 / shape.shape.max(1.0)).min(0.45 * std::f64::consts::PI).tan();
+        let curvature = shape.curvature;
+        let residual = |u: f64| (1.0 - curvature) * u + curvature * u.atan() - target;
+        let slope = |u: f64| (1.0 - curvature) + curvature / (1.0 + u * u);
+        let mut high = if curvature > 1.0 { (curvature - 1.0).recip().sqrt() } else { 1.0e3 };
+        let u = if residual(high) <= 0.0 {
+            high
+        } else {
+            let (mut low, mut u) = (0.0, target.min(high));
+            for _ in 0..40 {
+                let value = residual(u);
+                if value > 0.0 {
+                    high = u;
+                } else {
+                    low = u;
+                }
+                if value.abs() <= 1e-12 * target || high - low <= 1e-12 * high {
+                    break;
+                }
+                let next = u - value / slope(u);
+                u = if next > low && next < high { next } else { 0.5 * (low + high) };
+            }
+            u
+        };
+        (side * u / shape.stiffness - shape.horizontal_shift).abs()
+    }
+
+    /// The cached constants and the skipped far-end residual change no
+    /// bit: over both longitudinal sets (single- and double-humped), E
+    /// around the skip's bound 0.99 and 1, shape factors below 1 (the knee)
+    /// and a stale cache.
+    #[test]
+    fn the_peak_solve_is_the_plain_solve_to_the_bit() {
+        let stale = thesis_tire();
+        let mut checked = 0;
+        for longitudinal in [THESIS_TABLE_A2, BAKKER_1987_LONGITUDINAL] {
+            let fresh = TireParams {
+                longitudinal,
+                peak_targets: PeakTargets::of(&longitudinal, &BAKKER_1987_LATERAL),
+                ..thesis_tire()
+            };
+            let stale = TireParams { longitudinal, ..stale.clone() };
+            for load in (1..=120).map(|step| 100.0 * f64::from(step)) {
+                for tire in [&fresh, &stale] {
+                    let mut shapes = vec![tire.longitudinal_shape(load), tire.lateral_shape(load)];
+                    for curvature in [-2.0, 0.5, 0.99, 0.990_000_1, 0.999, 1.0, 1.000_001, 1.2] {
+                        shapes.push(Shape { curvature, ..tire.longitudinal_shape(load) });
+                        shapes.push(Shape { curvature, ..tire.lateral_shape(load) });
+                    }
+                    shapes.push(Shape { shape: 0.8, ..tire.lateral_shape(load) });
+                    for shape in &shapes {
+                        for side in [1.0, -1.0] {
+                            let (ours, plain) = (shape.peak_input(side), plain_peak_input(shape, side));
+                            assert_eq!(ours.to_bits(), plain.to_bits(), "{shape:?} side {side}: {ours} {plain}");
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 2 * 120 * 2 * 19 * 2);
+        assert_eq!(PeakTarget::new(2.68).for_shape(1.3), PeakTarget::new(1.3));
     }
 
     #[test]

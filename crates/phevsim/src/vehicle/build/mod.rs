@@ -20,7 +20,7 @@ use crate::control::regen::{RegenController, RegenMode};
 use crate::cycle::RoadLoad;
 use crate::electric::{BusParams, PeakingSource};
 use crate::error::{Error, Result};
-use crate::tire::{lateral_set, longitudinal_set, CombinedSlip, TireParams};
+use crate::tire::{lateral_set, longitudinal_set, CombinedSlip, PeakTargets, TireParams};
 
 use super::{DrivenWheels, EngineDrive, HybridControls, MotorDrive, Powertrain};
 
@@ -90,6 +90,7 @@ pub fn tire(vehicle: &VehicleSpec) -> Result<TireParams> {
             other => return Err(Error::invalid("tires.combined_slip", other, "unknown combined-slip method")),
         },
         road_friction_scale: spec.road_friction_scale,
+        peak_targets: PeakTargets::of(&longitudinal, &lateral),
     })
 }
 
