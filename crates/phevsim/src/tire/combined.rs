@@ -29,7 +29,7 @@ const MAX_EQUIVALENT_SLIP_RATIO: f64 = 1.0e3;
 /// there, so the argument B·x − E·(B·x − atan B·x) reaches
 /// tan(π/(2C)) (held at the knee 0.45π where C ≤ 1). That tangent and its
 /// arctangent depend on C alone: a tire works them out once, not at every
-/// peak solve (two libm calls of each solve's seven).
+/// peak solve (a tan and an atan of the seven libm calls a solve made).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeakTarget {
     shape: f64,
