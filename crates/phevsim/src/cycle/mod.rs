@@ -44,6 +44,9 @@ pub struct DriveCycle {
     speed_mps: Vec<f64>,
     grade_fraction: Vec<f64>,
     has_grade: bool,
+    /// The shortest interval between samples, s, found on construction
+    /// (each backward run asks for it, and the samples never change).
+    shortest_step_s: f64,
 }
 
 /// A number as a person reads it: 151, or 1e308 rather than 309 digits.
@@ -130,7 +133,8 @@ impl DriveCycle {
             check_sample(previous, time_s[index], speed_mps[index], grade_fraction[index])
                 .map_err(|rule| Error::invalid(format!("cycle `{name}` sample {index}"), "", rule))?;
         }
-        Ok(DriveCycle { name, time_s, speed_mps, grade_fraction, has_grade })
+        let shortest_step_s = time_s.windows(2).map(|pair| pair[1] - pair[0]).fold(f64::INFINITY, f64::min);
+        Ok(DriveCycle { name, time_s, speed_mps, grade_fraction, has_grade, shortest_step_s })
     }
 
     /// The cycle's name (a built-in name or the file stem).
@@ -175,7 +179,7 @@ impl DriveCycle {
 
     /// The shortest interval between samples, s.
     pub fn shortest_step_s(&self) -> f64 {
-        self.time_s.windows(2).map(|pair| pair[1] - pair[0]).fold(f64::INFINITY, f64::min)
+        self.shortest_step_s
     }
 
     /// Target speed and grade at time `t_s`, linearly interpolated and held
@@ -247,6 +251,16 @@ mod tests {
         assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, 0.31])).is_err());
         assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0], None).is_err());
         assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, -0.3])).is_ok());
+    }
+
+    /// The shortest step is the smallest difference of neighbouring times,
+    /// wherever in the cycle it lies, and a resampled cycle's its step.
+    #[test]
+    fn the_shortest_step_is_the_smallest_interval() {
+        let ragged = DriveCycle::new("r", vec![0.0, 2.0, 2.5, 4.0, 4.25, 9.0], vec![0.0; 6], None).unwrap();
+        assert_eq!(ragged.shortest_step_s(), 0.25);
+        assert_eq!(triangle().shortest_step_s(), 10.0);
+        assert_relative_eq!(ragged.resample(0.1).unwrap().shortest_step_s(), 0.1, max_relative = 1e-9);
     }
 
     #[test]
