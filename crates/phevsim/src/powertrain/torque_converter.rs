@@ -155,12 +155,23 @@ impl TorqueConverterParams {
 
     /// The λ table's cell that [`Self::torques`] reads at these speeds.
     pub fn cell_at(&self, pump_radps: f64, turbine_radps: f64) -> usize {
-        let ratio = if turbine_radps <= pump_radps { turbine_radps / pump_radps } else { pump_radps / turbine_radps };
+        let ratio = Self::table_ratio(pump_radps, turbine_radps);
         // 0/0 at standstill: torques reads nothing there, and any cell is a hint.
         if ratio.is_nan() {
             0
         } else {
             self.pump_torque_fraction.cell_at(ratio)
+        }
+    }
+
+    /// The speed ratio λ is read at: SR = ω_t/ω_p driving, ω_p/ω_t when
+    /// the turbine overruns the pump.
+    #[inline(always)]
+    fn table_ratio(pump_radps: f64, turbine_radps: f64) -> f64 {
+        if turbine_radps <= pump_radps {
+            turbine_radps / pump_radps
+        } else {
+            pump_radps / turbine_radps
         }
     }
 
@@ -170,13 +181,12 @@ impl TorqueConverterParams {
             return ConverterTorques { pump_nm: 0.0, turbine_nm: 0.0 };
         }
         let stall = self.stall_capacity_factor;
+        let ratio = Self::table_ratio(pump_radps, turbine_radps);
         if turbine_radps <= pump_radps {
-            let speed_ratio = turbine_radps / pump_radps;
-            let pump = (pump_radps / stall).powi(2) * fraction(speed_ratio);
-            ConverterTorques { pump_nm: pump, turbine_nm: self.torque_ratio(speed_ratio) * pump }
+            let pump = (pump_radps / stall).powi(2) * fraction(ratio);
+            ConverterTorques { pump_nm: pump, turbine_nm: self.torque_ratio(ratio) * pump }
         } else {
-            let reverse_ratio = pump_radps / turbine_radps;
-            let torque = -(turbine_radps / stall).powi(2) * fraction(reverse_ratio);
+            let torque = -(turbine_radps / stall).powi(2) * fraction(ratio);
             ConverterTorques { pump_nm: torque, turbine_nm: torque }
         }
     }

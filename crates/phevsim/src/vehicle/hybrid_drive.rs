@@ -34,14 +34,14 @@ impl HybridControls {
         let engine_radps = (speed_mps / drive.rolling_radius_m * ratio).max(engine.idle_speed_radps);
         let to_force = ratio * transmission.efficiency / drive.rolling_radius_m;
         if engine_radps > engine.redline_radps {
-            return EngineWindow { acceptable_min_n: f64::INFINITY, acceptable_max_n: 0.0, full_load_n: 0.0 };
+            return EngineWindow::NONE;
         }
         let full_load_n = engine.full_load_torque_nm(engine_radps) * to_force;
         match engine.torque_band_within_bsfc_nm(engine_radps, bsfc_ratio * self.best_bsfc_kg_per_j) {
             Some((low, high)) => {
                 EngineWindow { acceptable_min_n: low * to_force, acceptable_max_n: high * to_force, full_load_n }
             }
-            None => EngineWindow { acceptable_min_n: f64::INFINITY, acceptable_max_n: 0.0, full_load_n },
+            None => EngineWindow { full_load_n, ..EngineWindow::NONE },
         }
     }
 }
