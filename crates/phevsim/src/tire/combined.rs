@@ -15,7 +15,7 @@
 //! curves read at full sliding, and its force points along the slip, almost
 //! all of it longitudinal.
 
-use super::Shape;
+use super::{PeakTargets, Shape};
 
 /// The peak's slip is taken below this, so that a braking tire's σ_xm =
 /// κ_m/(1 − κ_m) stays finite.
@@ -28,8 +28,9 @@ const MAX_EQUIVALENT_SLIP_RATIO: f64 = 1.0e3;
 /// Where a curve of shape factor C peaks: its arctangent reaches π/(2C)
 /// there, so the argument B·x − E·(B·x − atan B·x) reaches
 /// tan(π/(2C)) (held at the knee 0.45π where C ≤ 1). That tangent and its
-/// arctangent depend on C alone: a tire works them out once, not at every
-/// peak solve (a tan and an atan of the seven libm calls a solve made).
+/// arctangent depend on C alone: a tire works them out once
+/// (`TireParams::peak_targets`), not at every peak solve (a tan and an atan
+/// of the seven libm calls a solve made).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeakTarget {
     shape: f64,
@@ -65,8 +66,10 @@ impl Shape {
     /// side `side` (±1), as |x|. Where the curve has no maximum (C ≤ 1, or a
     /// double-humped E > 1 set whose first hump falls short of D), the first
     /// local maximum, or the knee at 0.45π of the arctangent's range.
-    pub fn peak_input(&self, side: f64) -> f64 {
-        let PeakTarget { tan: target, atan_of_tan: target_atan, .. } = self.peak_target.for_shape(self.shape);
+    /// `target` is the tire's for this curve (worked out again if it is
+    /// not for this shape factor).
+    pub fn peak_input(&self, side: f64, target: &PeakTarget) -> f64 {
+        let PeakTarget { tan: target, atan_of_tan: target_atan, .. } = target.for_shape(self.shape);
         let curvature = self.curvature;
         let residual_at = |u: f64, atan_u: f64| (1.0 - curvature) * u + curvature * atan_u - target;
         let residual = |u: f64| residual_at(u, u.atan());
@@ -106,11 +109,12 @@ impl Shape {
 }
 
 /// Normalised combined slip: (F_x, F_y) from the two pure curves at one load
-/// (x in percent and degrees, as `Shape` takes them). ISO signs as in
-/// `tire`: F_x has the sign of κ, F_y the opposite sign of α.
+/// (x in percent and degrees, as `Shape` takes them), with the tire's peak
+/// constants. ISO signs as in `tire`: F_x has the sign of κ, F_y the
+/// opposite sign of α.
 pub fn normalised_slip_forces(
-    longitudinal: &Shape,
-    lateral: &Shape,
+    (longitudinal, lateral): (&Shape, &Shape),
+    targets: &PeakTargets,
     slip_ratio: f64,
     slip_angle_rad: f64,
 ) -> (f64, f64) {
@@ -123,10 +127,10 @@ pub fn normalised_slip_forces(
         return (longitudinal.vertical_shift, pure_lateral(slip_angle_rad));
     }
     let side = slip_ratio.signum();
-    let peak_slip = (longitudinal.peak_input(side) / 100.0).min(MAX_PEAK_SLIP_RATIO);
+    let peak_slip = (longitudinal.peak_input(side, &targets.longitudinal) / 100.0).min(MAX_PEAK_SLIP_RATIO);
     // σ at the pure peak on this side: κ_m/(1 + κ_m) driving, −κ_m/(1 − κ_m) braking.
     let peak_sigma_x = peak_slip / (1.0 + side * peak_slip);
-    let peak_tan_alpha = lateral.peak_input(1.0).to_radians().min(MAX_PEAK_SLIP_ANGLE_RAD).tan();
+    let peak_tan_alpha = lateral.peak_input(1.0, &targets.lateral).to_radians().min(MAX_PEAK_SLIP_ANGLE_RAD).tan();
     // 1 + κ is the wheel's rolling speed over the travel speed; at lock both
     // σ grow without bound and only their ratio is left.
     let rolling = (1.0 + slip_ratio).max(1e-9);

@@ -42,8 +42,6 @@ pub struct Shape {
     pub curvature: f64,
     pub horizontal_shift: f64,
     pub vertical_shift: f64,
-    /// The peak solve's constants for this shape factor.
-    pub peak_target: PeakTarget,
 }
 
 impl Shape {
@@ -145,7 +143,6 @@ impl TireParams {
             curvature: b[6] * fz * fz + b[7] * fz + b[8],
             horizontal_shift,
             vertical_shift: (b[11] * fz + b[12]) * self.road_friction_scale,
-            peak_target: self.peak_targets.longitudinal,
         }
     }
 
@@ -162,7 +159,6 @@ impl TireParams {
             curvature: a[6] * fz * fz + a[7] * fz + a[8],
             horizontal_shift: 0.0,
             vertical_shift: 0.0,
-            peak_target: self.peak_targets.lateral,
         }
     }
 
@@ -211,7 +207,8 @@ impl TireParams {
         let (longitudinal_n, lateral_n) = match (&lateral_shape, self.combined_slip) {
             (None, _) => (longitudinal_shape.evaluate(100.0 * slip_ratio), 0.0),
             (Some(lateral_shape), CombinedSlip::NormalisedSlip) => {
-                combined::normalised_slip_forces(&longitudinal_shape, lateral_shape, slip_ratio, slip_angle_rad)
+                let shapes = (&longitudinal_shape, lateral_shape);
+                combined::normalised_slip_forces(shapes, &self.peak_targets, slip_ratio, slip_angle_rad)
             }
             (Some(lateral_shape), CombinedSlip::FrictionEllipse) => {
                 (longitudinal_shape.evaluate(100.0 * slip_ratio), -lateral_shape.evaluate(slip_angle_rad.to_degrees()))
@@ -416,15 +413,17 @@ mod tests {
             let stale = TireParams { longitudinal, ..stale.clone() };
             for load in (1..=120).map(|step| 100.0 * f64::from(step)) {
                 for tire in [&fresh, &stale] {
-                    let mut shapes = vec![tire.longitudinal_shape(load), tire.lateral_shape(load)];
+                    let PeakTargets { longitudinal: along, lateral: across } = tire.peak_targets;
+                    let (pure_along, pure_across) = (tire.longitudinal_shape(load), tire.lateral_shape(load));
+                    let mut shapes = vec![(pure_along, along), (pure_across, across)];
                     for curvature in [-2.0, 0.5, 0.99, 0.990_000_1, 0.999, 1.0, 1.000_001, 1.2] {
-                        shapes.push(Shape { curvature, ..tire.longitudinal_shape(load) });
-                        shapes.push(Shape { curvature, ..tire.lateral_shape(load) });
+                        shapes.push((Shape { curvature, ..pure_along }, along));
+                        shapes.push((Shape { curvature, ..pure_across }, across));
                     }
-                    shapes.push(Shape { shape: 0.8, ..tire.lateral_shape(load) });
-                    for shape in &shapes {
+                    shapes.push((Shape { shape: 0.8, ..pure_across }, across));
+                    for (shape, target) in &shapes {
                         for side in [1.0, -1.0] {
-                            let (ours, plain) = (shape.peak_input(side), plain_peak_input(shape, side));
+                            let (ours, plain) = (shape.peak_input(side, target), plain_peak_input(shape, side));
                             assert_eq!(ours.to_bits(), plain.to_bits(), "{shape:?} side {side}: {ours} {plain}");
                             checked += 1;
                         }
@@ -442,10 +441,11 @@ mod tests {
             let tire = TireParams { longitudinal, ..thesis_tire() };
             for load in [1500.0, 4000.0, 6000.0, 9000.0] {
                 let (slip, _) = first_peak(|slip| tire.pure_longitudinal_force_n(load, slip), 1.0);
-                let peak_percent = tire.longitudinal_shape(load).peak_input(1.0);
+                let peak_percent = tire.longitudinal_shape(load).peak_input(1.0, &tire.peak_targets.longitudinal);
                 assert_relative_eq!(peak_percent / 100.0, slip, max_relative = 1e-4);
                 let (angle, _) = first_peak(|angle| -tire.pure_lateral_force_n(load, angle), 1.2);
-                assert_relative_eq!(tire.lateral_shape(load).peak_input(1.0), angle.to_degrees(), max_relative = 1e-4);
+                let peak_degrees = tire.lateral_shape(load).peak_input(1.0, &tire.peak_targets.lateral);
+                assert_relative_eq!(peak_degrees, angle.to_degrees(), max_relative = 1e-4);
             }
         }
     }
