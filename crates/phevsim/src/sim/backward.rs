@@ -19,15 +19,18 @@
 //!   accepts above its minimum speed, and the friction brakes take the rest.
 //!
 //! Demand beyond what the powertrain can give is capped and counted as
-//! unmet time. Nothing here allocates after the recorder is made.
+//! unmet time. Nothing here allocates after the recorder and, for the
+//! conventional and electric cars, the wheels' demands are made.
 
 use super::energy_audit::EnergyAudit;
-use crate::cycle::{self, DriveCycle};
+use crate::cycle::{self, DriveCycle, Interval};
 use crate::electric::{BusAccounts, BusFlow, BusParams, BusState};
 use crate::error::Result;
 use crate::powertrain::EngineParams;
 use crate::results::Recorder;
-use crate::vehicle::{EngineDrive, EngineOperatingPoint, MotorDrive, MotorOperatingPoint, Powertrain, Vehicle};
+use crate::vehicle::{
+    DrivenWheels, EngineDrive, EngineOperatingPoint, MotorDrive, MotorOperatingPoint, Powertrain, Vehicle,
+};
 
 use crate::control::shift_logic::ShiftState;
 
@@ -179,14 +182,13 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
     // point and its fuel depend on the gear alone, so are worked out again
     // only when the gear changes.
     let mut at_rest: Option<(EngineOperatingPoint, f64)> = None;
-    for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
+    // Driving, the engine's wheels turn faster than the road by their slip;
+    // braking, the friction brakes take the torque and they do not slip.
+    let demands = wheel_demands(vehicle, &drive.wheels, radius, drive_cycle, |wheel_nm| wheel_nm.max(0.0) / radius);
+    for &WheelDemand { interval, wheel_nm, wheel_speed_mps: wheel_speed } in &demands {
         let speed = interval.mean_speed_mps;
-        let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius } else { 0.0 };
         let pedal = drive.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
         shift = drive.schedule.tick(shift, interval.step_s, speed, pedal);
-        // Driving, the engine's wheels turn faster than the road by their slip.
-        let slip = vehicle.slip_ratio(&drive.wheels, wheel_nm.max(0.0) / radius, interval.acceleration_mps2);
-        let wheel_speed = speed * (1.0 + slip);
         let (point, fuel_rate) = if wheel_nm > 0.0 {
             let point = driving_with_kick_down(drive, &mut shift, wheel_nm, wheel_speed, interval.acceleration_mps2);
             (point, drive.fuel_rate_kg_per_s(&point))
@@ -244,6 +246,39 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
         run.distance_m += speed * interval.step_s;
     }
     run.energy.close_fuel(run.fuel_kg, drive.engine.lower_heating_value_j_per_kg);
+}
+
+/// What the wheels ask in one interval, from the cycle and the car alone.
+#[derive(Debug, Clone, Copy)]
+struct WheelDemand {
+    interval: Interval,
+    /// T_w = F·r at v̄, N·m (0 at rest).
+    wheel_nm: f64,
+    /// The driven wheels' speed v̄·(1 + κ), m/s, at their slip κ.
+    wheel_speed_mps: f64,
+}
+
+/// Every interval's [`WheelDemand`], the driven wheels slipping by the
+/// force `slipping_force_n(T_w)` gives them. None of it depends on the
+/// powertrain's state, so it is worked out in a pass of its own before
+/// the run's: out of the stateful loop, the slip's exponential and the
+/// divisions of one interval overlap the next's, and a stock car's run is
+/// some 13 % faster, bit for bit the same (docs/PERFORMANCE.md).
+fn wheel_demands(
+    vehicle: &Vehicle,
+    wheels: &DrivenWheels,
+    radius_m: f64,
+    drive_cycle: &DriveCycle,
+    slipping_force_n: impl Fn(f64) -> f64,
+) -> Vec<WheelDemand> {
+    cycle::intervals(drive_cycle, &vehicle.road_load)
+        .map(|interval| {
+            let speed = interval.mean_speed_mps;
+            let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius_m } else { 0.0 };
+            let slip = vehicle.slip_ratio(wheels, slipping_force_n(wheel_nm), interval.acceleration_mps2);
+            WheelDemand { interval, wheel_nm, wheel_speed_mps: speed * (1.0 + slip) }
+        })
+        .collect()
 }
 
 /// An interval's engine powers, W: at the crankshaft, to the accessories,
@@ -308,15 +343,14 @@ fn electric(
     let mut electrical = ElectricalRun::starting(start);
     // The cycle's intervals are mostly alike: one leakage decay for each run of them.
     let mut held = bus.held_interval(drive_cycle.shortest_step_s());
-    for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
+    // The rear tires slip by the force the motor puts through them, ahead
+    // of the road driving and behind it regenerating.
+    let demands = wheel_demands(vehicle, &drive.wheels, radius, drive_cycle, |wheel_nm| wheel_nm / radius);
+    for &WheelDemand { interval, wheel_nm, wheel_speed_mps } in &demands {
         let speed = interval.mean_speed_mps;
         let step = interval.step_s;
-        let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius } else { 0.0 };
         let limits = bus.limits(&state, step);
-        // The rear tires slip by the force the motor puts through them, ahead
-        // of the road driving and behind it regenerating.
-        let slip = vehicle.slip_ratio(&drive.wheels, wheel_nm / radius, interval.acceleration_mps2);
-        let point = drive.backward(wheel_nm, speed * (1.0 + slip), interval.acceleration_mps2, &limits);
+        let point = drive.backward(wheel_nm, wheel_speed_mps, interval.acceleration_mps2, &limits);
         let flow = if point.electrical_power_w == 0.0 {
             BusFlow::default()
         } else {
