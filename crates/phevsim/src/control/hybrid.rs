@@ -167,6 +167,24 @@ impl HybridController {
         (self.mode != OperatingMode::Ev || sustaining) && speed_mps >= self.engine_on_min_speed_mps
     }
 
+    /// [`Self::tick`] for a caller that has not worked out the motor's
+    /// regeneration limit (from full charge it is a solve), where the
+    /// command does not depend on it: the limit only bounds the motor's
+    /// force from below, so a command whose motor force is not negative is
+    /// the same whatever the limit, and is returned. `None` where the motor
+    /// would regenerate: the caller then ticks with the limit.
+    /// `observation.motor_regenerate_n` is not read.
+    pub fn tick_unless_regenerating(
+        &self,
+        state: HybridState,
+        period_s: f64,
+        observation: &HybridObservation,
+    ) -> Option<(HybridCommand, HybridState)> {
+        let unlimited = HybridObservation { motor_regenerate_n: f64::INFINITY, ..*observation };
+        let (command, next) = self.tick(state, period_s, &unlimited);
+        (command.motor_n >= 0.0).then_some((command, next))
+    }
+
     /// One tick.
     pub fn tick(
         &self,
@@ -420,6 +438,55 @@ mod tests {
                 proptest::prop_assert_eq!(hybrid.tick(state, 0.01, &with), hybrid.tick(state, 0.01, &without));
             }
         }
+    }
+
+    proptest::proptest! {
+        /// Where the tick without the regeneration limit gives a command, it
+        /// is the tick's with any limit; and it gives one for a driving
+        /// request the motor alone meets.
+        #[test]
+        fn without_the_regeneration_limit_the_tick_is_the_same_or_declined(
+            mode_index in 0..3_usize,
+            engine_on: bool,
+            sustaining: bool,
+            time_in_state_s in 0.0..5.0_f64,
+            speed_mps in 0.0..40.0_f64,
+            battery_soc in 0.1..1.0_f64,
+            request_n in -8000.0..12000.0_f64,
+            motor_regenerate_n in 0.0..8000.0_f64,
+            acceptable_min_n in 0.0..6000.0_f64,
+            width_n in 0.0..6000.0_f64,
+        ) {
+            let mode = [OperatingMode::Ev, OperatingMode::Blend, OperatingMode::ChargeSustaining][mode_index];
+            let hybrid = controller(mode);
+            let state = HybridState { engine_on, time_in_state_s, sustaining };
+            let window = EngineWindow {
+                acceptable_min_n,
+                acceptable_max_n: acceptable_min_n + width_n,
+                full_load_n: acceptable_min_n + 2.0 * width_n,
+            };
+            let observation = HybridObservation {
+                speed_mps,
+                request_n,
+                motor_regenerate_n,
+                engine: Some(window),
+                ..observe(0.0, battery_soc)
+            };
+            let full = hybrid.tick(state, 0.01, &observation);
+            match hybrid.tick_unless_regenerating(state, 0.01, &observation) {
+                Some(unlimited) => proptest::prop_assert_eq!(unlimited, full),
+                None => proptest::prop_assert!(full.0.motor_n < 0.0 || motor_regenerate_n == 0.0, "{full:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn braking_declines_the_tick_without_the_regeneration_limit_and_driving_does_not() {
+        let blend = controller(OperatingMode::Blend);
+        let state = HybridState::default();
+        assert_eq!(blend.tick_unless_regenerating(state, 0.01, &observe(-3000.0, 0.8)), None);
+        let driving = blend.tick_unless_regenerating(state, 0.01, &observe(3000.0, 0.8));
+        assert_eq!(driving, Some(blend.tick(state, 0.01, &observe(3000.0, 0.8))));
     }
 
     /// EV mode above its depletion SOC, engine off: no window is read, at

@@ -52,14 +52,32 @@ impl HybridControls {
 /// caller also holds the motor to).
 pub fn motor_force_range_n(drive: &MotorDrive, speed_mps: f64, speed_radps: f64, range_nm: (f64, f64)) -> (f64, f64) {
     let (most_braking, most_driving) = range_nm;
-    let radius = drive.rolling_radius_m;
-    let drive_n = (drive.wheel_torque_nm(most_driving, speed_radps) / radius).max(0.0);
-    let regenerate_n = if drive.may_regenerate(speed_mps) {
-        (-drive.wheel_torque_nm(most_braking, speed_radps) / radius).max(0.0)
+    (
+        motor_drive_force_n(drive, speed_radps, most_driving),
+        motor_regenerate_force_n(drive, speed_mps, speed_radps, || most_braking),
+    )
+}
+
+/// The driving end of [`motor_force_range_n`], from the driving end of the
+/// torque range.
+pub fn motor_drive_force_n(drive: &MotorDrive, speed_radps: f64, most_driving_nm: f64) -> f64 {
+    (drive.wheel_torque_nm(most_driving_nm, speed_radps) / drive.rolling_radius_m).max(0.0)
+}
+
+/// The regenerating end of [`motor_force_range_n`]; `most_braking_nm`, the
+/// braking end of the torque range, is asked only where the motor may
+/// regenerate.
+pub fn motor_regenerate_force_n(
+    drive: &MotorDrive,
+    speed_mps: f64,
+    speed_radps: f64,
+    most_braking_nm: impl FnOnce() -> f64,
+) -> f64 {
+    if drive.may_regenerate(speed_mps) {
+        (-drive.wheel_torque_nm(most_braking_nm(), speed_radps) / drive.rolling_radius_m).max(0.0)
     } else {
         0.0
-    };
-    (drive_n, regenerate_n)
+    }
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@ mod motor_drive;
 pub use braking::BrakeSystem;
 pub use conventional::{ConventionalDriveline, ConventionalState, DriveOutput, FUEL_CUT_OFF_SPEED_RPM};
 pub use engine_drive::{EngineDrive, EngineOperatingPoint};
-pub use hybrid_drive::{motor_force_range_n, HybridControls};
+pub use hybrid_drive::{motor_drive_force_n, motor_force_range_n, motor_regenerate_force_n, HybridControls};
 pub use motor_drive::{EvCommand, MotorDrive, MotorOperatingPoint, MotorState};
 
 use crate::brakes::BrakeParams;

@@ -1,7 +1,8 @@
 //! The backward run of the through-the-road hybrid under its controls, in
 //! every mode. In each interval, from the cycle's request F = T_w/r:
 //! 1. limits: what the bus gives and takes, so what the motor can drive
-//!    with and regenerate; the gear, from the schedule at the request's
+//!    with and, braking or where the supervisor's command would have the
+//!    motor generate, regenerate; the gear, from the schedule at the request's
 //!    share of the engine's best wheel power; the engine's window in that
 //!    gear at eq. 6.2's tolerated BSFC, where the supervisor reads it;
 //! 2. the supervisor's tick (control::hybrid): engine on or off, and the
@@ -24,7 +25,7 @@ use crate::control::pps::PpsObservation;
 use crate::control::shift_logic::ShiftState;
 use crate::cycle::{self, DriveCycle};
 use crate::electric::{BusParams, BusState};
-use crate::vehicle::{motor_force_range_n, EngineDrive, HybridControls, MotorDrive, Vehicle};
+use crate::vehicle::{motor_drive_force_n, motor_regenerate_force_n, EngineDrive, HybridControls, MotorDrive, Vehicle};
 
 /// The hybrid's powertrain, borrowed from its vehicle.
 pub(super) struct Parts<'a> {
@@ -60,8 +61,16 @@ pub(super) fn through_the_road(
         let levels = controls.pps.levels(pps_levels, &sources);
         let limits = controls.pps.limits(&physical, levels);
         let motor_radps = motor.motor_speed_radps(wheel_radps);
-        let range_nm = motor.torque_range_nm(motor_radps, &limits);
-        let (motor_drive_n, motor_regenerate_n) = motor_force_range_n(motor, speed, motor_radps, range_nm);
+        let motor_drive_n = motor_drive_force_n(motor, motor_radps, motor.most_driving_torque_nm(motor_radps, &limits));
+        // From full charge the regenerating end is a solve: driving, it is
+        // worked out only where the supervisor's command would regenerate.
+        let regenerate_n = || {
+            let most_braking = || motor.most_braking_torque_nm(motor_radps, &limits);
+            motor_regenerate_force_n(motor, speed, motor_radps, most_braking)
+        };
+        let braking = request_n < 0.0;
+        // Not worked out (infinite) unless braking.
+        let motor_regenerate_n = if braking { regenerate_n() } else { f64::INFINITY };
         let pedal = engine.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
         shift = engine.schedule.tick(shift, step, speed, pedal);
         let window = controls.supervisor.reads_engine_window(&supervisor, battery_soc, speed).then(|| {
@@ -77,7 +86,14 @@ pub(super) fn through_the_road(
             motor_regenerate_n,
             engine: window,
         };
-        let (command, next) = controls.supervisor.tick(supervisor, step, &observation);
+        let (command, next) = if braking {
+            controls.supervisor.tick(supervisor, step, &observation)
+        } else {
+            controls.supervisor.tick_unless_regenerating(supervisor, step, &observation).unwrap_or_else(|| {
+                let limited = HybridObservation { motor_regenerate_n: regenerate_n(), ..observation };
+                controls.supervisor.tick(supervisor, step, &limited)
+            })
+        };
         supervisor = next;
         let motor_target_n = if request_n < 0.0 {
             -controls.regen.split(-request_n, motor_regenerate_n).regenerative_n
