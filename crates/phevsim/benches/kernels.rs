@@ -14,7 +14,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use phevsim::chassis::{StateIndex, VehicleModel, VehiclePlant, WheelCommand, STATE_DIMENSION};
 use phevsim::solver::OdeSystem;
-use phevsim::vehicle::{Powertrain, Vehicle};
+use phevsim::vehicle::{EngineDrive, Powertrain, Vehicle};
 
 const CALLS: usize = 64;
 
@@ -32,45 +32,44 @@ fn magic_formula(criterion: &mut Criterion, vehicle: &Vehicle) {
     group.throughput(Throughput::Elements(CALLS as u64));
     group.bench_function("pure slip", |b| {
         b.iter(|| {
-            let mut sum = 0.0;
-            for (load, slip) in loads_n.iter().zip(&slips) {
-                sum += tire.forces(black_box(*load), black_box(*slip), 0.0).longitudinal_n;
-            }
-            sum
+            let calls = loads_n.iter().zip(&slips);
+            calls.map(|(load, slip)| tire.forces(black_box(*load), black_box(*slip), 0.0).longitudinal_n).sum::<f64>()
         })
     });
     group.bench_function("combined slip", |b| {
         b.iter(|| {
-            let mut sum = 0.0;
-            for ((load, slip), angle) in loads_n.iter().zip(&slips).zip(&angles_rad) {
-                let forces = tire.forces(black_box(*load), black_box(*slip), black_box(*angle));
-                sum += forces.longitudinal_n + forces.lateral_n;
-            }
-            sum
+            let calls = loads_n.iter().zip(&slips).zip(&angles_rad);
+            let forces =
+                calls.map(|((load, slip), angle)| tire.forces(black_box(*load), black_box(*slip), black_box(*angle)));
+            forces.map(|forces| forces.longitudinal_n + forces.lateral_n).sum::<f64>()
         })
     });
     group.finish();
 }
 
+/// `CALLS` values from `low` to `low + span` in a scrambled order, so that
+/// successive calls read different cells.
+fn scrambled(low: f64, span: f64, stride: usize) -> Vec<f64> {
+    (0..CALLS).map(|index| low + span * ((index * stride) % CALLS) as f64 / CALLS as f64).collect()
+}
+
+fn engine_drive(vehicle: &Vehicle) -> &EngineDrive {
+    match &vehicle.powertrain {
+        Powertrain::Conventional { engine } => engine,
+        _ => panic!("the stock car is conventional"),
+    }
+}
+
 fn map_interpolation(criterion: &mut Criterion, vehicle: &Vehicle) {
-    let Powertrain::Conventional { engine: drive } = &vehicle.powertrain else {
-        panic!("the stock car is conventional");
-    };
-    let engine = &drive.engine;
+    let engine = &engine_drive(vehicle).engine;
     let speeds_radps = spread(engine.idle_speed_radps, engine.redline_radps);
-    // Torques in a scrambled order across the map, so that successive calls
-    // read different cells.
-    let torques_nm: Vec<f64> =
-        (0..CALLS).map(|index| 10.0 + 300.0 * ((index * 37) % CALLS) as f64 / CALLS as f64).collect();
+    let torques_nm = scrambled(10.0, 300.0, 37);
     let mut group = criterion.benchmark_group("kernel map interpolation");
     group.throughput(Throughput::Elements(CALLS as u64));
     group.bench_function("engine fuel map (2-D)", |b| {
         b.iter(|| {
-            let mut sum = 0.0;
-            for (speed, torque) in speeds_radps.iter().zip(&torques_nm) {
-                sum += engine.fuel_rate_kg_per_s(black_box(*speed), black_box(*torque));
-            }
-            sum
+            let calls = speeds_radps.iter().zip(&torques_nm);
+            calls.map(|(speed, torque)| engine.fuel_rate_kg_per_s(black_box(*speed), black_box(*torque))).sum::<f64>()
         })
     });
     group.bench_function("engine full-load curve (1-D)", |b| {
@@ -80,29 +79,22 @@ fn map_interpolation(criterion: &mut Criterion, vehicle: &Vehicle) {
 }
 
 fn converter_solve(criterion: &mut Criterion, vehicle: &Vehicle) {
-    let Powertrain::Conventional { engine: drive } = &vehicle.powertrain else {
-        panic!("the stock car is conventional");
-    };
+    let drive = engine_drive(vehicle);
     let converter = &drive.converter;
     let redline = drive.engine.redline_radps;
     // Turbine speeds from a crawl to a cruise in first, with torques from a
     // light to a heavy pull: speed ratios across the converter's table.
     let turbine_radps = spread(5.0, 300.0);
-    let turbine_nm: Vec<f64> =
-        (0..CALLS).map(|index| 20.0 + 400.0 * ((index * 23) % CALLS) as f64 / CALLS as f64).collect();
+    let turbine_nm = scrambled(20.0, 400.0, 23);
     let mut group = criterion.benchmark_group("kernel torque converter");
     group.throughput(Throughput::Elements(CALLS as u64));
     group.bench_function("pump for turbine torque", |b| {
         b.iter(|| {
-            let mut sum = 0.0;
-            for (speed, torque) in turbine_radps.iter().zip(&turbine_nm) {
-                if let Some((pump_radps, _)) =
-                    converter.pump_for_turbine_torque(black_box(*speed), black_box(*torque), redline)
-                {
-                    sum += pump_radps;
-                }
-            }
-            sum
+            let calls = turbine_radps.iter().zip(&turbine_nm);
+            let solves = calls.filter_map(|(speed, torque)| {
+                converter.pump_for_turbine_torque(black_box(*speed), black_box(*torque), redline)
+            });
+            solves.map(|(pump_radps, _)| pump_radps).sum::<f64>()
         })
     });
     group.finish();
@@ -143,12 +135,12 @@ fn right_hand_side(criterion: &mut Criterion, vehicle: &Vehicle) {
         let mut rates = [0.0; STATE_DIMENSION];
         group.bench_function(name, |b| {
             b.iter(|| {
-                let mut sum = 0.0;
+                let mut acceleration_sum = 0.0;
                 for state in &states {
                     plant.derivatives(0.0, black_box(state), &mut rates);
-                    sum += rates[StateIndex::SPEED_X];
+                    acceleration_sum += rates[StateIndex::SPEED_X];
                 }
-                sum
+                acceleration_sum
             })
         });
     }

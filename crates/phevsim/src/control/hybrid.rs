@@ -408,70 +408,59 @@ mod tests {
         assert_relative_eq!(command.motor_n, -5000.0);
     }
 
+    const MODES: [OperatingMode; 3] = [OperatingMode::Ev, OperatingMode::Blend, OperatingMode::ChargeSustaining];
+
+    /// A window from its lower end, as wide again up to full load.
+    fn window_from(acceptable_min_n: f64, width_n: f64) -> EngineWindow {
+        EngineWindow {
+            acceptable_min_n,
+            acceptable_max_n: acceptable_min_n + width_n,
+            full_load_n: acceptable_min_n + 2.0 * width_n,
+        }
+    }
+
+    proptest::prop_compose! {
+        /// A controller in any mode, any state, and an observation with any
+        /// request and window.
+        fn case()(
+            mode_index in 0..3_usize,
+            engine_on: bool,
+            sustaining: bool,
+            time_in_state_s in 0.0..5.0_f64,
+            speed_mps in 0.0..40.0_f64,
+            battery_soc in 0.1..1.0_f64,
+            request_n in -8000.0..12000.0_f64,
+            acceptable_min_n in 0.0..6000.0_f64,
+            width_n in 0.0..6000.0_f64,
+        ) -> (HybridController, HybridState, HybridObservation) {
+            let window = window_from(acceptable_min_n, width_n);
+            let observation =
+                HybridObservation { speed_mps, request_n, engine: Some(window), ..observe(0.0, battery_soc) };
+            (controller(MODES[mode_index]), HybridState { engine_on, time_in_state_s, sustaining }, observation)
+        }
+    }
+
     proptest::proptest! {
         /// Where the tick does not read the engine's window, the caller may
         /// leave it out: the command and the next state are the same with
         /// no window as with any.
         #[test]
-        fn without_a_window_it_does_not_read_the_tick_is_the_same(
-            mode_index in 0..3_usize,
-            engine_on: bool,
-            sustaining: bool,
-            time_in_state_s in 0.0..5.0_f64,
-            speed_mps in 0.0..40.0_f64,
-            battery_soc in 0.1..1.0_f64,
-            request_n in -8000.0..12000.0_f64,
-            acceptable_min_n in 0.0..6000.0_f64,
-            width_n in 0.0..6000.0_f64,
-        ) {
-            let mode = [OperatingMode::Ev, OperatingMode::Blend, OperatingMode::ChargeSustaining][mode_index];
-            let hybrid = controller(mode);
-            let state = HybridState { engine_on, time_in_state_s, sustaining };
-            let window = EngineWindow {
-                acceptable_min_n,
-                acceptable_max_n: acceptable_min_n + width_n,
-                full_load_n: acceptable_min_n + 2.0 * width_n,
-            };
-            let with = HybridObservation { speed_mps, request_n, engine: Some(window), ..observe(0.0, battery_soc) };
+        fn without_a_window_it_does_not_read_the_tick_is_the_same((hybrid, state, with) in case()) {
             let without = HybridObservation { engine: None, ..with };
-            if !hybrid.reads_engine_window(&state, battery_soc, speed_mps) {
+            if !hybrid.reads_engine_window(&state, with.battery_soc, with.speed_mps) {
                 proptest::prop_assert_eq!(hybrid.tick(state, 0.01, &with), hybrid.tick(state, 0.01, &without));
             }
         }
-    }
 
-    proptest::proptest! {
         /// Where the tick without the regeneration limit gives a command, it
-        /// is the tick's with any limit; and it gives one for a driving
-        /// request the motor alone meets.
+        /// is the tick's with any limit; where it declines, the motor
+        /// generates.
         #[test]
         fn without_the_regeneration_limit_the_tick_is_the_same_or_declined(
-            mode_index in 0..3_usize,
-            engine_on: bool,
-            sustaining: bool,
-            time_in_state_s in 0.0..5.0_f64,
-            speed_mps in 0.0..40.0_f64,
-            battery_soc in 0.1..1.0_f64,
-            request_n in -8000.0..12000.0_f64,
+            (hybrid, state, observation) in case(),
             motor_regenerate_n in 0.0..8000.0_f64,
-            acceptable_min_n in 0.0..6000.0_f64,
-            width_n in 0.0..6000.0_f64,
         ) {
-            let mode = [OperatingMode::Ev, OperatingMode::Blend, OperatingMode::ChargeSustaining][mode_index];
-            let hybrid = controller(mode);
-            let state = HybridState { engine_on, time_in_state_s, sustaining };
-            let window = EngineWindow {
-                acceptable_min_n,
-                acceptable_max_n: acceptable_min_n + width_n,
-                full_load_n: acceptable_min_n + 2.0 * width_n,
-            };
-            let observation = HybridObservation {
-                speed_mps,
-                request_n,
-                motor_regenerate_n,
-                engine: Some(window),
-                ..observe(0.0, battery_soc)
-            };
+            let observation = HybridObservation { motor_regenerate_n, ..observation };
             let full = hybrid.tick(state, 0.01, &observation);
             match hybrid.tick_unless_regenerating(state, 0.01, &observation) {
                 Some(unlimited) => proptest::prop_assert_eq!(unlimited, full),
