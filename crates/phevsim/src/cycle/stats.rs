@@ -58,7 +58,7 @@ pub struct CycleStatistics {
 }
 
 /// One interval [t_i, t_i+1] of a cycle under a road load.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Interval {
     pub start_time_s: f64,
     pub step_s: f64,

@@ -19,8 +19,7 @@
 //!   accepts above its minimum speed, and the friction brakes take the rest.
 //!
 //! Demand beyond what the powertrain can give is capped and counted as
-//! unmet time. Nothing here allocates after the recorder and, for the
-//! conventional and electric cars, the wheels' demands are made.
+//! unmet time. Nothing here allocates after the recorder is made.
 
 use super::energy_audit::EnergyAudit;
 use crate::cycle::{self, DriveCycle, Interval};
@@ -184,8 +183,9 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
     let mut at_rest: Option<(EngineOperatingPoint, f64)> = None;
     // Driving, the engine's wheels turn faster than the road by their slip;
     // braking, the friction brakes take the torque and they do not slip.
-    let demands = wheel_demands(vehicle, &drive.wheels, radius, drive_cycle, |wheel_nm| wheel_nm.max(0.0) / radius);
-    for &WheelDemand { interval, wheel_nm, wheel_speed_mps: wheel_speed } in &demands {
+    let slipping_force_n = |wheel_nm: f64| wheel_nm.max(0.0) / radius;
+    for_each_wheel_demand(vehicle, &drive.wheels, radius, drive_cycle, slipping_force_n, |demand| {
+        let WheelDemand { interval, wheel_nm, wheel_speed_mps: wheel_speed } = *demand;
         let speed = interval.mean_speed_mps;
         let pedal = drive.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
         shift = drive.schedule.tick(shift, interval.step_s, speed, pedal);
@@ -244,12 +244,12 @@ fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle
             },
         );
         run.distance_m += speed * interval.step_s;
-    }
+    });
     run.energy.close_fuel(run.fuel_kg, drive.engine.lower_heating_value_j_per_kg);
 }
 
 /// What the wheels ask in one interval, from the cycle and the car alone.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 struct WheelDemand {
     interval: Interval,
     /// T_w = F·r at v̄, N·m (0 at rest).
@@ -258,27 +258,43 @@ struct WheelDemand {
     wheel_speed_mps: f64,
 }
 
-/// Every interval's [`WheelDemand`], the driven wheels slipping by the
-/// force `slipping_force_n(T_w)` gives them. None of it depends on the
-/// powertrain's state, so it is worked out in a pass of its own before
-/// the run's: out of the stateful loop, the slip's exponential and the
-/// divisions of one interval overlap the next's, and a stock car's run is
-/// some 13 % faster, bit for bit the same (docs/PERFORMANCE.md).
-fn wheel_demands(
+/// How many intervals' demands are worked out ahead of the stateful loop.
+const DEMAND_BLOCK: usize = 64;
+
+/// Calls `each` with every interval's [`WheelDemand`] in time order, the
+/// driven wheels slipping by the force `slipping_force_n(T_w)` gives them.
+/// None of a demand depends on the powertrain's state, so the demands of
+/// a block of intervals are worked out in a pass of their own before
+/// `each` runs the stateful loop over them: out of that loop, the slip's
+/// exponential and the divisions of one interval overlap the next's, and a
+/// stock car's run is some 19 % faster, bit for bit the same
+/// (docs/PERFORMANCE.md). The block is on the stack: a run's extra heap
+/// would be one more chance for the allocator to hand memory back to the
+/// system and fault it in again, run after run.
+fn for_each_wheel_demand(
     vehicle: &Vehicle,
     wheels: &DrivenWheels,
     radius_m: f64,
     drive_cycle: &DriveCycle,
     slipping_force_n: impl Fn(f64) -> f64,
-) -> Vec<WheelDemand> {
-    cycle::intervals(drive_cycle, &vehicle.road_load)
-        .map(|interval| {
+    mut each: impl FnMut(&WheelDemand),
+) {
+    let mut intervals = cycle::intervals(drive_cycle, &vehicle.road_load);
+    let mut block = [WheelDemand::default(); DEMAND_BLOCK];
+    loop {
+        let mut count = 0;
+        for (slot, interval) in block.iter_mut().zip(intervals.by_ref()) {
             let speed = interval.mean_speed_mps;
             let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius_m } else { 0.0 };
             let slip = vehicle.slip_ratio(wheels, slipping_force_n(wheel_nm), interval.acceleration_mps2);
-            WheelDemand { interval, wheel_nm, wheel_speed_mps: speed * (1.0 + slip) }
-        })
-        .collect()
+            *slot = WheelDemand { interval, wheel_nm, wheel_speed_mps: speed * (1.0 + slip) };
+            count += 1;
+        }
+        block[..count].iter().for_each(&mut each);
+        if count < DEMAND_BLOCK {
+            return;
+        }
+    }
 }
 
 /// An interval's engine powers, W: at the crankshaft, to the accessories,
@@ -345,8 +361,9 @@ fn electric(
     let mut held = bus.held_interval(drive_cycle.shortest_step_s());
     // The rear tires slip by the force the motor puts through them, ahead
     // of the road driving and behind it regenerating.
-    let demands = wheel_demands(vehicle, &drive.wheels, radius, drive_cycle, |wheel_nm| wheel_nm / radius);
-    for &WheelDemand { interval, wheel_nm, wheel_speed_mps } in &demands {
+    let slipping_force_n = |wheel_nm: f64| wheel_nm / radius;
+    for_each_wheel_demand(vehicle, &drive.wheels, radius, drive_cycle, slipping_force_n, |demand| {
+        let WheelDemand { interval, wheel_nm, wheel_speed_mps } = *demand;
         let speed = interval.mean_speed_mps;
         let step = interval.step_s;
         let limits = bus.limits(&state, step);
@@ -400,7 +417,7 @@ fn electric(
             },
         );
         run.distance_m += speed * step;
-    }
+    });
     electrical.end = state;
     run.energy.close_bus(bus, &electrical);
     run.electrical = Some(electrical);
