@@ -64,10 +64,8 @@ pub(super) fn through_the_road(
         let motor_drive_n = motor_drive_force_n(motor, motor_radps, motor.most_driving_torque_nm(motor_radps, &limits));
         // From full charge the regenerating end is a solve: driving, it is
         // worked out only where the supervisor's command would regenerate.
-        let regenerate_n = || {
-            let most_braking = || motor.most_braking_torque_nm(motor_radps, &limits);
-            motor_regenerate_force_n(motor, speed, motor_radps, most_braking)
-        };
+        let most_braking = || motor.most_braking_torque_nm(motor_radps, &limits);
+        let regenerate_n = || motor_regenerate_force_n(motor, speed, motor_radps, most_braking);
         let braking = request_n < 0.0;
         // Not worked out (infinite) unless braking.
         let motor_regenerate_n = if braking { regenerate_n() } else { f64::INFINITY };
@@ -95,7 +93,7 @@ pub(super) fn through_the_road(
             })
         };
         supervisor = next;
-        let motor_target_n = if request_n < 0.0 {
+        let motor_target_n = if braking {
             -controls.regen.split(-request_n, motor_regenerate_n).regenerative_n
         } else {
             command.motor_n
