@@ -17,6 +17,13 @@
 //! Sign conventions (ISO 8855): x forward, y left, z up; traction force and
 //! torque positive when driving; battery and ultracapacitor current positive
 //! when discharging; slip ratio positive under traction.
+//!
+//! Arithmetic: in the runs' hot paths a division by a parameter is written
+//! as a product with its reciprocal, `x * (1.0 / r)`, not `x / r`. The
+//! reciprocal does not wait on `x`, so it is worked out off the run's
+//! chain of dependent operations, which a division would hold up by some
+//! 13 cycles; the product differs from the quotient in its last bit or
+//! two at most (docs/PERFORMANCE.md).
 
 pub mod brakes;
 pub mod chassis;

@@ -139,7 +139,7 @@ fn upper_node(axis: &[f64], value: f64) -> usize {
 
 /// How far `value` lies across the cell from `axis[lower]` to the next node.
 fn fraction_across(axis: &[f64], lower: usize, value: f64) -> f64 {
-    (value - axis[lower]) / (axis[lower + 1] - axis[lower])
+    (value - axis[lower]) * (1.0 / (axis[lower + 1] - axis[lower]))
 }
 
 impl Table2 {

@@ -69,7 +69,7 @@ pub fn j_from_kwh(energy_kwh: f64) -> f64 {
 
 /// rad/s to rpm.
 pub fn rpm_from_radps(speed_radps: f64) -> f64 {
-    speed_radps * 60.0 / (2.0 * std::f64::consts::PI)
+    speed_radps * (60.0 / (2.0 * std::f64::consts::PI))
 }
 
 /// rpm to rad/s.

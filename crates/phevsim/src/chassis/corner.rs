@@ -154,7 +154,7 @@ pub(super) fn corner(chassis: &ChassisParams, tire: &TireParams, inputs: &Corner
 /// Wheel spin (eq. 3.2): dω/dt for the torque `other_nm` on the wheel
 /// besides its brake, with a brake that holds a stopped wheel (`mode` 0).
 pub(super) fn wheel_spin_rate_radps2(other_nm: f64, brake_nm: f64, inertia_kgm2: f64, mode: f64) -> f64 {
-    (other_nm - brake_nm * mode) / inertia_kgm2 * mode.abs()
+    (other_nm - brake_nm * mode) * (1.0 / inertia_kgm2) * mode.abs()
 }
 
 /// The power the drive and the brake put into a wheel, W.

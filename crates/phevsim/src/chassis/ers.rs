@@ -186,7 +186,7 @@ impl VehiclePlant {
         let ax = state[S::FILTERED_ACCELERATION_X];
         let aero = aero_drag_force_n(c.air_density_kgpm3, c.drag_area_m2, state[S::SPEED_X]);
         let grade = -c.mass_kg * GRAVITY_MPS2 * self.grade.sin;
-        let longitudinal_transfer = c.cg_height_m * (c.mass_kg * ax - aero - grade) / wheelbase;
+        let longitudinal_transfer = (c.mass_kg * ax - aero - grade) * (c.cg_height_m / wheelbase);
         let (front_lateral, rear_lateral) = match self.model {
             VehicleModel::Longitudinal => (0.0, 0.0),
             VehicleModel::Ers => {
@@ -329,7 +329,7 @@ impl VehiclePlant {
             rates[S::ROLL_RATE] = roll;
             (ax - r * vy, ay + r * vx)
         } else {
-            let ax = force_x / c.mass_kg;
+            let ax = force_x * (1.0 / c.mass_kg);
             rates[S::HEADING] = 0.0;
             rates[S::SPEED_X] = ax;
             for index in [S::SPEED_Y, S::YAW_RATE, S::ROLL, S::ROLL_RATE] {
@@ -338,8 +338,8 @@ impl VehiclePlant {
             (ax, 0.0)
         };
         let lag = c.load_transfer_time_constant_s;
-        rates[S::FILTERED_ACCELERATION_X] = (acceleration_x - state[S::FILTERED_ACCELERATION_X]) / lag;
-        rates[S::FILTERED_ACCELERATION_Y] = (acceleration_y - state[S::FILTERED_ACCELERATION_Y]) / lag;
+        rates[S::FILTERED_ACCELERATION_X] = (acceleration_x - state[S::FILTERED_ACCELERATION_X]) * (1.0 / lag);
+        rates[S::FILTERED_ACCELERATION_Y] = (acceleration_y - state[S::FILTERED_ACCELERATION_Y]) * (1.0 / lag);
         let roll_damping = c.roll_damping_front_nms_per_rad + c.roll_damping_rear_nms_per_rad;
         rates[S::TIRE_SLIP_ENERGY] = slip_power;
         rates[S::WHEEL_TORQUE_WORK] = torque_power;

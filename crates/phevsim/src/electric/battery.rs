@@ -89,7 +89,7 @@ impl BatteryParams {
     /// dSOC/dt at a current (eq. 2.3), 1/s.
     pub fn soc_rate_per_s(&self, current_a: f64) -> f64 {
         let efficiency = if current_a < 0.0 { self.coulombic_efficiency } else { 1.0 };
-        -efficiency * current_a / self.capacity_c
+        -efficiency * current_a * (1.0 / self.capacity_c)
     }
 
     /// The pack's energy between two SOCs at open circuit, J: ∫U_oc dQ,

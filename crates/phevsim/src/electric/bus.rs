@@ -57,7 +57,7 @@ impl BusState {
     /// The ultracapacitor's SOC, V_c/V_max (D27), or 0 without one.
     pub fn ultracapacitor_soc(&self, bus: &BusParams) -> f64 {
         match (self.ultracapacitor, &bus.peaking) {
-            (Some(state), Some(peaking)) => state.voltage_v / peaking.ultracapacitor.max_voltage_v,
+            (Some(state), Some(peaking)) => state.voltage_v * (1.0 / peaking.ultracapacitor.max_voltage_v),
             _ => 0.0,
         }
     }
@@ -184,7 +184,7 @@ impl BusParams {
             let floor = uc.min_voltage_fraction * uc.max_voltage_v;
             let terminal_cap = uc.max_power_w.min(converter.max_power_w);
             // Currents that reach the floor or V_max by the end of the interval.
-            let discharge_current = ((voltage - floor) * uc.capacitance_f / interval_s).max(0.0);
+            let discharge_current = ((voltage - floor) * (uc.capacitance_f / interval_s)).max(0.0);
             // Mean terminal powers over the interval, as `flow` holds them.
             // R + Δt/(2C): the mean voltage falls by it per ampere.
             let resistance = uc.mean_terminal_voltage_v(&uc_state, -1.0, interval_s) - voltage;
@@ -193,10 +193,10 @@ impl BusParams {
             let terminal =
                 (uc.mean_terminal_voltage_v(&uc_state, current, interval_s) * current).clamp(0.0, terminal_cap);
             limits.ultracapacitor_discharge_w = terminal * converter.efficiency;
-            let charge_current = ((uc.max_voltage_v - voltage) * uc.capacitance_f / interval_s).max(0.0);
+            let charge_current = ((uc.max_voltage_v - voltage) * (uc.capacitance_f / interval_s)).max(0.0);
             let terminal_in =
                 (uc.mean_terminal_voltage_v(&uc_state, -charge_current, interval_s) * charge_current).min(terminal_cap);
-            limits.ultracapacitor_charge_w = terminal_in / converter.efficiency;
+            limits.ultracapacitor_charge_w = terminal_in * (1.0 / converter.efficiency);
         }
         limits
     }
@@ -247,7 +247,8 @@ impl BusParams {
         }
         if let (Some(peaking), Some(uc_state), true) = (&self.peaking, state.ultracapacitor, peaking_bus_w != 0.0) {
             let efficiency = peaking.converter.efficiency;
-            let terminal = if peaking_bus_w > 0.0 { peaking_bus_w / efficiency } else { peaking_bus_w * efficiency };
+            let terminal =
+                if peaking_bus_w > 0.0 { peaking_bus_w * (1.0 / efficiency) } else { peaking_bus_w * efficiency };
             let current = peaking
                 .ultracapacitor
                 .current_for_mean_power_a(&uc_state, terminal, interval_s)

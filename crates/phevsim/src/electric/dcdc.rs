@@ -16,7 +16,8 @@ impl DcDcParams {
     /// The power the storage side must give (positive) or take (negative)
     /// for `bus_power_w` on the bus side, W, within the converter's limit.
     pub fn storage_power_w(&self, bus_power_w: f64) -> f64 {
-        let storage = if bus_power_w >= 0.0 { bus_power_w / self.efficiency } else { bus_power_w * self.efficiency };
+        let storage =
+            if bus_power_w >= 0.0 { bus_power_w * (1.0 / self.efficiency) } else { bus_power_w * self.efficiency };
         storage.clamp(-self.max_power_w, self.max_power_w)
     }
 }

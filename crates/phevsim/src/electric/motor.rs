@@ -65,12 +65,13 @@ impl MotorParams {
         if torque_nm == 0.0 {
             return 0.0;
         }
-        self.copper_loss_at_peak_torque_w * (torque_nm / self.peak_torque_nm).powi(2) + self.iron_loss_w(speed_radps)
+        self.copper_loss_at_peak_torque_w * (torque_nm * (1.0 / self.peak_torque_nm)).powi(2)
+            + self.iron_loss_w(speed_radps)
     }
 
     /// P_fe = P_fe,max·s^1.5, W (s·√s: `powf` was 14 % of a backward run).
     fn iron_loss_w(&self, speed_radps: f64) -> f64 {
-        let share = speed_radps.abs() / self.max_speed_radps;
+        let share = speed_radps.abs() * (1.0 / self.max_speed_radps);
         self.iron_loss_at_max_speed_w * share * share.sqrt()
     }
 
@@ -81,9 +82,9 @@ impl MotorParams {
         if self.efficiency_map.is_some() {
             return 0.0;
         }
-        let share = speed_radps.abs() / self.max_speed_radps;
+        let share = speed_radps.abs() * (1.0 / self.max_speed_radps);
         // P_fw/ω = P_fw,max·(1 + s²)/(2·ω_max).
-        let magnitude = self.friction_loss_at_max_speed_w * 0.5 * (1.0 + share * share) / self.max_speed_radps;
+        let magnitude = self.friction_loss_at_max_speed_w * 0.5 * (1.0 + share * share) * (1.0 / self.max_speed_radps);
         -magnitude * speed_radps.clamp(-1.0, 1.0)
     }
 

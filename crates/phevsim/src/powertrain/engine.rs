@@ -81,13 +81,13 @@ impl EngineParams {
         if speed > self.redline_radps {
             0.0
         } else if speed <= peak_speed {
-            let fraction = (peak_speed - speed) / (peak_speed - self.idle_speed_radps);
+            let fraction = (peak_speed - speed) * (1.0 / (peak_speed - self.idle_speed_radps));
             self.peak_torque_nm - (self.peak_torque_nm - self.idle_torque_nm) * fraction * fraction
         } else {
             let end_slope = -self.rated_torque_nm / rated_speed;
             if speed <= rated_speed {
                 let span = rated_speed - peak_speed;
-                let t = (speed - peak_speed) / span;
+                let t = (speed - peak_speed) * (1.0 / span);
                 let (t2, t3) = (t * t, t * t * t);
                 (2.0 * t3 - 3.0 * t2 + 1.0) * self.peak_torque_nm
                     + (-2.0 * t3 + 3.0 * t2) * self.rated_torque_nm
@@ -107,16 +107,16 @@ impl EngineParams {
 
     /// Friction (and pumping) torque T_f = fmep·V_d/(4π), N·m, ≥ 0.
     pub fn friction_torque_nm(&self, speed_radps: f64) -> f64 {
-        let thousands_rpm = crate::units::rpm_from_radps(speed_radps.abs()) / 1000.0;
+        let thousands_rpm = crate::units::rpm_from_radps(speed_radps.abs()) * 1e-3;
         let fmep: f64 = self.friction_mep_pa.iter().rev().fold(0.0, |sum, c| sum * thousands_rpm + c);
-        (fmep * self.displacement_m3 / (4.0 * PI)).max(0.0)
+        (fmep * (self.displacement_m3 * (1.0 / (4.0 * PI)))).max(0.0)
     }
 
     /// Heat lost to the walls as a torque, T_h = h₁·(1000 rpm/n)·V_d/(4π),
     /// N·m (taken at idle below idle speed).
     pub fn heat_loss_torque_nm(&self, speed_radps: f64) -> f64 {
-        let thousands_rpm = crate::units::rpm_from_radps(speed_radps.abs().max(self.idle_speed_radps)) / 1000.0;
-        self.heat_loss_mep_at_1000_rpm_pa / thousands_rpm * self.displacement_m3 / (4.0 * PI)
+        let thousands_rpm = crate::units::rpm_from_radps(speed_radps.abs().max(self.idle_speed_radps)) * 1e-3;
+        (self.heat_loss_mep_at_1000_rpm_pa * self.displacement_m3 * (1.0 / (4.0 * PI))) / thousands_rpm
     }
 
     /// The brake torque at a throttle in [0, 1], N·m: the pedal a torque
@@ -156,7 +156,7 @@ impl EngineParams {
                     return 0.0;
                 }
                 let gross = brake_torque_nm + friction + self.heat_loss_torque_nm(speed_radps);
-                gross * speed_radps / (self.indicated_efficiency * self.lower_heating_value_j_per_kg)
+                gross * speed_radps * (1.0 / (self.indicated_efficiency * self.lower_heating_value_j_per_kg))
             }
             FuelModel::Table(table) => {
                 if brake_torque_nm + self.friction_torque_nm(speed_radps) <= 0.0 {

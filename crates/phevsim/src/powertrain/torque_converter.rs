@@ -183,7 +183,7 @@ impl TorqueConverterParams {
         let stall = self.stall_capacity_factor;
         let ratio = Self::table_ratio(pump_radps, turbine_radps);
         if turbine_radps <= pump_radps {
-            let pump = (pump_radps / stall).powi(2) * fraction(ratio);
+            let pump = (pump_radps * (1.0 / stall)).powi(2) * fraction(ratio);
             ConverterTorques { pump_nm: pump, turbine_nm: self.torque_ratio(ratio) * pump }
         } else {
             let torque = -(turbine_radps / stall).powi(2) * fraction(ratio);
@@ -261,8 +261,8 @@ impl TorqueConverterParams {
         let turbine_squared = turbine_radps * turbine_radps;
         let piece = *self.pieces.iter().rev().find(|piece| piece.lower_delivery * turbine_squared >= turbine_nm)?;
         let lower = piece.lower_speed_ratio;
-        let high_pump_radps = if lower > 0.0 { turbine_radps / lower } else { f64::INFINITY };
-        Some(PumpBracket { low_pump_radps: turbine_radps / piece.upper_speed_ratio, high_pump_radps, piece })
+        let high_pump_radps = if lower > 0.0 { turbine_radps * (1.0 / lower) } else { f64::INFINITY };
+        Some(PumpBracket { low_pump_radps: turbine_radps * (1.0 / piece.upper_speed_ratio), high_pump_radps, piece })
     }
 
     /// The stretch [`low`, `high`] of the λ table's `cell` as a

@@ -37,7 +37,7 @@ impl TransmissionParams {
     pub fn input_torque_nm(&self, gear: usize, wheel_nm: f64) -> f64 {
         let ratio = self.overall_ratio(gear);
         if wheel_nm >= 0.0 {
-            wheel_nm / (ratio * self.efficiency)
+            wheel_nm * (1.0 / (ratio * self.efficiency))
         } else {
             wheel_nm * self.efficiency / ratio
         }

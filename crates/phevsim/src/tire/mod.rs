@@ -130,7 +130,7 @@ impl TireParams {
     /// The longitudinal shape at load `load_n` (x in percent slip).
     pub fn longitudinal_shape(&self, load_n: f64) -> Shape {
         let b = &self.longitudinal;
-        let fz = load_n / 1000.0;
+        let fz = load_n * 1e-3;
         let peak = (b[1] * fz + b[2]) * fz * self.road_friction_scale;
         let bcd = (b[3] * fz * fz + b[4] * fz) * (-b[5] * fz).exp();
         let horizontal_shift = b[9] * fz + b[10];
@@ -149,7 +149,7 @@ impl TireParams {
     /// The lateral shape at load `load_n` (x in degrees of slip angle).
     pub fn lateral_shape(&self, load_n: f64) -> Shape {
         let a = &self.lateral;
-        let fz = load_n / 1000.0;
+        let fz = load_n * 1e-3;
         let peak = (a[1] * fz * fz + a[2] * fz) * self.road_friction_scale;
         let bcd = a[3] * (a[4] * (a[5] * fz).atan()).sin();
         Shape {
@@ -183,7 +183,7 @@ impl TireParams {
     /// road's friction scales D and so B the other way.
     pub fn longitudinal_stiffness_n(&self, load_n: f64) -> f64 {
         let b = &self.longitudinal;
-        let fz = load_n.max(MIN_LOAD_N) / 1000.0;
+        let fz = load_n.max(MIN_LOAD_N) * 1e-3;
         100.0 * (b[3] * fz * fz + b[4] * fz) * (-b[5] * fz).exp()
     }
 

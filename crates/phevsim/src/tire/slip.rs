@@ -49,9 +49,9 @@ pub fn slip_ratio_rate(
 ) -> f64 {
     let relaxation = circumferential_speed_mps - contact_speed_mps - contact_speed_mps.abs() * slip_ratio;
     let excess = (slip_ratio.abs() - sliding_slip_ratio).max(0.0) * slip_ratio.signum();
-    let ratio_squared = (contact_speed_mps / fade_speed_mps).powi(2);
+    let ratio_squared = (contact_speed_mps * (1.0 / fade_speed_mps)).powi(2);
     let fade = 1.0 / (1.0 + ratio_squared * ratio_squared);
-    (relaxation - excess * SLIDING_RELAXATION_SPEED_MPS * fade) / relaxation_length_m
+    (relaxation - excess * SLIDING_RELAXATION_SPEED_MPS * fade) * (1.0 / relaxation_length_m)
 }
 
 /// dβ/dt for β = tan α, 1/s.
@@ -61,7 +61,7 @@ pub fn slip_angle_state_rate(
     lateral_speed_mps: f64,
     slip_angle_state: f64,
 ) -> f64 {
-    (lateral_speed_mps - contact_speed_mps.abs() * slip_angle_state) / relaxation_length_m
+    (lateral_speed_mps - contact_speed_mps.abs() * slip_angle_state) * (1.0 / relaxation_length_m)
 }
 
 /// The smooth low-speed damping force on the slip velocity ω·r − v_x, N,

@@ -160,7 +160,7 @@ impl Vehicle {
         let chassis = &self.chassis;
         let wheelbase = chassis.cg_to_front_axle_m + chassis.cg_to_rear_axle_m;
         let weight = chassis.mass_kg * crate::units::GRAVITY_MPS2;
-        let transfer = chassis.mass_kg * acceleration_mps2 * chassis.cg_height_m / wheelbase;
+        let transfer = acceleration_mps2 * (chassis.mass_kg * chassis.cg_height_m / wheelbase);
         let front = 0.5 * (weight * chassis.cg_to_rear_axle_m / wheelbase - transfer);
         let rear = 0.5 * (weight * chassis.cg_to_front_axle_m / wheelbase + transfer);
         // Both corners of an axle carry the same load: one stiffness each,

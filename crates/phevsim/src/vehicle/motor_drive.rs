@@ -116,7 +116,7 @@ impl MotorDrive {
     pub fn torque_for_wheel_nm(&self, wheel_nm: f64, speed_radps: f64) -> f64 {
         let ratio = self.motor.gear_ratio;
         let shaft = if wheel_nm >= 0.0 {
-            wheel_nm / (ratio * self.motor.gear_efficiency)
+            wheel_nm * (1.0 / (ratio * self.motor.gear_efficiency))
         } else {
             wheel_nm * self.motor.gear_efficiency / ratio
         };
@@ -146,12 +146,12 @@ impl MotorDrive {
         acceleration_mps2: f64,
         bus: &BusLimits,
     ) -> MotorOperatingPoint {
-        let speed_radps = self.motor_speed_radps(speed_mps / self.rolling_radius_m);
+        let speed_radps = self.motor_speed_radps(speed_mps * (1.0 / self.rolling_radius_m));
         if speed_mps <= 0.0 {
             return MotorOperatingPoint::default();
         }
         let spin_up_nm =
-            self.motor.rotor_inertia_kgm2 * acceleration_mps2 / self.rolling_radius_m * self.motor.gear_ratio;
+            self.motor.rotor_inertia_kgm2 * acceleration_mps2 * (1.0 / self.rolling_radius_m) * self.motor.gear_ratio;
         let needed = self.torque_for_wheel_nm(wheel_nm, speed_radps) + spin_up_nm;
         // Only the end of the range on the side asked is solved for.
         let torque_nm = if needed >= 0.0 {
