@@ -180,13 +180,24 @@ impl TorqueConverterParams {
         if pump_radps <= 0.0 && turbine_radps <= 0.0 {
             return ConverterTorques { pump_nm: 0.0, turbine_nm: 0.0 };
         }
-        let stall = self.stall_capacity_factor;
-        let ratio = Self::table_ratio(pump_radps, turbine_radps);
+        self.torques_at_ratio(pump_radps, turbine_radps, Self::table_ratio(pump_radps, turbine_radps), fraction)
+    }
+
+    /// [`Self::torques_by`] at the ratio λ is read at, `ratio`, where the
+    /// caller already has it rather than dividing the speeds again.
+    fn torques_at_ratio(
+        &self,
+        pump_radps: f64,
+        turbine_radps: f64,
+        ratio: f64,
+        fraction: impl Fn(f64) -> f64,
+    ) -> ConverterTorques {
+        let inverse_stall = 1.0 / self.stall_capacity_factor;
         if turbine_radps <= pump_radps {
-            let pump = (pump_radps * (1.0 / stall)).powi(2) * fraction(ratio);
+            let pump = (pump_radps * inverse_stall).powi(2) * fraction(ratio);
             ConverterTorques { pump_nm: pump, turbine_nm: self.torque_ratio(ratio) * pump }
         } else {
-            let torque = -(turbine_radps / stall).powi(2) * fraction(ratio);
+            let torque = -(turbine_radps * inverse_stall).powi(2) * fraction(ratio);
             ConverterTorques { pump_nm: torque, turbine_nm: torque }
         }
     }
@@ -234,15 +245,24 @@ impl TorqueConverterParams {
         };
         // Read λ in the piece's cell first (the searched lookup elsewhere).
         let table = &self.pump_torque_fraction;
-        let in_cell = |pump: f64| self.torques_by(pump, turbine, |speed_ratio| table.lookup_in_cell(cell, speed_ratio));
+        let fraction = |speed_ratio: f64| table.lookup_in_cell(cell, speed_ratio);
+        let in_cell = |pump: f64| self.torques_by(pump, turbine, fraction);
         let closed_form = segment.and_then(|segment| {
             let speed_ratio = segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor)?;
-            // Held to the bracket by min and max, which, unlike clamp,
-            // cannot panic on a bracket that rounding has closed.
-            Some((turbine / speed_ratio).min(high).max(low))
+            let pump = turbine / speed_ratio;
+            // Inside the bracket λ is read at the solve's own ratio, not at
+            // ω_t/ω_p divided out again (the same to a bit or two, and a
+            // division shorter). Held to the bracket by min and max, which,
+            // unlike clamp, cannot panic on a bracket that rounding has closed.
+            Some(if low <= pump && pump <= high {
+                (pump, speed_ratio)
+            } else {
+                let held = pump.min(high).max(low);
+                (held, Self::table_ratio(held, turbine))
+            })
         });
-        if let Some(pump) = closed_form {
-            return Some((pump, in_cell(pump)));
+        if let Some((pump, ratio)) = closed_form {
+            return Some((pump, self.torques_at_ratio(pump, turbine, ratio, fraction)));
         }
         let excess = |pump: f64| in_cell(pump).turbine_nm - turbine_nm;
         let width = 1e-13 * high;
@@ -459,7 +479,13 @@ mod tests {
                 };
                 assert!(pump >= turbine && pump <= 700.0, "{turbine} {torque}: {pump}");
                 assert_relative_eq!(torques.turbine_nm, torque, max_relative = 1e-11);
-                assert_eq!(torques, converter.torques(pump, turbine));
+                // λ is read at the solve's own speed ratio, not at ω_t/ω_p
+                // divided out again: the two differ by an ulp or so, which
+                // near coupling, where λ falls steeply to 0, moves it by
+                // some 1e-13 (and the solve's ratio lands nearer the target).
+                let at_pump = converter.torques(pump, turbine);
+                assert_relative_eq!(torques.pump_nm, at_pump.pump_nm, max_relative = 1e-11);
+                assert_relative_eq!(torques.turbine_nm, at_pump.turbine_nm, max_relative = 1e-11);
             }
         }
         assert!(converter.locked_in(3) && converter.locked_in(4) && !converter.locked_in(2));
