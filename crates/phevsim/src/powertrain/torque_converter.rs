@@ -248,8 +248,9 @@ impl TorqueConverterParams {
         let fraction = |speed_ratio: f64| table.lookup_in_cell(cell, speed_ratio);
         let in_cell = |pump: f64| self.torques_by(pump, turbine, fraction);
         let closed_form = segment.and_then(|segment| {
-            let speed_ratio = segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor)?;
-            let pump = turbine / speed_ratio;
+            let (speed_ratio, pump_per_turbine) =
+                segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor)?;
+            let pump = turbine * pump_per_turbine;
             // Inside the bracket λ is read at the solve's own ratio, not at
             // ω_t/ω_p divided out again (the same to a bit or two, and a
             // division shorter). Held to the bracket by min and max, which,
@@ -338,8 +339,10 @@ impl LinearSegment {
     /// its smaller one when that term is positive (the piece lies before
     /// the parabola's vertex; below the coupling point TR's negative slope
     /// makes the term positive at light torque). `None` where neither
-    /// holds (the iteration then takes over).
-    fn speed_ratio(&self, turbine_radps: f64, turbine_nm: f64, stall_capacity_factor: f64) -> Option<f64> {
+    /// holds (the iteration then takes over). With the SR its reciprocal,
+    /// ω_p/ω_t, from the same root: the pump speed then waits on one
+    /// division, not on two in a row.
+    fn speed_ratio(&self, turbine_radps: f64, turbine_nm: f64, stall_capacity_factor: f64) -> Option<(f64, f64)> {
         let g = turbine_nm * (stall_capacity_factor / turbine_radps).powi(2);
         let (constant_ratio, linear_ratio) = self.torque_ratio;
         let quadratic = linear_ratio * self.slope - g;
@@ -350,13 +353,14 @@ impl LinearSegment {
             return None;
         }
         let root = discriminant.sqrt();
-        if linear <= 0.0 && root - linear > 0.0 {
-            Some(2.0 * constant / (root - linear))
+        let (numerator, denominator) = if linear <= 0.0 && root - linear > 0.0 {
+            (2.0 * constant, root - linear)
         } else if quadratic < 0.0 {
-            Some((-linear - root) / (2.0 * quadratic))
+            (-linear - root, 2.0 * quadratic)
         } else {
-            None
-        }
+            return None;
+        };
+        Some((numerator / denominator, denominator / numerator))
     }
 }
 
