@@ -214,12 +214,35 @@ impl TireParams {
                 (longitudinal_shape.evaluate(100.0 * slip_ratio), -lateral_shape.evaluate(slip_angle_rad.to_degrees()))
             }
         };
-        let lateral_usage_of =
-            |force_n: f64| lateral_shape.as_ref().map_or(0.0, |shape| (force_n / shape.peak).powi(2));
-        let usage = (longitudinal_n / longitudinal_shape.peak).powi(2) + lateral_usage_of(lateral_n);
         // Computed here, from the shape already built, for the low-speed damping.
         let longitudinal_stiffness_n =
             100.0 * longitudinal_shape.stiffness * longitudinal_shape.shape * longitudinal_shape.peak;
+        let Some(lateral_shape) = lateral_shape else {
+            // Straight ahead the ellipse is the longitudinal peak alone: the
+            // same forces as below (the usage (F/D)² exceeds 1 only where
+            // |F| > |D|, and the limit is |D|·√1), without the division and
+            // the square root in the way of the force.
+            let peak = longitudinal_shape.peak;
+            let scale = if longitudinal_n.abs() > peak.abs() {
+                let usage = (longitudinal_n / peak).powi(2);
+                if usage > 1.0 {
+                    usage.sqrt().recip()
+                } else {
+                    1.0
+                }
+            } else {
+                1.0
+            };
+            let longitudinal_n = longitudinal_n * scale;
+            return TireForces {
+                longitudinal_n,
+                lateral_n: 0.0,
+                longitudinal_stiffness_n,
+                longitudinal_limit_n: peak.abs(),
+            };
+        };
+        let lateral_usage_of = |force_n: f64| (force_n / lateral_shape.peak).powi(2);
+        let usage = (longitudinal_n / longitudinal_shape.peak).powi(2) + lateral_usage_of(lateral_n);
         let scale = if usage > 1.0 { usage.sqrt().recip() } else { 1.0 };
         let lateral_n = lateral_n * scale;
         let lateral_usage = lateral_usage_of(lateral_n);
@@ -289,6 +312,22 @@ mod tests {
             let (slip, force) = first_peak(|slip| tire.pure_longitudinal_force_n(load_kn * 1000.0, slip), 1.0);
             assert_relative_eq!(force, peak_n, max_relative = 0.01);
             assert_relative_eq!(slip * 100.0, slip_percent, max_relative = 0.01);
+        }
+    }
+
+    #[test]
+    fn straight_ahead_the_forces_are_the_pure_curve_held_to_its_peak() {
+        let tire = thesis_tire();
+        for load in [1500.0, 4000.0, 7500.0] {
+            let peak = tire.longitudinal_shape(load).peak;
+            for slip in [-1.0, -0.2, -0.01, 0.0, 0.003, 0.08, 0.15, 0.5, 1.0] {
+                let forces = tire.forces(load, slip, 0.0);
+                let pure = tire.pure_longitudinal_force_n(load, slip);
+                let held = if pure.abs() > peak.abs() { pure * peak.abs() / pure.abs() } else { pure };
+                assert_relative_eq!(forces.longitudinal_n, held, max_relative = 1e-15);
+                assert_eq!(forces.lateral_n, 0.0);
+                assert_eq!(forces.longitudinal_limit_n, peak.abs());
+            }
         }
     }
 
