@@ -33,6 +33,7 @@ pub mod cycle;
 pub mod electric;
 pub mod error;
 pub mod input;
+pub mod lag;
 pub mod plot;
 pub mod powertrain;
 pub mod results;

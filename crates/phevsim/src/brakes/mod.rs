@@ -44,10 +44,10 @@ impl BrakeParams {
         self.torque_per_pressure_nm_per_pa.iter().map(|per_pressure| per_pressure * self.max_pressure_pa).sum()
     }
 
-    /// The pressures after `period_s` with the commands held, each clamped
-    /// to [0, p_max].
-    pub fn advance(&self, state: &BrakeState, command_pa: &[f64; 4], period_s: f64) -> BrakeState {
-        let decay = (-period_s / self.pressure_time_constant_s).exp();
+    /// The pressures after a tick with the commands held, each clamped to
+    /// [0, p_max]; `decay` = e^(−Δt/τ) is how much of a step the tick
+    /// leaves (`lag::decay`, or kept from tick to tick by `lag::HeldDecay`).
+    pub fn advance(&self, state: &BrakeState, command_pa: &[f64; 4], decay: f64) -> BrakeState {
         let mut next = *state;
         for (corner, pressure) in next.pressure_pa.iter_mut().enumerate() {
             let target = command_pa[corner].clamp(0.0, self.max_pressure_pa);
@@ -83,10 +83,11 @@ mod tests {
         let mut state = BrakeState::default();
         // One time constant (50 ms, five 10 ms ticks): 1 − 1/e of the step.
         for _ in 0..5 {
-            state = brakes.advance(&state, &[5.0e6; 4], 0.01);
+            state = brakes.advance(&state, &[5.0e6; 4], crate::lag::decay(0.01, brakes.pressure_time_constant_s));
         }
         assert_relative_eq!(state.pressure_pa[0], 5.0e6 * (1.0 - (-1.0_f64).exp()), max_relative = 1e-9);
-        let clamped = brakes.advance(&BrakeState { pressure_pa: [12.0e6; 4] }, &[1.0e9; 4], 1.0);
+        let clamped =
+            brakes.advance(&BrakeState { pressure_pa: [12.0e6; 4] }, &[1.0e9; 4], crate::lag::decay(1.0, 0.05));
         assert!(clamped.pressure_pa.iter().all(|p| *p <= 12.0e6 + 1e-6));
     }
 }

@@ -161,6 +161,8 @@ struct Workspace {
     /// The engine's driveline, where there is one.
     driveline: Option<ConventionalDriveline>,
     motor: MotorState,
+    /// The motor's torque lag over a tick, kept from tick to tick.
+    motor_decay: crate::lag::HeldDecay,
     bus: Option<BusState>,
     electrical: Option<ElectricalRun>,
     brakes: BrakeSystem,
@@ -207,7 +209,8 @@ fn drive_motor(
         unreachable!("a vehicle with a motor has a bus")
     };
     let (lowest, highest) = limits.torque_range_nm;
-    let lagged = motor.lagged(work.motor, command_nm, period_s).torque_nm.clamp(lowest, highest);
+    let decay = work.motor_decay.over(period_s, motor.motor.torque_time_constant_s);
+    let lagged = crate::vehicle::MotorDrive::lagged(work.motor, command_nm, decay).torque_nm.clamp(lowest, highest);
     work.motor = MotorState { torque_nm: lagged };
     let point = crate::vehicle::MotorOperatingPoint {
         speed_radps,
@@ -263,6 +266,7 @@ pub fn run_forward(
     let mut work = Workspace {
         driveline: engine.map(ConventionalDriveline::new),
         motor: MotorState::default(),
+        motor_decay: crate::lag::HeldDecay::default(),
         bus: bus_start,
         electrical: bus_start.map(ElectricalRun::starting),
         brakes: BrakeSystem::new(&vehicle.brakes, vehicle.abs),

@@ -128,9 +128,9 @@ impl MotorDrive {
         self.regeneration_enabled && speed_mps > self.regeneration_min_speed_mps
     }
 
-    /// The lag of section 5.4.1 over a held tick.
-    pub fn lagged(&self, state: MotorState, command_nm: f64, period_s: f64) -> MotorState {
-        let decay = (-period_s / self.motor.torque_time_constant_s).exp();
+    /// The lag of section 5.4.1 over a held tick that leaves `decay` =
+    /// e^(−Δt/τ) of a step (`lag::decay`, or `lag::HeldDecay`).
+    pub fn lagged(state: MotorState, command_nm: f64, decay: f64) -> MotorState {
         MotorState { torque_nm: command_nm + (state.torque_nm - command_nm) * decay }
     }
 
