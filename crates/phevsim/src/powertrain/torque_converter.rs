@@ -247,23 +247,22 @@ impl TorqueConverterParams {
         let table = &self.pump_torque_fraction;
         let fraction = |speed_ratio: f64| table.lookup_in_cell(cell, speed_ratio);
         let in_cell = |pump: f64| self.torques_by(pump, turbine, fraction);
-        let closed_form = segment.and_then(|segment| {
-            let (speed_ratio, pump_per_turbine) =
-                segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor)?;
-            let pump = turbine * pump_per_turbine;
-            // Inside the bracket λ is read at the solve's own ratio, not at
-            // ω_t/ω_p divided out again (the same to a bit or two, and a
-            // division shorter). Held to the bracket by min and max, which,
-            // unlike clamp, cannot panic on a bracket that rounding has closed.
-            Some(if low <= pump && pump <= high {
-                (pump, speed_ratio)
-            } else {
+        if let Some(segment) = segment {
+            if let Some((speed_ratio, pump_per_turbine)) =
+                segment.speed_ratio(turbine, turbine_nm, self.stall_capacity_factor)
+            {
+                let pump = turbine * pump_per_turbine;
+                // Inside the bracket λ and TR are the segment's own lines at
+                // the solve's own ratio, the ones it solved with: no search
+                // of the table, no polynomial, no ratio divided out again.
+                // Held to the bracket by min and max, which, unlike clamp,
+                // cannot panic on a bracket that rounding has closed.
+                if low <= pump && pump <= high {
+                    return Some((pump, segment.torques(pump * (1.0 / self.stall_capacity_factor), speed_ratio)));
+                }
                 let held = pump.min(high).max(low);
-                (held, Self::table_ratio(held, turbine))
-            })
-        });
-        if let Some((pump, ratio)) = closed_form {
-            return Some((pump, self.torques_at_ratio(pump, turbine, ratio, fraction)));
+                return Some((held, self.torques_at_ratio(held, turbine, Self::table_ratio(held, turbine), fraction)));
+            }
         }
         let excess = |pump: f64| in_cell(pump).turbine_nm - turbine_nm;
         let width = 1e-13 * high;
@@ -307,7 +306,8 @@ impl TorqueConverterParams {
         } else {
             return None;
         };
-        Some(LinearSegment { intercept, slope, torque_ratio })
+        let upper = (ratios[cell + 1], fractions[cell + 1]);
+        Some(LinearSegment { intercept, slope, upper, torque_ratio })
     }
 }
 
@@ -325,6 +325,10 @@ struct PumpBracket {
 struct LinearSegment {
     intercept: f64,
     slope: f64,
+    /// The cell's upper node (SR, λ): λ read from it, λ₁ + slope·(SR − SR₁),
+    /// has no cancellation where it falls to 0 at coupling, as the line's
+    /// intercept form has.
+    upper: (f64, f64),
     /// (c₀, c₁).
     torque_ratio: (f64, f64),
 }
@@ -361,6 +365,17 @@ impl LinearSegment {
             return None;
         };
         Some((numerator / denominator, denominator / numerator))
+    }
+
+    /// The torques at speed ratio `speed_ratio` in the segment, driving,
+    /// with the pump at `pump_per_stall` = ω_p/K₀: T_p = λ·(ω_p/K₀)² and
+    /// T_t = TR·T_p, λ and TR on the segment's lines.
+    fn torques(&self, pump_per_stall: f64, speed_ratio: f64) -> ConverterTorques {
+        let (constant_ratio, linear_ratio) = self.torque_ratio;
+        let (upper_ratio, upper_fraction) = self.upper;
+        let fraction = upper_fraction + self.slope * (speed_ratio - upper_ratio);
+        let pump_nm = pump_per_stall * pump_per_stall * fraction;
+        ConverterTorques { pump_nm, turbine_nm: (constant_ratio + linear_ratio * speed_ratio) * pump_nm }
     }
 }
 
@@ -482,11 +497,17 @@ mod tests {
                     continue;
                 };
                 assert!(pump >= turbine && pump <= 700.0, "{turbine} {torque}: {pump}");
-                assert_relative_eq!(torques.turbine_nm, torque, max_relative = 1e-11);
-                // λ is read at the solve's own speed ratio, not at ω_t/ω_p
-                // divided out again: the two differ by an ulp or so, which
-                // near coupling, where λ falls steeply to 0, moves it by
-                // some 1e-13 (and the solve's ratio lands nearer the target).
+                // A turning turbine's answer is the closed form's (TR is a
+                // line below coupling here), whose torques are its own λ and
+                // TR lines at its own speed ratio: they give back the torque
+                // asked to the root's own rounding (4e-13 at worst here, at
+                // SR 0.9999, where λ falls to 0). A standing turbine's is
+                // iterated to 1e-13 of its bracket. The table's λ at
+                // ω_t/ω_p, divided out again, differs by an ulp or so of the
+                // ratio, which near coupling, where λ falls steeply to 0,
+                // moves it by some 1e-13.
+                let tolerance = if turbine > 0.0 { 1e-12 } else { 1e-11 };
+                assert_relative_eq!(torques.turbine_nm, torque, max_relative = tolerance);
                 let at_pump = converter.torques(pump, turbine);
                 assert_relative_eq!(torques.pump_nm, at_pump.pump_nm, max_relative = 1e-11);
                 assert_relative_eq!(torques.turbine_nm, at_pump.turbine_nm, max_relative = 1e-11);
