@@ -238,7 +238,12 @@ impl TorqueConverterParams {
                     return None;
                 }
                 let piece = bracket.piece;
-                (bracket.low_pump_radps, bracket.high_pump_radps.min(max_pump_radps), piece.cell, piece.segment)
+                (
+                    bracket.low_pump_radps,
+                    bracket.high_pump_radps.min(max_pump_radps),
+                    piece.cell,
+                    piece.segment.as_ref(),
+                )
             }
             None if reachable() => (turbine, max_pump_radps, 0, None),
             None => return None,
@@ -274,12 +279,12 @@ impl TorqueConverterParams {
     /// `turbine_radps` > 0, delivers `turbine_nm`, as pump speeds ω_t/SR;
     /// `None` at a standing turbine. Scans from SR 1 down, where cruising
     /// finds its answer first.
-    fn bracket(&self, turbine_radps: f64, turbine_nm: f64) -> Option<PumpBracket> {
+    fn bracket(&self, turbine_radps: f64, turbine_nm: f64) -> Option<PumpBracket<'_>> {
         if turbine_radps <= 0.0 {
             return None;
         }
         let turbine_squared = turbine_radps * turbine_radps;
-        let piece = *self.pieces.iter().rev().find(|piece| piece.lower_delivery * turbine_squared >= turbine_nm)?;
+        let piece = self.pieces.iter().rev().find(|piece| piece.lower_delivery * turbine_squared >= turbine_nm)?;
         let lower = piece.lower_speed_ratio;
         let high_pump_radps = if lower > 0.0 { turbine_radps * (1.0 / lower) } else { f64::INFINITY };
         Some(PumpBracket { low_pump_radps: turbine_radps * (1.0 / piece.upper_speed_ratio), high_pump_radps, piece })
@@ -307,23 +312,30 @@ impl TorqueConverterParams {
             return None;
         };
         let upper = (ratios[cell + 1], fractions[cell + 1]);
-        Some(LinearSegment { intercept, slope, upper, torque_ratio })
+        let (constant_ratio, linear_ratio) = torque_ratio;
+        Some(LinearSegment {
+            slope,
+            upper,
+            torque_ratio,
+            square_base: linear_ratio * slope,
+            linear: constant_ratio * slope + linear_ratio * intercept,
+            constant: constant_ratio * intercept,
+        })
     }
 }
 
 /// Pump speeds at the two ends of a piece of the λ table.
 #[derive(Debug, Clone, Copy)]
-struct PumpBracket {
+struct PumpBracket<'a> {
     low_pump_radps: f64,
     high_pump_radps: f64,
-    piece: Piece,
+    piece: &'a Piece,
 }
 
 /// One cell of the λ table where λ(SR) = intercept + slope·SR and
 /// TR(SR) = c₀ + c₁·SR (1 and 0 from the coupling point up).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct LinearSegment {
-    intercept: f64,
     slope: f64,
     /// The cell's upper node (SR, λ): λ read from it, λ₁ + slope·(SR − SR₁),
     /// has no cancellation where it falls to 0 at coupling, as the line's
@@ -331,6 +343,12 @@ struct LinearSegment {
     upper: (f64, f64),
     /// (c₀, c₁).
     torque_ratio: (f64, f64),
+    /// The terms of h(SR) ([`Self::speed_ratio`]) that the turbine's speed
+    /// and torque leave alone, worked out once: c₁·slope (less g, the
+    /// square term), c₀·slope + c₁·intercept, c₀·intercept.
+    square_base: f64,
+    linear: f64,
+    constant: f64,
 }
 
 impl LinearSegment {
@@ -348,10 +366,8 @@ impl LinearSegment {
     /// division, not on two in a row.
     fn speed_ratio(&self, turbine_radps: f64, turbine_nm: f64, stall_capacity_factor: f64) -> Option<(f64, f64)> {
         let g = turbine_nm * (stall_capacity_factor / turbine_radps).powi(2);
-        let (constant_ratio, linear_ratio) = self.torque_ratio;
-        let quadratic = linear_ratio * self.slope - g;
-        let linear = constant_ratio * self.slope + linear_ratio * self.intercept;
-        let constant = constant_ratio * self.intercept;
+        let (linear, constant) = (self.linear, self.constant);
+        let quadratic = self.square_base - g;
         let discriminant = linear * linear - 4.0 * quadratic * constant;
         if !(constant > 0.0 && discriminant >= 0.0 && discriminant.is_finite()) {
             return None;
