@@ -50,7 +50,13 @@ impl ShiftSchedule {
     /// full-throttle schedule, the same for every gear.
     fn full_throttle_share(&self, throttle: f64) -> f64 {
         let limit = self.light_throttle_limit_fraction;
-        ((throttle.clamp(0.0, 1.0) - limit) / (1.0 - limit)).max(0.0)
+        let throttle = throttle.clamp(0.0, 1.0);
+        // At light throttle (most of a city cycle) the share is 0 without
+        // the division; a NaN throttle falls through to 0 as before.
+        if throttle <= limit {
+            return 0.0;
+        }
+        ((throttle - limit) / (1.0 - limit)).max(0.0)
     }
 
     fn upshift_speed_at_share_mps(&self, gear: usize, share: f64) -> f64 {
