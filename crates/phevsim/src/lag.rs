@@ -1,7 +1,9 @@
-//! The first-order lag of an actuator held over a control tick: a step
-//! left to e^(−Δt/τ) of itself after Δt (the brakes' line pressure, the
-//! motor's torque). A loop ticks at one period, so the exponential is the
-//! same tick after tick: [`HeldDecay`] keeps the last one.
+//! First-order decay over a held tick: a step left to e^(−Δt/τ) of itself
+//! after Δt (the brakes' line pressure, the motor's torque, the PPS
+//! low-pass filter, the ultracapacitor's leakage). A loop ticks at one
+//! period, so the exponential is the same tick after tick: [`HeldDecay`]
+//! keeps the last one (the bus keeps its leakage decay in its own
+//! `electric::HeldInterval`, with the held interval it belongs to).
 
 /// e^(−Δt/τ) for the last Δt/τ asked, worked out again only when the
 /// ratio changes, bit for bit what a fresh `exp` gives.

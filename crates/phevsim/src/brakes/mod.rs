@@ -86,8 +86,11 @@ mod tests {
             state = brakes.advance(&state, &[5.0e6; 4], crate::lag::decay(0.01, brakes.pressure_time_constant_s));
         }
         assert_relative_eq!(state.pressure_pa[0], 5.0e6 * (1.0 - (-1.0_f64).exp()), max_relative = 1e-9);
-        let clamped =
-            brakes.advance(&BrakeState { pressure_pa: [12.0e6; 4] }, &[1.0e9; 4], crate::lag::decay(1.0, 0.05));
+        let clamped = brakes.advance(
+            &BrakeState { pressure_pa: [12.0e6; 4] },
+            &[1.0e9; 4],
+            crate::lag::decay(1.0, brakes.pressure_time_constant_s),
+        );
         assert!(clamped.pressure_pa.iter().all(|p| *p <= 12.0e6 + 1e-6));
     }
 }

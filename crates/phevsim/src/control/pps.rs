@@ -163,7 +163,7 @@ impl PpsController {
         if self.strategy != PpsStrategy::LowPass {
             return levels;
         }
-        let blend = 1.0 - (-period_s / self.low_pass_time_constant_s).exp();
+        let blend = 1.0 - crate::lag::decay(period_s, self.low_pass_time_constant_s);
         PpsLevels {
             battery_reference_w: levels.battery_reference_w + blend * (demand_w - levels.battery_reference_w),
             ..levels

@@ -266,7 +266,7 @@ impl BusParams {
     pub fn held_interval(&self, interval_s: f64) -> HeldInterval {
         let leakage_decay = self.peaking.as_ref().map_or(1.0, |peaking| {
             let uc = &peaking.ultracapacitor;
-            (-interval_s / (uc.leakage_resistance_ohm * uc.capacitance_f)).exp()
+            crate::lag::decay(interval_s, uc.leakage_resistance_ohm * uc.capacitance_f)
         });
         HeldInterval { interval_s, leakage_decay }
     }

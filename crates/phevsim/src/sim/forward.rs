@@ -164,6 +164,8 @@ struct Workspace {
     /// The motor's torque lag over a tick, kept from tick to tick.
     motor_decay: crate::lag::HeldDecay,
     bus: Option<BusState>,
+    /// The bus's held tick and its leakage decay, kept from tick to tick.
+    bus_interval: Option<crate::electric::HeldInterval>,
     electrical: Option<ElectricalRun>,
     brakes: BrakeSystem,
     upshift_times_s: Vec<f64>,
@@ -234,7 +236,11 @@ fn drive_motor(
         None => bus.split(bus_state, limits.bus, demand_w, period_s),
     };
     super::backward::account_motor(electrical, &point, &flow, period_s);
-    *bus_state = bus.advance(bus_state, &flow, period_s, &mut electrical.accounts);
+    let held = work
+        .bus_interval
+        .map_or_else(|| bus.held_interval(period_s), |previous| bus.held_interval_after(previous, period_s));
+    work.bus_interval = Some(held);
+    *bus_state = bus.advance_over(bus_state, &flow, &held, &mut electrical.accounts);
     electrical.end = *bus_state;
     let row = &mut work.row;
     row.motor_speed_radps = speed_radps;
@@ -268,6 +274,7 @@ pub fn run_forward(
         motor: MotorState::default(),
         motor_decay: crate::lag::HeldDecay::default(),
         bus: bus_start,
+        bus_interval: None,
         electrical: bus_start.map(ElectricalRun::starting),
         brakes: BrakeSystem::new(&vehicle.brakes, vehicle.abs),
         upshift_times_s: Vec::with_capacity(engine.map_or(0, |drive| drive.transmission.gear_count())),
