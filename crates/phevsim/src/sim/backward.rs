@@ -7,11 +7,12 @@
 //! a = Δv/Δt, the wheel torque is T_w = F·r with F the road load (aero,
 //! rolling, grade, inertia with the wheels' rotating mass; cycle::RoadLoad).
 //! Then, by layout:
-//! - conventional: the shift logic picks the gear from v̄ and the driver's
-//!   pedal, the wheel power asked over the most any gear could give at v̄, one
-//!   tick per interval; when the engine cannot make the torque, lower gears
-//!   are tried (kick-down); the engine's point and fuel follow
-//!   (vehicle::EngineDrive); braking, the friction brakes take the torque;
+//! - conventional (backward::conventional): the shift logic picks the gear
+//!   from v̄ and the driver's pedal, the wheel power asked over the most any
+//!   gear could give at v̄, one tick per interval; when the engine cannot
+//!   make the torque, lower gears are tried (kick-down); the engine's point
+//!   and fuel follow (vehicle::EngineDrive); braking, the friction brakes
+//!   take the torque;
 //! - electric, and through the road in EV mode: the engine (if any) is off
 //!   and declutched; the rear
 //!   motor gives T_w within its envelope and what the bus can give
@@ -160,7 +161,7 @@ pub fn run_backward(vehicle: &Vehicle, drive_cycle: &DriveCycle, charge: Option<
         energy: EnergyAudit::default(),
     };
     match &vehicle.powertrain {
-        Powertrain::Conventional { engine } => conventional(vehicle, engine, drive_cycle, &mut run),
+        Powertrain::Conventional { engine } => conventional::conventional(vehicle, engine, drive_cycle, &mut run),
         Powertrain::Electric { motor, bus } => {
             let start = charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus);
             electric(vehicle, motor, bus, start, drive_cycle, &mut run);
@@ -172,80 +173,6 @@ pub fn run_backward(vehicle: &Vehicle, drive_cycle: &DriveCycle, charge: Option<
         }
     }
     Ok(run)
-}
-
-fn conventional(vehicle: &Vehicle, drive: &EngineDrive, drive_cycle: &DriveCycle, run: &mut BackwardRun) {
-    let mut shift = ShiftState::default();
-    let radius = drive.rolling_radius_m;
-    // At rest (+0 m/s) the engine idles against the standing turbine: the
-    // point and its fuel depend on the gear alone, so are worked out again
-    // only when the gear changes.
-    let mut at_rest: Option<(EngineOperatingPoint, f64)> = None;
-    // Driving, the engine's wheels turn faster than the road by their slip;
-    // braking, the friction brakes take the torque and they do not slip.
-    let slipping_force_n = |wheel_nm: f64| wheel_nm.max(0.0) / radius;
-    for_each_wheel_demand(vehicle, &drive.wheels, radius, drive_cycle, slipping_force_n, |demand| {
-        let WheelDemand { interval, wheel_nm, wheel_speed_mps: wheel_speed } = *demand;
-        let speed = interval.mean_speed_mps;
-        let pedal = drive.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
-        shift = drive.schedule.tick(shift, interval.step_s, speed, pedal);
-        let (point, fuel_rate) = if wheel_nm > 0.0 {
-            let point = driving_with_kick_down(drive, &mut shift, wheel_nm, wheel_speed, interval.acceleration_mps2);
-            (point, drive.fuel_rate_kg_per_s(&point))
-        } else if speed.to_bits() == 0 {
-            match at_rest {
-                Some((point, fuel_rate)) if point.gear == shift.gear => (point, fuel_rate),
-                _ => {
-                    let point = drive.not_driving(shift.gear, 0.0);
-                    *at_rest.insert((point, drive.fuel_rate_kg_per_s(&point)))
-                }
-            }
-        } else {
-            let point = drive.not_driving(shift.gear, speed);
-            (point, drive.fuel_rate_kg_per_s(&point))
-        };
-        let engine = &drive.engine;
-        run.fuel_kg += fuel_rate * interval.step_s;
-        if !point.met {
-            run.unmet_time_s += interval.step_s;
-        }
-        let engine_power = point.engine_torque_nm * point.engine_speed_radps;
-        if engine_power > 0.0 {
-            run.engine_work_j += engine_power * interval.step_s;
-            run.fuel_energy_j += fuel_rate * interval.step_s * engine.lower_heating_value_j_per_kg;
-        }
-        let friction_power = (-interval.wheel_power_w).max(0.0);
-        run.friction_brake_energy_j += friction_power * interval.step_s;
-        let given_w = if point.met { interval.wheel_power_w.max(0.0) } else { 0.0 };
-        let powers = EnginePowers { crank_w: engine_power, accessory_w: point.accessory_w, ground_w: given_w };
-        audit_engine(&mut run.energy, engine, fuel_rate, powers, interval.step_s);
-        let energy = &mut run.energy;
-        energy.road_work_j += interval.wheel_power_w * interval.step_s;
-        energy.friction_brake_j += friction_power * interval.step_s;
-        energy.unmet_work_j += (interval.wheel_power_w.max(0.0) - given_w) * interval.step_s;
-        run.engine_on_time_s += interval.step_s;
-        run.records.record(
-            interval.start_time_s,
-            BackwardRecord {
-                speed_mps: speed,
-                acceleration_mps2: interval.acceleration_mps2,
-                wheel_torque_nm: wheel_nm,
-                engine_on_flag: 1.0,
-                gear_index: point.gear as f64,
-                engine_speed_radps: point.engine_speed_radps,
-                engine_torque_nm: point.engine_torque_nm,
-                throttle_fraction: point.throttle_fraction,
-                converter_speed_ratio: point.speed_ratio,
-                fuel_rate_kg_per_s: fuel_rate,
-                fuel_used_kg: run.fuel_kg,
-                friction_brake_power_w: friction_power,
-                distance_m: run.distance_m,
-                ..BackwardRecord::default()
-            },
-        );
-        run.distance_m += speed * interval.step_s;
-    });
-    run.energy.close_fuel(run.fuel_kg, drive.engine.lower_heating_value_j_per_kg);
 }
 
 /// What the wheels ask in one interval, from the cycle and the car alone.
@@ -263,14 +190,6 @@ const DEMAND_BLOCK: usize = 64;
 
 /// Calls `each` with every interval's [`WheelDemand`] in time order, the
 /// driven wheels slipping by the force `slipping_force_n(T_w)` gives them.
-/// None of a demand depends on the powertrain's state, so the demands of
-/// a block of intervals are worked out in a pass of their own before
-/// `each` runs the stateful loop over them: out of that loop, the slip's
-/// exponential and the divisions of one interval overlap the next's, and a
-/// stock car's run is some 19 % faster, bit for bit the same
-/// (docs/PERFORMANCE.md). The block is on the stack: a run's extra heap
-/// would be one more chance for the allocator to hand memory back to the
-/// system and fault it in again, run after run.
 fn for_each_wheel_demand(
     vehicle: &Vehicle,
     wheels: &DrivenWheels,
@@ -278,6 +197,28 @@ fn for_each_wheel_demand(
     drive_cycle: &DriveCycle,
     slipping_force_n: impl Fn(f64) -> f64,
     mut each: impl FnMut(&WheelDemand),
+) {
+    for_each_demand_block(vehicle, wheels, radius_m, drive_cycle, slipping_force_n, |block| {
+        block.iter().for_each(&mut each)
+    });
+}
+
+/// Calls `each` with the [`WheelDemand`]s of each block of at most
+/// [`DEMAND_BLOCK`] intervals, in time order. None of a demand depends on
+/// the powertrain's state, so a block's demands are worked out in a pass
+/// of their own before `each` runs the stateful loop over them: out of
+/// that loop, the slip's exponential and the divisions of one interval
+/// overlap the next's, and a stock car's run is some 19 % faster, bit for
+/// bit the same (docs/PERFORMANCE.md). The block is on the stack: a run's
+/// extra heap would be one more chance for the allocator to hand memory
+/// back to the system and fault it in again, run after run.
+fn for_each_demand_block(
+    vehicle: &Vehicle,
+    wheels: &DrivenWheels,
+    radius_m: f64,
+    drive_cycle: &DriveCycle,
+    slipping_force_n: impl Fn(f64) -> f64,
+    mut each: impl FnMut(&[WheelDemand]),
 ) {
     let mut intervals = cycle::intervals(drive_cycle, &vehicle.road_load);
     let mut block = [WheelDemand::default(); DEMAND_BLOCK];
@@ -290,7 +231,9 @@ fn for_each_wheel_demand(
             *slot = WheelDemand { interval, wheel_nm, wheel_speed_mps: speed * (1.0 + slip) };
             count += 1;
         }
-        block[..count].iter().for_each(&mut each);
+        if count > 0 {
+            each(&block[..count]);
+        }
         if count < DEMAND_BLOCK {
             return;
         }
@@ -447,6 +390,7 @@ fn audit_motor(energy: &mut EnergyAudit, point: &MotorOperatingPoint, met: f64, 
     energy.unmet_work_j += (1.0 - met) * ground_w * step_s;
 }
 
+mod conventional;
 mod hybrid;
 
 #[cfg(test)]

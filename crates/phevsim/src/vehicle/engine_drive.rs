@@ -32,7 +32,7 @@ pub struct EngineDrive {
 }
 
 /// The engine's operating point in one interval.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EngineOperatingPoint {
     pub gear: usize,
     pub engine_speed_radps: f64,

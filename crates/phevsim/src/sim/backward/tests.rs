@@ -175,3 +175,54 @@ fn every_standing_interval_idles_in_its_own_gear() {
     standing_gears.dedup();
     assert!(standing_gears.len() >= 2, "standing in gears {standing_gears:?}");
 }
+
+/// The conventional run's ticks, done a chunk ahead of the engine's points
+/// and done again after a kick-down, give the run that one tick and one
+/// point an interval, in time order, gives: bit for bit, on cycles and a
+/// heavy car that kick down many times.
+#[test]
+fn the_conventional_run_in_passes_is_the_interval_by_interval_loop_bit_for_bit() {
+    let stock = vehicle("pacifica-stock");
+    let mut heavy = stock.clone();
+    heavy.chassis.mass_kg *= 1.8;
+    heavy.road_load.mass_kg *= 1.8;
+    let mut kick_downs = 0;
+    for vehicle in [&stock, &heavy] {
+        let drive = vehicle.powertrain.engine().expect("an engine");
+        let radius = drive.rolling_radius_m;
+        for name in ["udds", "us06", "hwfet"] {
+            let cycle = builtin(name).expect("built-in").expect("valid");
+            let run = run_backward(vehicle, &cycle, None).expect("runs");
+            let mut shift = ShiftState::default();
+            let mut fuel_kg = 0.0;
+            let intervals = cycle::intervals(&cycle, &vehicle.road_load);
+            for (interval, row) in intervals.zip(run.records.rows()) {
+                let speed = interval.mean_speed_mps;
+                let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius } else { 0.0 };
+                let slip = vehicle.slip_ratio(&drive.wheels, wheel_nm.max(0.0) / radius, interval.acceleration_mps2);
+                let pedal = drive.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
+                shift = drive.schedule.tick(shift, interval.step_s, speed, pedal);
+                let point = if wheel_nm > 0.0 {
+                    let scheduled = shift.gear;
+                    let wheel_speed = speed * (1.0 + slip);
+                    let point =
+                        driving_with_kick_down(drive, &mut shift, wheel_nm, wheel_speed, interval.acceleration_mps2);
+                    kick_downs += usize::from(shift.gear != scheduled);
+                    point
+                } else {
+                    drive.not_driving(shift.gear, speed)
+                };
+                let fuel_rate = drive.fuel_rate_kg_per_s(&point);
+                fuel_kg += fuel_rate * interval.step_s;
+                let at = format!("{name}, {} kg, {} s", vehicle.chassis.mass_kg, interval.start_time_s);
+                assert_eq!(row.gear_index, point.gear as f64, "{at}");
+                assert_eq!(row.engine_speed_radps.to_bits(), point.engine_speed_radps.to_bits(), "{at}");
+                assert_eq!(row.engine_torque_nm.to_bits(), point.engine_torque_nm.to_bits(), "{at}");
+                assert_eq!(row.fuel_rate_kg_per_s.to_bits(), fuel_rate.to_bits(), "{at}");
+            }
+            assert_eq!(run.records.len(), cycle.len() - 1);
+            assert_eq!(run.fuel_kg.to_bits(), fuel_kg.to_bits(), "{name}");
+        }
+    }
+    assert!(kick_downs >= 20, "{kick_downs} kick-downs");
+}
