@@ -23,8 +23,9 @@ use crate::vehicle::{EngineDrive, EngineOperatingPoint, Vehicle};
 
 /// How many intervals' ticks are done ahead of their points: after a
 /// kick-down the rest of them are done again, so the fewer the cheaper a
-/// kick-down; too few and the ticks' chain no longer runs beside the
-/// points'. 8 was the fastest of 4, 8, 16, 32 and 64 (docs/PERFORMANCE.md).
+/// kick-down. On the stock car over UDDS, 4 to 12 ran alike, 16 and more
+/// slower, the whole block of 64 slower than no chunks at all
+/// (docs/PERFORMANCE.md).
 const SCHEDULE_CHUNK: usize = 8;
 
 /// An interval's engine point and its fuel rate, kg/s.
