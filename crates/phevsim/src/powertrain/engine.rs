@@ -305,6 +305,15 @@ mod tests {
         }
     }
 
+    /// The case that takes the leading 0·x: the fold starts from +0, so
+    /// all three coefficients −0 give +0, where (c₂·x + c₁)·x + c₀ gives −0.
+    #[test]
+    fn the_unrolled_polynomial_keeps_the_fold_s_signed_zero() {
+        let fold = [-0.0, -0.0, -0.0_f64].iter().rev().fold(0.0, |sum, c| sum * 0.0 + c);
+        assert_eq!(fold.to_bits(), 0.0_f64.to_bits());
+        assert_eq!(polynomial(&[-0.0, -0.0, -0.0], 0.0).to_bits(), fold.to_bits());
+    }
+
     fn engine() -> EngineParams {
         let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
         build::engine(spec.engine.as_ref().expect("an engine"))
