@@ -112,6 +112,18 @@ impl<R: Record> Recorder<R> {
         true
     }
 
+    /// Keeps `row` if there is room, due or not: for a run that records
+    /// each of its steps, none shorter than the output interval.
+    pub fn record_step(&mut self, time_s: f64, row: R) -> bool {
+        if self.rows.len() == self.rows.capacity() {
+            return false;
+        }
+        self.time_s.push(time_s);
+        self.rows.push(row);
+        self.next_output_time_s = time_s + self.output_interval_s;
+        true
+    }
+
     /// Records `row` whatever the interval (a run's last instant).
     pub fn record_final(&mut self, time_s: f64, row: R) {
         if self.time_s.last() != Some(&time_s) {
@@ -247,6 +259,26 @@ mod tests {
         let gears = joined.column("gear_index").expect("joined");
         // At 0.3 s the gear is 2 (tick 30), at 0.2 s still 1.
         assert_eq!((gears[2], gears[3], gears[10]), (1.0, 2.0, 4.0));
+    }
+
+    /// A run that records each of its steps keeps a row that `record`
+    /// would have decimated, and stops at the room it was given.
+    #[test]
+    fn a_recorded_step_is_kept_due_or_not_within_capacity() {
+        let mut decimated: Recorder<Sample> = Recorder::new(1.0, 0.1, "outputs.output_interval_s").expect("valid");
+        let mut every: Recorder<Sample> = Recorder::new(1.0, 0.1, "outputs.output_interval_s").expect("valid");
+        let kept: Vec<bool> = (0..20)
+            .map(|tick| {
+                let time = f64::from(tick) * 0.01;
+                decimated.record(time, Sample { speed_mps: time, battery_soc: 0.5 });
+                every.record_step(time, Sample { speed_mps: time, battery_soc: 0.5 })
+            })
+            .collect();
+        assert_eq!(decimated.len(), 2);
+        // Room for ⌈1.0/0.1⌉ + 2 rows.
+        assert_eq!(every.len(), 12);
+        assert!(kept[..12].iter().all(|&kept| kept) && !kept[12..].iter().any(|&kept| kept));
+        assert_eq!(every.time_s()[11], 0.11);
     }
 
     #[test]

@@ -337,7 +337,7 @@ fn electric(
         audit_motor(energy, &point, met, point.wheel_torque_nm * wheel_radps, step);
         held = bus.held_interval_after(held, step);
         state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
-        run.records.record(
+        run.records.record_step(
             interval.start_time_s,
             BackwardRecord {
                 speed_mps: speed,

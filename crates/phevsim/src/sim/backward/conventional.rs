@@ -153,7 +153,7 @@ fn account(
     energy.friction_brake_j += friction_power * interval.step_s;
     energy.unmet_work_j += (interval.wheel_power_w.max(0.0) - given_w) * interval.step_s;
     run.engine_on_time_s += interval.step_s;
-    run.records.record(
+    run.records.record_step(
         interval.start_time_s,
         BackwardRecord {
             speed_mps: speed,

@@ -162,7 +162,7 @@ pub(super) fn through_the_road(
         state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
         let (gear, engine_speed, engine_torque) = engine_point
             .map_or((0.0, 0.0, 0.0), |point| (point.gear as f64, point.engine_speed_radps, point.engine_torque_nm));
-        run.records.record(
+        run.records.record_step(
             interval.start_time_s,
             BackwardRecord {
                 speed_mps: speed,

@@ -226,3 +226,18 @@ fn the_conventional_run_in_passes_is_the_interval_by_interval_loop_bit_for_bit()
     }
     assert!(kick_downs >= 20, "{kick_downs} kick-downs");
 }
+
+/// Every layout's backward run keeps one row at the start of each of a
+/// cycle's intervals, however uneven its steps: the recorder is sized by
+/// the shortest, and no row is decimated.
+#[test]
+fn a_backward_run_keeps_a_row_for_every_interval_of_an_uneven_cycle() {
+    let time = vec![0.0, 0.25, 1.25, 1.55, 3.55, 4.0, 4.1, 6.0, 6.35, 7.0];
+    let speed = vec![0.0, 0.5, 2.0, 2.6, 6.0, 6.2, 6.2, 3.0, 1.0, 0.0];
+    let cycle = DriveCycle::new("uneven", time.clone(), speed, None).expect("valid");
+    let blend = Vehicle::builtin("pacifica-phev").expect("built-in");
+    for vehicle in [vehicle("pacifica-stock"), vehicle("pacifica-phev"), blend] {
+        let run = run_backward(&vehicle, &cycle, None).expect("runs");
+        assert_eq!(run.records.time_s(), &time[..time.len() - 1], "{}", vehicle.name);
+    }
+}
