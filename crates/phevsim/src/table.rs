@@ -1,6 +1,18 @@
 //! Lookup tables on strictly increasing axes, interpolated linearly and
-//! clamped at the ends. The axes are validated where a table is loaded
-//! (config), so lookups trust them.
+//! clamped at the ends, and the polynomials fitted beside them. The axes are
+//! validated where a table is loaded (config), so lookups trust them.
+
+/// Σ cᵢ·xⁱ, the coefficients from the constant term up, by Horner's rule
+/// from 0 at the highest power. Three coefficients (the engine's friction,
+/// a quadratic in speed, asked at most of the backward run's fuel rates)
+/// are worked out without the loop, bit for bit as the loop would.
+#[inline]
+pub fn polynomial(coefficients: &[f64], x: f64) -> f64 {
+    match *coefficients {
+        [constant, linear, square] => ((0.0 * x + square) * x + linear) * x + constant,
+        _ => coefficients.iter().rev().fold(0.0, |sum, c| sum * x + c),
+    }
+}
 
 /// y(x) on strictly increasing nodes, linear between them.
 #[derive(Debug, Clone, PartialEq)]
@@ -164,6 +176,31 @@ impl Table2 {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    proptest::proptest! {
+        /// The unrolled quadratic is the loop's, bit for bit, signed zeros
+        /// and all; other lengths are the loop itself.
+        #[test]
+        fn the_unrolled_polynomial_is_the_fold_bit_for_bit(
+            coefficients in proptest::collection::vec(
+                proptest::prop_oneof![-1e6..1e6_f64, proptest::strategy::Just(-0.0), proptest::strategy::Just(0.0)],
+                1..6,
+            ),
+            x in 0.0..12.0_f64,
+        ) {
+            let fold = coefficients.iter().rev().fold(0.0, |sum, c| sum * x + c);
+            proptest::prop_assert_eq!(polynomial(&coefficients, x).to_bits(), fold.to_bits());
+        }
+    }
+
+    /// The case that takes the leading 0·x: the fold starts from +0, so
+    /// all three coefficients −0 give +0, where (c₂·x + c₁)·x + c₀ gives −0.
+    #[test]
+    fn the_unrolled_polynomial_keeps_the_fold_s_signed_zero() {
+        let fold = [-0.0, -0.0, -0.0_f64].iter().rev().fold(0.0, |sum, c| sum * 0.0 + c);
+        assert_eq!(fold.to_bits(), 0.0_f64.to_bits());
+        assert_eq!(polynomial(&[-0.0, -0.0, -0.0], 0.0).to_bits(), fold.to_bits());
+    }
 
     #[test]
     fn a_bilinear_function_is_reproduced_and_the_ends_are_clamped() {

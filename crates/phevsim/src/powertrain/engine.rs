@@ -108,7 +108,7 @@ impl EngineParams {
     /// Friction (and pumping) torque T_f = fmep·V_d/(4π), N·m, ≥ 0.
     pub fn friction_torque_nm(&self, speed_radps: f64) -> f64 {
         let thousands_rpm = crate::units::rpm_from_radps(speed_radps.abs()) * 1e-3;
-        let fmep = polynomial(&self.friction_mep_pa, thousands_rpm);
+        let fmep = crate::table::polynomial(&self.friction_mep_pa, thousands_rpm);
         (fmep * (self.displacement_m3 * (1.0 / (4.0 * PI)))).max(0.0)
     }
 
@@ -270,17 +270,6 @@ impl EngineParams {
     }
 }
 
-/// Σ cᵢ·xⁱ, the coefficients from the constant term up, by Horner's rule
-/// from 0 at the highest power. Three coefficients, the friction's
-/// quadratic in speed, are worked out without the loop, bit for bit as it
-/// would: most of the backward run's fuel rates ask for it.
-fn polynomial(coefficients: &[f64], x: f64) -> f64 {
-    match *coefficients {
-        [constant, linear, square] => ((0.0 * x + square) * x + linear) * x + constant,
-        _ => coefficients.iter().rev().fold(0.0, |sum, c| sum * x + c),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -288,31 +277,6 @@ mod tests {
     use crate::units::rpm_from_radps;
     use crate::vehicle::build;
     use approx::assert_relative_eq;
-
-    proptest::proptest! {
-        /// The unrolled quadratic is the loop's, bit for bit, signed zeros
-        /// and all; other lengths are the loop itself.
-        #[test]
-        fn the_unrolled_polynomial_is_the_fold_bit_for_bit(
-            coefficients in proptest::collection::vec(
-                proptest::prop_oneof![-1e6..1e6_f64, proptest::strategy::Just(-0.0), proptest::strategy::Just(0.0)],
-                1..6,
-            ),
-            x in 0.0..12.0_f64,
-        ) {
-            let fold = coefficients.iter().rev().fold(0.0, |sum, c| sum * x + c);
-            proptest::prop_assert_eq!(polynomial(&coefficients, x).to_bits(), fold.to_bits());
-        }
-    }
-
-    /// The case that takes the leading 0·x: the fold starts from +0, so
-    /// all three coefficients −0 give +0, where (c₂·x + c₁)·x + c₀ gives −0.
-    #[test]
-    fn the_unrolled_polynomial_keeps_the_fold_s_signed_zero() {
-        let fold = [-0.0, -0.0, -0.0_f64].iter().rev().fold(0.0, |sum, c| sum * 0.0 + c);
-        assert_eq!(fold.to_bits(), 0.0_f64.to_bits());
-        assert_eq!(polynomial(&[-0.0, -0.0, -0.0], 0.0).to_bits(), fold.to_bits());
-    }
 
     fn engine() -> EngineParams {
         let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");

@@ -63,10 +63,6 @@ pub struct ConverterTorques {
     pub turbine_nm: f64,
 }
 
-fn polynomial(coefficients: &[f64; 5], x: f64) -> f64 {
-    coefficients.iter().rev().fold(0.0, |sum, c| sum * x + c)
-}
-
 impl TorqueConverterParams {
     /// From validated values (λ from 1 at SR 0 to 0 at SR 1, non-increasing;
     /// TR's coefficients from the constant term up).
@@ -130,7 +126,7 @@ impl TorqueConverterParams {
         if speed_ratio >= self.coupling_speed_ratio {
             1.0
         } else {
-            polynomial(&self.torque_ratio_coefficients, speed_ratio.max(0.0)).max(1.0)
+            crate::table::polynomial(&self.torque_ratio_coefficients, speed_ratio.max(0.0)).max(1.0)
         }
     }
 
