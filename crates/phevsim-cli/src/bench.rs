@@ -19,7 +19,7 @@ const FORWARD_ERS: RunMode = RunMode::Forward(VehicleModel::Ers);
 const FIXED_STEP_S: Option<f64> = Some(0.01);
 
 /// (name, vehicle, hybrid mode, cycle, run, fixed step).
-type StandardRun = (&'static str, &'static str, Option<HybridMode>, &'static str, RunMode, Option<f64>);
+pub type StandardRun = (&'static str, &'static str, Option<HybridMode>, &'static str, RunMode, Option<f64>);
 
 const BLEND: Option<HybridMode> = Some(HybridMode::Blend);
 
@@ -41,10 +41,20 @@ struct Timing {
     realtime_factor: f64,
 }
 
-/// Times each standard run `runs` times after one untimed warm-up.
-pub fn bench(runs: usize, json_format: bool) -> Result<String> {
-    let mut timings = Vec::with_capacity(RUNS.len());
-    for (name, vehicle, hybrid_mode, cycle_name, mode, fixed_step_s) in RUNS {
+/// The standard runs' names, in the order they are timed.
+pub fn names() -> Vec<&'static str> {
+    RUNS.iter().map(|run| run.0).collect()
+}
+
+/// The standard runs whose name contains `only` (all of them without it).
+pub fn selected(only: Option<&str>) -> Vec<StandardRun> {
+    RUNS.into_iter().filter(|run| only.is_none_or(|text| run.0.contains(text))).collect()
+}
+
+/// Times each of `selected` `runs` times after one untimed warm-up.
+pub fn bench(selected: &[StandardRun], runs: usize, json_format: bool) -> Result<String> {
+    let mut timings = Vec::with_capacity(selected.len());
+    for &(name, vehicle, hybrid_mode, cycle_name, mode, fixed_step_s) in selected {
         let mut spec = VehicleSpec::resolve(vehicle)?;
         if let Some(hybrid_mode) = hybrid_mode {
             spec = spec.with_hybrid_mode(hybrid_mode);

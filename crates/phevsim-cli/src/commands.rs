@@ -104,6 +104,10 @@ enum Command {
         /// Timed runs of each, after one warm-up.
         #[arg(long, default_value_t = 5)]
         runs: usize,
+        /// Time only the standard runs whose name contains this text (say,
+        /// `backward`).
+        #[arg(long)]
+        only: Option<String>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = BenchFormat::Table)]
         format: BenchFormat,
@@ -326,11 +330,20 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Run { scenario, out, force } => {
             with_progress(&scenario.display().to_string(), |progress| run_one(&scenario, out, force, progress))?
         }
-        Command::Bench { runs, format } => {
+        Command::Bench { runs, only, format } => {
             if runs == 0 {
                 return Err(UsageError("--runs must be at least 1".into()).into());
             }
-            crate::bench::bench(runs, format == BenchFormat::Json)?
+            let selected = crate::bench::selected(only.as_deref());
+            if selected.is_empty() {
+                let names = crate::bench::names().join(", ");
+                return Err(UsageError(format!(
+                    "--only {:?} matches no standard run: {names}",
+                    only.unwrap_or_default()
+                ))
+                .into());
+            }
+            crate::bench::bench(&selected, runs, format == BenchFormat::Json)?
         }
         Command::Sweep { sweep, out, threads, force } => {
             if threads == Some(0) {

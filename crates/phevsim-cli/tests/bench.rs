@@ -31,3 +31,16 @@ fn bench_reports_every_standard_run_with_its_timings_as_json() {
     let zero = phevsim(&["bench", "--runs", "0"]);
     assert_eq!(zero.status.code(), Some(2));
 }
+
+#[test]
+fn bench_only_times_the_runs_whose_name_contains_the_text_and_refuses_a_text_that_matches_none() {
+    let output = phevsim(&["bench", "--runs", "1", "--only", "backward", "--format", "json"]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&output.stdout).expect("JSON");
+    let names: Vec<&str> = rows.iter().filter_map(|row| row["name"].as_str()).collect();
+    assert_eq!(names, ["backward-udds-pacifica-stock", "backward-udds-pacifica-phev-blend"]);
+    let none = phevsim(&["bench", "--only", "no-such-run"]);
+    assert_eq!(none.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&none.stderr);
+    assert!(message.contains("no-such-run") && message.contains("forward-ers-udds-pacifica-stock"), "{message}");
+}
