@@ -151,7 +151,8 @@ fn account(
     let energy = &mut run.energy;
     energy.road_work_j += interval.wheel_power_w * interval.step_s;
     energy.friction_brake_j += friction_power * interval.step_s;
-    energy.unmet_work_j += (interval.wheel_power_w.max(0.0) - given_w) * interval.step_s;
+    let unmet_power = interval.wheel_power_w.max(0.0) - given_w;
+    energy.unmet_work_j += unmet_power * interval.step_s;
     run.engine_on_time_s += interval.step_s;
     run.records.record_step(
         interval.start_time_s,
@@ -168,6 +169,7 @@ fn account(
             fuel_rate_kg_per_s: fuel_rate,
             fuel_used_kg: run.fuel_kg,
             friction_brake_power_w: friction_power,
+            unmet_power_w: unmet_power,
             distance_m: run.distance_m,
             ..BackwardRecord::default()
         },

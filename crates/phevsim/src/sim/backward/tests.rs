@@ -241,3 +241,20 @@ fn a_backward_run_keeps_a_row_for_every_interval_of_an_uneven_cycle() {
         assert_eq!(run.records.time_s(), &time[..time.len() - 1], "{}", vehicle.name);
     }
 }
+
+/// Regression: a conventional car's rows gave 0 W unmet in the intervals
+/// its engine could not make the torque in, though the run counted their
+/// time and the audit their work. Now each row gives the power it lacked,
+/// and they add up to the audit's unmet work.
+#[test]
+fn regression_a_conventional_car_s_rows_give_the_power_its_engine_could_not() {
+    // 0 to 30 m/s in 4 s: more than the stock engine gives.
+    let launch = DriveCycle::new("launch", vec![0.0, 2.0, 4.0, 6.0], vec![0.0, 15.0, 30.0, 30.0], None).expect("valid");
+    let run = run_backward(&vehicle("pacifica-stock"), &launch, None).expect("runs");
+    assert!(run.unmet_time_s > 0.0);
+    let unmet = run.records.series(|row| row.unmet_power_w);
+    assert!(unmet.iter().any(|power| *power > 1000.0), "{unmet:?}");
+    let steps = launch.time_s().windows(2).map(|pair| pair[1] - pair[0]);
+    let work: f64 = unmet.iter().zip(steps).map(|(power, step)| power * step).sum();
+    assert_relative_eq!(work, run.energy.unmet_work_j, max_relative = 1e-12);
+}
