@@ -102,7 +102,7 @@ impl<R: Record> Recorder<R> {
 
     /// Offers a row; it is kept if due. Never allocates within capacity.
     pub fn record(&mut self, time_s: f64, row: R) -> bool {
-        if !self.is_due(time_s) || self.rows.len() == self.rows.capacity() {
+        if !self.is_due(time_s) || !self.has_room() {
             return false;
         }
         self.time_s.push(time_s);
@@ -115,13 +115,22 @@ impl<R: Record> Recorder<R> {
     /// Keeps `row` if there is room, due or not: for a run that records
     /// each of its steps, none shorter than the output interval.
     pub fn record_step(&mut self, time_s: f64, row: R) -> bool {
-        if self.rows.len() == self.rows.capacity() {
+        if !self.has_room() {
             return false;
         }
         self.time_s.push(time_s);
         self.rows.push(row);
         self.next_output_time_s = time_s + self.output_interval_s;
         true
+    }
+
+    /// Whether both vectors have room for a row. Both are asked, though they
+    /// grow together, so that neither push keeps its path to grow: with the
+    /// rows' alone, the time's push kept its check and call, and a stock
+    /// car's backward run took 4.6 % more instructions and some 5 % more
+    /// time (docs/PERFORMANCE.md).
+    fn has_room(&self) -> bool {
+        self.rows.len() < self.rows.capacity() && self.time_s.len() < self.time_s.capacity()
     }
 
     /// Records `row` whatever the interval (a run's last instant).
