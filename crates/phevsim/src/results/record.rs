@@ -127,8 +127,8 @@ impl<R: Record> Recorder<R> {
     /// Whether both vectors have room for a row. Both are asked, though they
     /// grow together, so that neither push keeps its path to grow: with the
     /// rows' alone, the time's push kept its check and call, and a stock
-    /// car's backward run took 4.6 % more instructions and some 5 % more
-    /// time (docs/PERFORMANCE.md).
+    /// car's backward run took some 5 % more instructions and time
+    /// (docs/PERFORMANCE.md).
     fn has_room(&self) -> bool {
         self.rows.len() < self.rows.capacity() && self.time_s.len() < self.time_s.capacity()
     }
