@@ -22,6 +22,7 @@ numbers of the last run.
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import venv
@@ -32,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[2]
 # Runs inside the FASTSim environment, one round for each line read: the
 # median and minimum of N runs of each vehicle, ms, as one JSON line.
 TIMER = r"""
-import json, sys, time, warnings
+import json, statistics, sys, time, warnings
 warnings.simplefilter("ignore")
 import fastsim as fsim
 cycle = fsim.Cycle.from_resource("udds.csv")
@@ -53,16 +54,10 @@ for line in sys.stdin:
             start = time.perf_counter()
             once(vehicle)
             seconds.append(time.perf_counter() - start)
-        seconds.sort()
-        out[label] = {"vehicle": name, "median_s": seconds[len(seconds) // 2], "min_s": seconds[0]}
+        # The median as `phevsim bench` takes it: of the middle two, their mean.
+        out[label] = {"vehicle": name, "median_s": statistics.median(seconds), "min_s": min(seconds)}
     print(json.dumps(out), flush=True)
 """
-
-
-def median(values):
-    ordered = sorted(values)
-    middle = len(ordered) // 2
-    return ordered[middle] if len(ordered) % 2 else 0.5 * (ordered[middle - 1] + ordered[middle])
 
 
 def fastsim_python(environment: Path) -> Path:
@@ -116,7 +111,7 @@ def main() -> int:
         # Neighbours only ever add time: the fastest runs are the least disturbed.
         fastest = [min(timings[label][side]["min_s"] for timings in rounds) for side in (0, 1)]
         print(
-            f"{label}, backward UDDS: median ratio over the rounds {median(ratios):.2f}x "
+            f"{label}, backward UDDS: median ratio over the rounds {statistics.median(ratios):.2f}x "
             f"(rounds {min(ratios):.2f}x to {max(ratios):.2f}x); fastest run against fastest "
             f"{fastest[0] * 1e3:.3f} / {fastest[1] * 1e3:.3f} ms = {fastest[0] / fastest[1]:.2f}x"
         )
