@@ -1,6 +1,8 @@
 //! Runs one of the standard runs N times, for a profiler:
 //! `cargo build --release -p phevsim --example profile_runs`, then
 //! `valgrind --tool=callgrind target/release/examples/profile_runs backward-stock 20`.
+//! (valgrind 3.19 does not decode AVX-512: on a processor that has it, build
+//! with `RUSTFLAGS="-C target-cpu=x86-64-v3"`, docs/DECISIONS.md D71.)
 //! Runs: backward-stock, backward-blend, backward-ev, build-phev,
 //! forward-stock, forward-blend, forward-blend-soc, and drive-threads
 //! (N backward `study::drive` runs of the hybrid on one thread, then on two).
