@@ -57,6 +57,8 @@ crate::record! {
         pub resistor_power_w: f64,
         /// 1 while the engine runs, 0 while it is off (hybrids).
         pub engine_on_flag: f64,
+        /// Power at the wheels the powertrain could not give, W, ≥ 0: the
+        /// rows add up to the audit's unmet work.
         pub unmet_power_w: f64,
         pub battery_soc: f64,
         pub ultracapacitor_soc: f64,
@@ -317,24 +319,27 @@ fn electric(
             bus.split(&state, &limits, point.electrical_power_w, step)
         };
         let wheel_radps = if speed > 0.0 { speed / radius } else { 0.0 };
-        // Braking the motor does not take goes to the friction brakes.
-        let friction_power = ((point.wheel_torque_nm - wheel_nm) * wheel_radps).max(0.0);
+        let met = account_motor(&mut electrical, &point, &flow, step);
+        let ground_w = point.wheel_torque_nm * wheel_radps;
+        let unpowered = Unpowered::of(ground_w, met);
+        // Braking the motor does not take, or the bus cannot power, goes to
+        // the friction brakes.
+        let friction_power = ((point.wheel_torque_nm - wheel_nm) * wheel_radps).max(0.0) + unpowered.braking_w;
         // Below a millionth of the demand, what is left is rounding.
-        let shortfall = ((wheel_nm - point.wheel_torque_nm) * wheel_radps).max(0.0) + flow.unmet_power_w;
+        let shortfall = ((wheel_nm - point.wheel_torque_nm) * wheel_radps).max(0.0) + unpowered.lacking_w;
         let unmet_power = if shortfall > 1e-6 * interval.wheel_power_w.abs().max(1.0) { shortfall } else { 0.0 };
         if unmet_power > 0.0 {
             run.unmet_time_s += step;
         }
         run.friction_brake_energy_j += friction_power * step;
         let regenerative_power =
-            ((-point.wheel_torque_nm) * wheel_radps).max(0.0).min((-wheel_nm * wheel_radps).max(0.0));
+            met * ((-point.wheel_torque_nm) * wheel_radps).max(0.0).min((-wheel_nm * wheel_radps).max(0.0));
         run.regenerative_brake_energy_j += regenerative_power * step;
-        let met = account_motor(&mut electrical, &point, &flow, step);
         let energy = &mut run.energy;
         energy.road_work_j += interval.wheel_power_w * step;
         energy.friction_brake_j += friction_power * step;
-        energy.unmet_work_j += ((wheel_nm - point.wheel_torque_nm) * wheel_radps).max(0.0) * step;
-        audit_motor(energy, &point, met, point.wheel_torque_nm * wheel_radps, step);
+        energy.unmet_work_j += unmet_power * step;
+        audit_motor(energy, &point, met, ground_w, step);
         held = bus.held_interval_after(held, step);
         state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
         run.records.record_step(
@@ -382,12 +387,32 @@ pub(super) fn account_motor(
     met
 }
 
-/// The motor's terms of the audit over one interval: of its work at the
-/// ground `ground_w` (F·v̄), the share `met` the bus could give, the rest
-/// unmet; gears, slip and the rotor take the rest of the air-gap work.
+/// The motor's term of the audit over one interval: of its work at the
+/// ground `ground_w` (F·v̄), the share `met` the bus could give (the rest
+/// is [`Unpowered`]); gears, slip and the rotor take the rest of the
+/// air-gap work.
 fn audit_motor(energy: &mut EnergyAudit, point: &MotorOperatingPoint, met: f64, ground_w: f64, step_s: f64) {
     energy.motor_driveline_loss_j += met * (point.torque_nm * point.speed_radps - ground_w) * step_s;
-    energy.unmet_work_j += (1.0 - met) * ground_w * step_s;
+}
+
+/// The share of the motor's work at the ground that the bus could not
+/// power, W, each ≥ 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Unpowered {
+    /// Driving: power the car lacks.
+    lacking_w: f64,
+    /// Braking (a motor braking so lightly that its losses exceed the
+    /// braking draws power): the friction brakes take it.
+    braking_w: f64,
+}
+
+impl Unpowered {
+    /// Of the motor's ground power `ground_w` (F·v̄, negative braking), the
+    /// share the bus did not power, `met` being the share it did.
+    fn of(ground_w: f64, met: f64) -> Self {
+        let missing_w = (1.0 - met) * ground_w;
+        Unpowered { lacking_w: missing_w.max(0.0), braking_w: (-missing_w).max(0.0) }
+    }
 }
 
 mod conventional;

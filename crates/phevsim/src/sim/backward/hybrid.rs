@@ -18,7 +18,7 @@
 
 use super::{
     account_motor, audit_engine, audit_motor, driving_with_kick_down, BackwardRecord, BackwardRun, ElectricalRun,
-    EnginePowers,
+    EnginePowers, Unpowered,
 };
 use crate::control::hybrid::{HybridObservation, HybridState};
 use crate::control::pps::PpsObservation;
@@ -132,21 +132,25 @@ pub(super) fn through_the_road(
         sources.demand_w = motor_point.electrical_power_w;
         let (_, flow, next) = controls.pps.tick(bus, (&state, &physical), levels, &sources, step);
         pps_levels = Some(next);
-        // Braking the motor does not take goes to the friction brakes.
+        let met = account_motor(&mut electrical, &motor_point, &flow, step);
+        let unpowered = Unpowered::of(motor_n * speed, met);
+        // Braking the motor does not take, or the bus cannot power, goes to
+        // the friction brakes.
         let braking_n = (-request_n).max(0.0);
         let regenerative_n = (-motor_n).clamp(0.0, braking_n);
-        let friction_power = (braking_n - regenerative_n) * speed;
+        let friction_power = (braking_n - regenerative_n) * speed + unpowered.braking_w;
+        let regenerative_power = met * regenerative_n * speed;
         let engine_short = engine_point.is_some_and(|point| !point.met);
         let motor_short = !command.engine_on && request_n > motor_n;
         let shortfall_n = if engine_short || motor_short { (request_n - motor_n).max(0.0) } else { 0.0 };
-        let unmet_power =
-            if shortfall_n * speed > 1e-6 * interval.wheel_power_w.abs().max(1.0) { shortfall_n * speed } else { 0.0 };
-        if unmet_power > 0.0 || flow.unmet_power_w > 1e-6 {
+        let shortfall = shortfall_n * speed + unpowered.lacking_w;
+        // Below a millionth of the demand, what is left is rounding.
+        let unmet_power = if shortfall > 1e-6 * interval.wheel_power_w.abs().max(1.0) { shortfall } else { 0.0 };
+        if unmet_power > 0.0 {
             run.unmet_time_s += step;
         }
         run.friction_brake_energy_j += friction_power * step;
-        run.regenerative_brake_energy_j += regenerative_n * speed * step;
-        let met = account_motor(&mut electrical, &motor_point, &flow, step);
+        run.regenerative_brake_energy_j += regenerative_power * step;
         let energy = &mut run.energy;
         energy.road_work_j += interval.wheel_power_w * step;
         energy.friction_brake_j += friction_power * step;
@@ -179,10 +183,10 @@ pub(super) fn through_the_road(
                 motor_torque_nm: motor_point.torque_nm,
                 motor_electrical_power_w: motor_point.electrical_power_w,
                 friction_brake_power_w: friction_power,
-                regenerative_brake_power_w: regenerative_n * speed,
+                regenerative_brake_power_w: regenerative_power,
                 resistor_power_w: flow.resistor_power_w,
                 engine_on_flag: if command.engine_on { 1.0 } else { 0.0 },
-                unmet_power_w: unmet_power.max(flow.unmet_power_w),
+                unmet_power_w: unmet_power,
                 battery_soc: state.battery.soc,
                 ultracapacitor_soc: state.ultracapacitor_soc(bus),
                 battery_current_a: flow.battery_current_a,

@@ -258,3 +258,52 @@ fn regression_a_conventional_car_s_rows_give_the_power_its_engine_could_not() {
     let work: f64 = unmet.iter().zip(steps).map(|(power, step)| power * step).sum();
     assert_relative_eq!(work, run.energy.unmet_work_j, max_relative = 1e-12);
 }
+
+/// Regression: from a bus at its floor (the battery at SOC_min, the
+/// ultracapacitor near its lowest voltage), a motor braking so lightly that
+/// its losses exceed the braking it does asks the bus for power the bus
+/// cannot give. The audit booked that braking as negative unmet work
+/// (energy from nothing); the rows gave the bus's electrical shortfall as
+/// unmet power, which did not add up to the audit's, and counted the time
+/// as unmet though the friction brakes can take the braking. Now the
+/// braking the bus cannot power goes to the friction brakes, a driving
+/// force it cannot power is power the car lacks, and the rows add up to
+/// the audit, for the hybrid and for an electric vehicle.
+#[test]
+fn regression_braking_the_bus_cannot_power_goes_to_the_friction_brakes() {
+    let mut electric = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    electric.driveline.layout = crate::config::vehicle::DrivelineLayout::Electric;
+    (electric.engine, electric.torque_converter, electric.transmission, electric.control.hybrid) =
+        (None, None, None, None);
+    let electric = Vehicle::from_spec(&electric).expect("an electric vehicle");
+    let udds = builtin("udds").expect("built-in").expect("valid");
+    let steps: Vec<f64> = udds.time_s().windows(2).map(|pair| pair[1] - pair[0]).collect();
+    for (label, vehicle) in [("hybrid in EV mode", vehicle("pacifica-phev")), ("electric", electric)] {
+        let bus = vehicle.powertrain.bus().expect("a bus");
+        let charge = InitialCharge { battery_soc: bus.battery.soc_min, ultracapacitor_soc: 0.26 };
+        let run = run_backward(&vehicle, &udds, Some(charge)).expect("runs");
+        let audit = run.energy;
+        assert_eq!(audit.negative_loss(1e-9 * audit.supplied_j().abs().max(1.0)), None, "{label}: {audit:?}");
+        assert!(audit.error_fraction() < 0.01, "{label}: {audit:?}");
+        let work = |power: fn(&BackwardRecord) -> f64| -> f64 {
+            run.records.rows().iter().zip(&steps).map(|(row, step)| power(row) * step).sum()
+        };
+        assert_relative_eq!(work(|row| row.unmet_power_w), audit.unmet_work_j, max_relative = 1e-12);
+        assert_relative_eq!(work(|row| row.friction_brake_power_w), audit.friction_brake_j, max_relative = 1e-12);
+        // Braking the bus could not power: all of it on the friction brakes.
+        let radius = vehicle.chassis.rolling_radius_m;
+        let unpowered =
+            run.records.rows().iter().filter(|row| {
+                row.wheel_torque_nm < 0.0 && row.motor_torque_nm < 0.0 && row.motor_electrical_power_w > 0.0
+            });
+        let mut count = 0;
+        for row in unpowered.filter(|row| row.battery_power_w == 0.0 && row.ultracapacitor_current_a == 0.0) {
+            count += 1;
+            assert_eq!(row.regenerative_brake_power_w, 0.0, "{label}: {row:?}");
+            let braking_w = -row.wheel_torque_nm / radius * row.speed_mps;
+            assert_relative_eq!(row.friction_brake_power_w, braking_w, max_relative = 1e-9);
+            assert_eq!(row.unmet_power_w, 0.0, "{label}: {row:?}");
+        }
+        assert!(count > 0, "{label}: no interval braked without the bus's power");
+    }
+}
