@@ -21,8 +21,9 @@
 //!   the request (request ≥ window minimum·(1 + h)), when the motor alone
 //!   cannot meet the request, or in charge sustaining below the band; off
 //!   when none of these holds with the hysteresis h the other way, or
-//!   below the minimum speed. Each switch waits out a minimum time in the
-//!   state it leaves, except a start the motor's shortfall asks for.
+//!   below the minimum speed unless the motor cannot meet the request.
+//!   Each switch waits out a minimum time in the state it leaves, except a
+//!   start the motor's shortfall asks for.
 //! - **Modes.** EV runs the engine never, blend by eq. 6.2 with the SOCs;
 //!   EV mode latches into charge sustaining when the battery reaches its
 //!   SOC_min (the end of the all-electric range), blend when it reaches
@@ -152,19 +153,33 @@ impl HybridController {
     }
 
     /// Whether [`Self::tick`] reads the engine's window from this state at
-    /// this speed: where the engine may run (not EV mode above its
-    /// depletion SOC, fast enough) or runs already (its minimum on-time).
-    /// Elsewhere the tick's command leaves the engine off whatever the
-    /// window.
-    pub fn reads_engine_window(&self, state: &HybridState, battery_soc: f64, speed_mps: f64) -> bool {
-        state.engine_on || self.engine_may_run(self.sustaining(state, battery_soc), speed_mps)
+    /// this speed, for a request `request_n` of which the motor can give
+    /// `motor_drive_n`: where the engine may run (not EV mode above its
+    /// depletion SOC, fast enough, or short of the motor at any speed) or
+    /// runs already (its minimum on-time). Elsewhere the tick's command
+    /// leaves the engine off whatever the window.
+    pub fn reads_engine_window(
+        &self,
+        state: &HybridState,
+        battery_soc: f64,
+        speed_mps: f64,
+        (request_n, motor_drive_n): (f64, f64),
+    ) -> bool {
+        let sustaining = self.sustaining(state, battery_soc);
+        state.engine_on
+            || self.engine_may_run(sustaining, speed_mps)
+            || (self.engine_allowed(sustaining) && request_n > motor_drive_n)
     }
 
-    /// Whether the mode lets the engine run (EV mode only once it sustains)
-    /// and the car is fast enough for it: every way the tick turns the
-    /// engine on, or keeps it on past its minimum time, asks this first.
+    /// Whether the mode lets the engine run: EV mode only once it sustains.
+    fn engine_allowed(&self, sustaining: bool) -> bool {
+        self.mode != OperatingMode::Ev || sustaining
+    }
+
+    /// Whether the mode lets the engine run and the car is fast enough for
+    /// it to run by choice (for its BSFC or to charge).
     fn engine_may_run(&self, sustaining: bool, speed_mps: f64) -> bool {
-        (self.mode != OperatingMode::Ev || sustaining) && speed_mps >= self.engine_on_min_speed_mps
+        self.engine_allowed(sustaining) && speed_mps >= self.engine_on_min_speed_mps
     }
 
     /// [`Self::tick`] for a caller that has not worked out the motor's
@@ -198,19 +213,22 @@ impl HybridController {
         // Given no window, the engine has none: nowhere acceptable, no force.
         let window = observation.engine.unwrap_or(EngineWindow::NONE);
         let hysteresis = 1.0 + self.on_off_hysteresis;
-        let short_of_motor = request > observation.motor_drive_n;
+        // The driver comes first: a request the motor cannot meet runs the
+        // engine at any speed, from rest through its converter (D44), so
+        // that a car whose bus is spent still moves off.
+        let short_of_motor = self.engine_allowed(sustaining) && request > observation.motor_drive_n;
         let must_charge =
             sustaining && observation.battery_soc < self.charge_sustaining_soc - self.charge_sustaining_band;
-        let wants_on = may_run && (request >= window.acceptable_min_n * hysteresis || short_of_motor || must_charge);
-        let may_stay_on = may_run
-            && (request >= window.acceptable_min_n / hysteresis
-                || short_of_motor
-                || (sustaining && observation.battery_soc < self.charge_sustaining_soc));
+        let wants_on = short_of_motor || may_run && (request >= window.acceptable_min_n * hysteresis || must_charge);
+        let may_stay_on = short_of_motor
+            || may_run
+                && (request >= window.acceptable_min_n / hysteresis
+                    || (sustaining && observation.battery_soc < self.charge_sustaining_soc));
         let dwell = if state.engine_on { self.engine_min_on_s } else { self.engine_min_off_s };
         let waited = state.time_in_state_s >= dwell;
         let engine_on = match (state.engine_on, waited) {
             (false, true) => wants_on,
-            (false, false) => may_run && short_of_motor,
+            (false, false) => short_of_motor,
             (true, true) => may_stay_on,
             (true, false) => true,
         };
@@ -447,7 +465,7 @@ mod tests {
         #[test]
         fn without_a_window_it_does_not_read_the_tick_is_the_same((hybrid, state, with) in case()) {
             let without = HybridObservation { engine: None, ..with };
-            if !hybrid.reads_engine_window(&state, with.battery_soc, with.speed_mps) {
+            if !hybrid.reads_engine_window(&state, with.battery_soc, with.speed_mps, (with.request_n, with.motor_drive_n)) {
                 proptest::prop_assert_eq!(hybrid.tick(state, 0.01, &with), hybrid.tick(state, 0.01, &without));
             }
         }
@@ -479,16 +497,41 @@ mod tests {
     }
 
     /// EV mode above its depletion SOC, engine off: no window is read, at
-    /// any speed; blend mode at speed reads it, and a running engine always.
+    /// any speed; blend mode at speed reads it, below it only for a request
+    /// the motor cannot meet, and a running engine always.
     #[test]
     fn the_window_is_read_where_the_engine_may_run_or_runs() {
         let off = HybridState::default();
         let running = HybridState { engine_on: true, ..off };
-        assert!(!controller(OperatingMode::Ev).reads_engine_window(&off, 0.8, 30.0));
-        assert!(controller(OperatingMode::Ev).reads_engine_window(&off, 0.2, 30.0));
-        assert!(controller(OperatingMode::Blend).reads_engine_window(&off, 0.8, 30.0));
-        assert!(!controller(OperatingMode::Blend).reads_engine_window(&off, 0.8, 1.0));
-        assert!(controller(OperatingMode::Blend).reads_engine_window(&running, 0.8, 1.0));
-        assert!(controller(OperatingMode::Ev).reads_engine_window(&running, 0.8, 1.0));
+        let (met, short) = ((1000.0, 5000.0), (6000.0, 5000.0));
+        assert!(!controller(OperatingMode::Ev).reads_engine_window(&off, 0.8, 30.0, short));
+        assert!(controller(OperatingMode::Ev).reads_engine_window(&off, 0.2, 30.0, met));
+        assert!(controller(OperatingMode::Blend).reads_engine_window(&off, 0.8, 30.0, met));
+        assert!(!controller(OperatingMode::Blend).reads_engine_window(&off, 0.8, 1.0, met));
+        assert!(controller(OperatingMode::Blend).reads_engine_window(&off, 0.8, 1.0, short));
+        assert!(controller(OperatingMode::Blend).reads_engine_window(&running, 0.8, 1.0, met));
+        assert!(controller(OperatingMode::Ev).reads_engine_window(&running, 0.8, 1.0, met));
+    }
+
+    /// Regression: below the engine's minimum speed the engine stayed off
+    /// even where the motor could not meet the request, so a car whose bus
+    /// was spent (the battery at SOC_min, the ultracapacitor at its floor)
+    /// could never move off, and a forward run stood still for the whole
+    /// cycle. Now such a request starts the engine at any speed, at once;
+    /// a request the motor meets leaves it off, and EV mode before it
+    /// sustains never runs it.
+    #[test]
+    fn regression_a_request_the_motor_cannot_meet_starts_the_engine_from_rest() {
+        let still =
+            |request_n, motor_drive_n| HybridObservation { speed_mps: 0.0, motor_drive_n, ..observe(request_n, 0.3) };
+        let off = HybridState::default();
+        let (command, next) = controller(OperatingMode::Blend).tick(off, 0.01, &still(3000.0, 0.0));
+        assert!(command.engine_on && command.started && next.engine_on, "{command:?}");
+        assert!(command.engine_n > 0.0, "{command:?}");
+        let (command, _) = controller(OperatingMode::Blend).tick(off, 0.01, &still(3000.0, 5000.0));
+        assert!(!command.engine_on, "{command:?}");
+        let depleting = HybridObservation { battery_soc: 0.8, ..still(3000.0, 0.0) };
+        let (command, _) = controller(OperatingMode::Ev).tick(off, 0.01, &depleting);
+        assert!(!command.engine_on, "{command:?}");
     }
 }

@@ -82,9 +82,12 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
     let supervisor = &controls.supervisor;
     let motor_most_n = motor.wheel_torque_nm(motor.motor.max_torque_nm(motor_radps), motor_radps) / radius;
     let electric_only = supervisor.mode == OperatingMode::Ev && !work.hybrid.supervisor.sustaining;
-    // The pedal's scale reads the window too, unless the car is electric only.
-    let window =
-        (!electric_only || supervisor.reads_engine_window(&work.hybrid.supervisor, battery_soc, speed)).then(|| {
+    let request_for = |most_n: f64| if tick.neutral { 0.0 } else { pedal.max(0.0) * most_n };
+    // The pedal's scale reads the window too, unless the car is electric
+    // only, whose request the motor's scale gives.
+    let asked = (request_for(motor_most_n), motor_drive_n);
+    let window = (!electric_only || supervisor.reads_engine_window(&work.hybrid.supervisor, battery_soc, speed, asked))
+        .then(|| {
             let ratio = supervisor.bsfc_ratio(&work.hybrid.supervisor, battery_soc, ultracapacitor_soc);
             controls.engine_window(engine, driveline.state.shift.gear, speed, ratio)
         });
@@ -92,7 +95,7 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
         Some(window) if !electric_only => motor_most_n + window.full_load_n,
         _ => motor_most_n,
     };
-    let request_n = if tick.neutral { 0.0 } else { pedal.max(0.0) * most_n };
+    let request_n = request_for(most_n);
     let observation = HybridObservation {
         speed_mps: speed,
         battery_soc,

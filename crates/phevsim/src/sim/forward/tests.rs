@@ -147,3 +147,29 @@ fn the_energy_balance_of_a_full_throttle_run_with_shifts_closes() {
     // The accessories' 1 kW over the 40 s.
     assert!((end.accessory_work_j - 40_000.0).abs() < 500.0, "{}", end.accessory_work_j);
 }
+
+/// Regression: a hybrid whose bus is spent (the battery at SOC_min, the
+/// ultracapacitor at its floor) stood still for a whole forward run: below
+/// its minimum speed the engine stayed off although the motor had nothing
+/// to drive with, so the car never reached that speed. Now the request
+/// the motor cannot meet starts the engine from rest, and the car follows
+/// a launch to 10 m/s, in blend mode and in EV mode once it sustains.
+#[test]
+fn regression_a_hybrid_with_a_spent_bus_moves_off_on_its_engine() {
+    use crate::config::vehicle::{HybridMode, VehicleSpec};
+    let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    let time: Vec<f64> = (0..=30).map(f64::from).collect();
+    let speed: Vec<f64> = time.iter().map(|t| (t * 0.5).min(10.0)).collect();
+    let launch = DriveCycle::new("launch", time, speed, None).expect("valid");
+    for mode in [HybridMode::Blend, HybridMode::Ev] {
+        let vehicle = Vehicle::from_spec(&spec.with_hybrid_mode(mode)).expect("valid");
+        let bus = vehicle.powertrain.bus().expect("a bus");
+        let floor = bus.peaking.as_ref().expect("an ultracapacitor").ultracapacitor.min_voltage_fraction;
+        let spent = InitialCharge { battery_soc: bus.battery.soc_min, ultracapacitor_soc: floor };
+        let run = run_forward_cycle(&vehicle, &launch, VehicleModel::Longitudinal, &options(30.0), Some(spent))
+            .expect("runs");
+        let speed = run.run.history.series(|row| row.speed_x_mps);
+        assert!((speed[speed.len() - 1] - 10.0).abs() < 0.5, "{mode:?}: {speed:?}");
+        assert!(run.fuel_kg > 0.0 && run.engine_starts_count > 0, "{mode:?}");
+    }
+}
