@@ -84,13 +84,19 @@ impl InitialCharge {
         InitialCharge { battery_soc: bus.battery.soc_max, ultracapacitor_soc: 1.0 }
     }
 
-    pub fn state(&self, bus: &BusParams) -> BusState {
-        BusState {
+    /// The bus's state at this charge. An SOC outside [0, 1], or not a
+    /// number, is refused (the scenario's `initial` keys are held to the
+    /// same), so that a run never starts from a charge that cannot be.
+    pub fn state(&self, bus: &BusParams) -> Result<BusState> {
+        let initial = crate::validate::Section::new("initial");
+        initial.within("battery_soc", self.battery_soc, 0.0, 1.0)?;
+        initial.within("ultracapacitor_soc", self.ultracapacitor_soc, 0.0, 1.0)?;
+        Ok(BusState {
             battery: crate::electric::BatteryState { soc: self.battery_soc },
             ultracapacitor: bus.peaking.as_ref().map(|peaking| crate::electric::UltracapacitorState {
                 voltage_v: self.ultracapacitor_soc * peaking.ultracapacitor.max_voltage_v,
             }),
-        }
+        })
     }
 }
 
@@ -165,11 +171,11 @@ pub fn run_backward(vehicle: &Vehicle, drive_cycle: &DriveCycle, charge: Option<
     match &vehicle.powertrain {
         Powertrain::Conventional { engine } => conventional::conventional(vehicle, engine, drive_cycle, &mut run),
         Powertrain::Electric { motor, bus } => {
-            let start = charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus);
+            let start = charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus)?;
             electric(vehicle, motor, bus, start, drive_cycle, &mut run);
         }
         Powertrain::ThroughTheRoad { engine, motor, bus, controls } => {
-            let start = charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus);
+            let start = charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus)?;
             let parts = hybrid::Parts { engine, motor, bus, controls };
             hybrid::through_the_road(vehicle, &parts, start, drive_cycle, &mut run);
         }

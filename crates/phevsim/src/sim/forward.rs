@@ -268,7 +268,11 @@ pub fn run_forward(
     let initial = plant.initial_state(initial_speed_mps);
     let period = options.control_period_s;
     let engine = vehicle.powertrain.engine();
-    let bus_start = vehicle.powertrain.bus().map(|bus| charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus));
+    let bus_start = vehicle
+        .powertrain
+        .bus()
+        .map(|bus| charge.unwrap_or_else(|| InitialCharge::full(bus)).state(bus))
+        .transpose()?;
     let mut work = Workspace {
         driveline: engine.map(ConventionalDriveline::new),
         motor: MotorState::default(),

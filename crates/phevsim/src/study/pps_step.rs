@@ -59,7 +59,7 @@ pub(super) fn run(scenario: &Scenario, spec: &VehicleSpec, step: &Step, out_dir:
     let mut traces = Vec::new();
     for (strategy, suffix) in STRATEGIES {
         let pps = crate::control::pps::PpsController { strategy, ..build::pps_controller(spec, &bus) };
-        let mut state = charge.state(&bus);
+        let mut state = charge.state(&bus)?;
         let mut accounts = BusAccounts::default();
         let mut levels = None;
         let (mut battery_a, mut ultracapacitor_a, mut shares) = (Vec::new(), Vec::new(), Vec::new());

@@ -307,3 +307,36 @@ fn regression_braking_the_bus_cannot_power_goes_to_the_friction_brakes() {
         assert!(count > 0, "{label}: no interval braked without the bus's power");
     }
 }
+
+/// Regression: a run given a charge that cannot be (an SOC above 1, below
+/// 0, or not a number) ran from it: a NaN SOC gave NaN results, one of
+/// 1.5 a pack fuller than full. Now both runs refuse it, naming the key.
+#[test]
+fn regression_a_charge_that_cannot_be_is_refused() {
+    let vehicle = Vehicle::builtin("pacifica-phev").expect("built-in");
+    let udds = builtin("udds").expect("built-in").expect("valid");
+    let options = crate::sim::DynamicOptions {
+        method: crate::config::scenario::SolverSpec::default().method(),
+        duration_s: 10.0,
+        control_period_s: vehicle.control_period_s,
+        output_interval_s: 1.0,
+        max_steps: crate::solver::DEFAULT_MAX_STEPS,
+        progress: None,
+    };
+    let model = crate::chassis::VehicleModel::Longitudinal;
+    for (battery_soc, ultracapacitor_soc, key) in [
+        (f64::NAN, 1.0, "initial.battery_soc"),
+        (1.5, 1.0, "initial.battery_soc"),
+        (-0.1, 1.0, "initial.battery_soc"),
+        (0.5, 2.0, "initial.ultracapacitor_soc"),
+    ] {
+        let charge = Some(InitialCharge { battery_soc, ultracapacitor_soc });
+        let backward = run_backward(&vehicle, &udds, charge).expect_err("refused").to_string();
+        assert!(backward.contains(key), "{backward}");
+        let forward =
+            crate::sim::run_forward_cycle(&vehicle, &udds, model, &options, charge).expect_err("refused").to_string();
+        assert!(forward.contains(key), "{forward}");
+    }
+    let charge = Some(InitialCharge { battery_soc: 0.5, ultracapacitor_soc: 0.8 });
+    assert!(run_backward(&vehicle, &udds, charge).is_ok());
+}
