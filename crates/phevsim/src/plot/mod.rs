@@ -46,6 +46,76 @@ pub fn thin(points: Vec<(f64, f64)>, max_points: usize) -> Vec<(f64, f64)> {
     thinned
 }
 
+/// A corner of a figure's axes, where its legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegendCorner {
+    UpperRight,
+    UpperLeft,
+    LowerRight,
+    LowerLeft,
+}
+
+impl LegendCorner {
+    /// In the order they are preferred when the lines leave several free.
+    const PREFERRED: [LegendCorner; 4] =
+        [LegendCorner::UpperRight, LegendCorner::UpperLeft, LegendCorner::LowerRight, LegendCorner::LowerLeft];
+
+    /// Whether the point (u, v), as fractions of the axes' width and
+    /// height from the lower left, lies under a legend of `size` (the
+    /// same fractions) in this corner.
+    fn covers(self, size: (f64, f64), (u, v): (f64, f64)) -> bool {
+        let right = matches!(self, LegendCorner::UpperRight | LegendCorner::LowerRight);
+        let upper = matches!(self, LegendCorner::UpperRight | LegendCorner::UpperLeft);
+        let across = if right { u >= 1.0 - size.0 } else { u <= size.0 };
+        let up = if upper { v >= 1.0 - size.1 } else { v <= size.1 };
+        across && up
+    }
+}
+
+/// The corner whose legend, of `size` (fractions of the axes' width and
+/// height), hides least of `lines` (each a polyline in data coordinates,
+/// a single point for a marker) drawn on axes spanning `x_range` and
+/// `y_range`: a fixed corner hid a trace where the trace ran through it.
+/// The lines are sampled every half percent of the axes along their
+/// length, so that a long straight segment counts for what it crosses.
+pub fn legend_corner<'a>(
+    lines: impl IntoIterator<Item = &'a [(f64, f64)]>,
+    x_range: std::ops::Range<f64>,
+    y_range: std::ops::Range<f64>,
+    size: (f64, f64),
+) -> LegendCorner {
+    const SAMPLE_SPACING: f64 = 0.005;
+    const MAX_SAMPLES_PER_SEGMENT: f64 = 400.0;
+    let scale = |value: f64, range: &std::ops::Range<f64>| (value - range.start) / (range.end - range.start);
+    let to_axes = |(x, y): (f64, f64)| (scale(x, &x_range), scale(y, &y_range));
+    let mut hidden = [0usize; 4];
+    let mut count = |point: (f64, f64)| {
+        if point.0.is_finite() && point.1.is_finite() {
+            for (corner, hidden) in LegendCorner::PREFERRED.iter().zip(&mut hidden) {
+                *hidden += usize::from(corner.covers(size, point));
+            }
+        }
+    };
+    for line in lines {
+        let Some(first) = line.first() else { continue };
+        count(to_axes(*first));
+        for pair in line.windows(2) {
+            let (start, end) = (to_axes(pair[0]), to_axes(pair[1]));
+            let length = (end.0 - start.0).hypot(end.1 - start.1);
+            let samples = (length / SAMPLE_SPACING).ceil().clamp(1.0, MAX_SAMPLES_PER_SEGMENT);
+            // A non-finite end makes the length NaN, which the clamp passes on.
+            let samples = if samples.is_nan() { 1 } else { samples as usize };
+            for index in 1..=samples {
+                let along = index as f64 / samples as f64;
+                count((start.0 + along * (end.0 - start.0), start.1 + along * (end.1 - start.1)));
+            }
+        }
+    }
+    let least = hidden.iter().copied().min().unwrap_or(0);
+    let at = hidden.iter().position(|hidden| *hidden == least).unwrap_or(0);
+    LegendCorner::PREFERRED[at]
+}
+
 /// One line: a label and its x and y values (equal lengths).
 #[derive(Debug, Clone, Copy)]
 pub struct Series<'a> {
@@ -85,6 +155,27 @@ pub struct MapLabels<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn corner_for(lines: &[&[(f64, f64)]]) -> LegendCorner {
+        legend_corner(lines.iter().copied(), 0.0..1.0, 0.0..1.0, (0.3, 0.2))
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_lines_leave_room() {
+        assert_eq!(corner_for(&[]), LegendCorner::UpperRight, "free axes keep the usual corner");
+        // A rising line crosses the lower left and upper right.
+        assert_eq!(corner_for(&[&[(0.0, 0.0), (1.0, 1.0)]]), LegendCorner::UpperLeft);
+        // A trace along the top, and one along the top and the left.
+        assert_eq!(corner_for(&[&[(0.0, 0.9), (1.0, 0.9)]]), LegendCorner::LowerRight);
+        assert_eq!(corner_for(&[&[(0.0, 0.9), (1.0, 0.9)], &[(0.1, 0.0), (0.1, 1.0)]]), LegendCorner::LowerRight);
+        // Two end points alone would miss it: the segment between them is sampled.
+        assert_eq!(corner_for(&[&[(0.5, 0.95), (1.0, 0.95)], &[(0.0, 0.95), (0.5, 0.95)]]), LegendCorner::LowerRight);
+        // Lines everywhere: the corner that hides least, not the usual one.
+        let busy: &[(f64, f64)] = &[(0.0, 0.95), (1.0, 0.95), (1.0, 0.05), (0.5, 0.05)];
+        assert_eq!(corner_for(&[busy]), LegendCorner::LowerLeft);
+        // Markers count as points, and non-finite values are passed over.
+        assert_eq!(corner_for(&[&[(0.9, 0.9)], &[(f64::NAN, 0.1)], &[(0.1, f64::INFINITY)]]), LegendCorner::UpperLeft);
+    }
 
     /// Regression (issue "Reliability", item 20): long runs were drawn
     /// point by point.

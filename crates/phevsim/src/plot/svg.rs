@@ -24,6 +24,21 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(23, 190, 207),
 ];
 
+/// A title's font at `nominal_px`, smaller where the title would be wider
+/// than the figure: a fixed size cut long titles off at both edges.
+/// plotters writes a font of size s as s / 1.24 px in the SVG (22 → 17.74),
+/// and the width is reckoned at 0.6 em a character of that, above DejaVu
+/// Sans's mean for text (plotters' SVG backend measures no font).
+fn title_font(title: &str, nominal_px: u32) -> (&'static str, u32) {
+    const SVG_PX_PER_SIZE: f64 = 1.0 / 1.24;
+    const EM_PER_CHARACTER: f64 = 0.6;
+    const SMALLEST: u32 = 13;
+    let characters = title.chars().count().max(1) as f64;
+    let fitting = (f64::from(WIDTH_PX) * 0.96 / (EM_PER_CHARACTER * SVG_PX_PER_SIZE * characters)).floor();
+    let size = if fitting >= f64::from(nominal_px) { nominal_px } else { (fitting as u32).max(SMALLEST) };
+    ("sans-serif", size)
+}
+
 fn color(index: usize) -> RGBColor {
     PALETTE[index % PALETTE.len()]
 }
@@ -69,7 +84,7 @@ fn draw_lines<DB: DrawingBackend>(
     let mut builder = ChartBuilder::on(area);
     builder.margin(12).x_label_area_size(40).y_label_area_size(64);
     if let Some(caption) = caption {
-        builder.caption(caption, ("sans-serif", 22));
+        builder.caption(caption, title_font(caption, 22));
     }
     let mut chart = builder.build_cartesian_2d(x_range, y_range).map_err(|error| error.to_string())?;
     chart
@@ -81,27 +96,54 @@ fn draw_lines<DB: DrawingBackend>(
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|error| error.to_string())?;
-    for (index, line) in series.iter().enumerate() {
+    let drawn: Vec<Vec<(f64, f64)>> = series.iter().map(points).collect();
+    for (index, (line, drawn)) in series.iter().zip(&drawn).enumerate() {
         let line_color = color(index);
         chart
-            .draw_series(LineSeries::new(points(line), line_color.stroke_width(2)))
+            .draw_series(LineSeries::new(drawn.iter().copied(), line_color.stroke_width(2)))
             .map_err(|error| error.to_string())?
             .label(line.label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], line_color.stroke_width(2)));
     }
-    draw_legend(&mut chart)
+    let labels: Vec<&str> = series.iter().map(|line| line.label).collect();
+    draw_legend(&mut chart, &labels, drawn.iter().map(Vec::as_slice))
 }
 
-/// The legend every figure carries, top right.
-fn draw_legend<'a, DB: DrawingBackend + 'a>(
+const LEGEND_FONT: (&str, u32) = ("sans-serif", 15);
+
+/// The legend every figure carries, in the corner of the axes where it
+/// hides least of what is drawn (`lines`, in data coordinates), top right
+/// where that is free.
+fn draw_legend<'a, 'b, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    labels: &[&str],
+    lines: impl IntoIterator<Item = &'b [(f64, f64)]>,
 ) -> std::result::Result<(), String> {
+    // The box as plotters lays it out: the labels' text, a 30 px key, 10 px
+    // margins about both, 5 px off the axes' edges.
+    let mut text = MultiLineText::<_, &str>::new((0, 0), LEGEND_FONT);
+    for label in labels {
+        text.push_line(*label);
+    }
+    let (text_width, text_height) = text.estimate_dimension().map_err(|error| error.to_string())?;
+    let (area_width, area_height) = chart.plotting_area().dim_in_pixel();
+    let size = (
+        f64::from(text_width + 30 + 20 + 5) / f64::from(area_width.max(1)),
+        f64::from(text_height + 20 + 5) / f64::from(area_height.max(1)),
+    );
+    let (x_range, y_range) = (chart.x_range(), chart.y_range());
+    let position = match super::legend_corner(lines, x_range, y_range, size) {
+        super::LegendCorner::UpperRight => SeriesLabelPosition::UpperRight,
+        super::LegendCorner::UpperLeft => SeriesLabelPosition::UpperLeft,
+        super::LegendCorner::LowerRight => SeriesLabelPosition::LowerRight,
+        super::LegendCorner::LowerLeft => SeriesLabelPosition::LowerLeft,
+    };
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .label_font(("sans-serif", 15))
+        .label_font(LEGEND_FONT)
         .draw()
         .map_err(|error| error.to_string())
 }
@@ -113,7 +155,7 @@ pub fn time_series(path: &Path, title: &str, x_label: &str, panels: &[Panel<'_>]
         let height = PANEL_HEIGHT_PX * panels.len().max(1) as u32 + 40;
         let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|error| plot_error(path, error))?;
-        let root = root.titled(title, ("sans-serif", 24)).map_err(|error| plot_error(path, error))?;
+        let root = root.titled(title, title_font(title, 24)).map_err(|error| plot_error(path, error))?;
         let areas = root.split_evenly((panels.len().max(1), 1));
         for (area, panel) in areas.iter().zip(panels) {
             draw_lines(area, None, x_label, panel.y_label, &panel.series).map_err(|error| plot_error(path, error))?;
@@ -149,7 +191,7 @@ pub fn contour_map(
         root.fill(&WHITE).map_err(|error| plot_error(path, error))?;
         let fail = |error: &dyn std::fmt::Display| plot_error(path, error);
         let mut chart = ChartBuilder::on(&root)
-            .caption(labels.title, ("sans-serif", 22))
+            .caption(labels.title, title_font(labels.title, 22))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(64)
@@ -164,9 +206,13 @@ pub fn contour_map(
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(|error| fail(&error))?;
+        let mut drawn: Vec<Vec<(f64, f64)>> = Vec::new();
+        let mut legend_labels = Vec::new();
         for (index, level) in levels.iter().enumerate() {
             let level_color = color(index);
             let segments = contour_segments(grid, *level);
+            drawn.extend(segments.iter().map(|segment| vec![segment.start, segment.end]));
+            legend_labels.push(format!("{} = {level}", labels.z_label));
             chart
                 .draw_series(
                     segments
@@ -174,20 +220,23 @@ pub fn contour_map(
                         .map(|segment| PathElement::new(vec![segment.start, segment.end], level_color.stroke_width(2))),
                 )
                 .map_err(|error| fail(&error))?
-                .label(format!("{} = {level}", labels.z_label))
+                .label(&legend_labels[index])
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], level_color.stroke_width(2)));
         }
+        let shown: Vec<(f64, f64)> = operating_points
+            .iter()
+            .step_by(operating_points.len().div_ceil(super::MAX_FIGURE_POINTS).max(1))
+            .copied()
+            .collect();
         chart
-            .draw_series(
-                operating_points
-                    .iter()
-                    .step_by(operating_points.len().div_ceil(super::MAX_FIGURE_POINTS).max(1))
-                    .map(|point| Circle::new(*point, 2, BLACK.filled())),
-            )
+            .draw_series(shown.iter().map(|point| Circle::new(*point, 2, BLACK.filled())))
             .map_err(|error| fail(&error))?
             .label(labels.points_label)
             .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
-        draw_legend(&mut chart).map_err(|error| fail(&error))?;
+        let mut legend: Vec<&str> = legend_labels.iter().map(String::as_str).collect();
+        legend.push(labels.points_label);
+        let lines = drawn.iter().map(Vec::as_slice).chain(shown.chunks(1));
+        draw_legend(&mut chart, &legend, lines).map_err(|error| fail(&error))?;
         root.present().map_err(|error| fail(&error))?;
     }
     save_svg(path, &svg)
@@ -248,6 +297,17 @@ mod tests {
         let svg = std::fs::read_to_string(&path).unwrap();
         assert!(svg.contains("r2 (m2) = 0.25"));
         assert!(svg.contains("<circle"));
+    }
+
+    #[test]
+    fn long_titles_shrink_to_fit_the_figure() {
+        assert_eq!(title_font("Fuel rate against throttle at constant speed", 22).1, 22);
+        let long = "ISO 3888-1 double lane change at 80 km/h, hybrid Pacifica in blend mode, the hybrid brake: \
+                    path through the ISO 3888-1 course";
+        let (_, size) = title_font(long, 22);
+        let width_px = f64::from(size) / 1.24 * 0.6 * long.chars().count() as f64;
+        assert!(size < 22 && width_px <= f64::from(WIDTH_PX), "{size}: {width_px} px");
+        assert_eq!(title_font(&"x".repeat(1000), 22).1, 13, "never unreadably small");
     }
 
     #[test]
