@@ -415,9 +415,11 @@ fn drive(
                 },
             };
             let mut text = format!("{} over {}, {run}\n", outcome.vehicle, outcome.cycle.to_uppercase());
+            // As wide as the longest name, so that every value lines up.
+            let width = outcome.metrics.iter().map(|(name, _)| name.len()).max().unwrap_or(0);
             for (name, value) in &outcome.metrics {
                 let unit = phevsim::units::unit_of_name(name);
-                let _ = writeln!(text, "{name:<34} {value:>14.4} {}", if unit == "1" { "" } else { unit });
+                let _ = writeln!(text, "{name:<width$} {value:>14.4} {}", if unit == "1" { "" } else { unit });
             }
             text
         }

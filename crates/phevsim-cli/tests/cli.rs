@@ -209,6 +209,28 @@ fn the_fixed_step_forward_run_says_its_integrator_and_gives_the_adaptive_fuel() 
     assert!(String::from_utf8_lossy(&table.stdout).contains("fixed-step RK4 at 0.01 s"));
 }
 
+/// Regression: the drive table's names were padded to 34 characters, so
+/// that the hybrid's longer names (`vehicle_energy_balance_error_fraction`)
+/// pushed their values out of line.
+#[test]
+fn the_drive_table_lines_its_values_up() {
+    let output = phevsim(&["drive", "pacifica-phev", "udds"]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = String::from_utf8_lossy(&output.stdout).into_owned();
+    let rows: Vec<&str> = text.lines().skip(1).filter(|row| !row.is_empty()).collect();
+    assert!(rows.iter().any(|row| row.starts_with("vehicle_energy_balance_error_fraction ")), "{text}");
+    // Each value is right-aligned in its column: its last digit in the same place.
+    let value_ends: std::collections::BTreeSet<usize> = rows
+        .iter()
+        .map(|row| {
+            let name_end = row.find(' ').expect("a name, then its value");
+            let value_start = name_end + row[name_end..].find(|c: char| c != ' ').expect("a value");
+            value_start + row[value_start..].find(' ').unwrap_or(row.len() - value_start)
+        })
+        .collect();
+    assert_eq!(value_ends.len(), 1, "values end at columns {value_ends:?}:\n{text}");
+}
+
 #[test]
 fn every_subcommand_has_help() {
     for args in [
