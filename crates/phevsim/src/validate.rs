@@ -3,6 +3,18 @@
 
 use crate::error::{Error, Result};
 
+/// A number as a message shows it: as written for everyday magnitudes
+/// (2100, 0.35, -5), in exponent form far from them, where Rust's plain
+/// form spells 1e300 out in 301 digits.
+pub(crate) fn number(value: f64) -> String {
+    let magnitude = value.abs();
+    if value.is_finite() && value != 0.0 && !(1e-5..1e15).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    }
+}
+
 /// Builds key paths below a prefix, such as `chassis.mass_kg`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Section<'a> {
@@ -30,7 +42,7 @@ impl<'a> Section<'a> {
         if value.is_finite() {
             Ok(())
         } else {
-            Err(self.fail(name, value, "must be a finite number"))
+            Err(self.fail(name, number(value), "must be a finite number"))
         }
     }
 
@@ -39,7 +51,7 @@ impl<'a> Section<'a> {
         if value > 0.0 {
             Ok(())
         } else {
-            Err(self.fail(name, value, "must be > 0"))
+            Err(self.fail(name, number(value), "must be > 0"))
         }
     }
 
@@ -48,7 +60,7 @@ impl<'a> Section<'a> {
         if value >= 0.0 {
             Ok(())
         } else {
-            Err(self.fail(name, value, "must be >= 0"))
+            Err(self.fail(name, number(value), "must be >= 0"))
         }
     }
 
@@ -58,7 +70,7 @@ impl<'a> Section<'a> {
         if (low..=high).contains(&value) {
             Ok(())
         } else {
-            Err(self.fail(name, value, &format!("must be within [{low}, {high}]")))
+            Err(self.fail(name, number(value), &format!("must be within [{}, {}]", number(low), number(high))))
         }
     }
 
@@ -67,7 +79,9 @@ impl<'a> Section<'a> {
     /// a few orders of magnitude is refused here, not found by the solver.
     pub(crate) fn plausible(&self, name: &str, value: f64, low: f64, high: f64) -> Result<()> {
         self.within(name, value, low, high).map_err(|_| {
-            self.fail(name, value, &format!("must be within [{low}, {high}], the plausible range for a road vehicle"))
+            let rule =
+                format!("must be within [{}, {}], the plausible range for a road vehicle", number(low), number(high));
+            self.fail(name, number(value), &rule)
         })
     }
 
@@ -77,7 +91,7 @@ impl<'a> Section<'a> {
         if value > 0.0 && value <= 1.0 {
             Ok(())
         } else {
-            Err(self.fail(name, value, "must be within (0, 1]"))
+            Err(self.fail(name, number(value), "must be within (0, 1]"))
         }
     }
 
@@ -86,7 +100,7 @@ impl<'a> Section<'a> {
         if a < b {
             Ok(())
         } else {
-            Err(self.fail(name_a, a, &format!("must be < {} = {b}", self.key(name_b))))
+            Err(self.fail(name_a, number(a), &format!("must be < {} = {}", self.key(name_b), number(b))))
         }
     }
 
@@ -117,5 +131,23 @@ mod tests {
         assert!(section.within("x", 0.5, 0.0, 1.0).is_ok());
         assert!(section.less("a", 2.0, "b", 1.0).is_err());
         assert!(section.finite_list("list", &[1.0, f64::INFINITY], 1).is_err());
+    }
+
+    /// Regression: a swept `battery.capacity_ah = 1e300` was refused with
+    /// the value spelt out in 301 digits.
+    #[test]
+    fn far_off_values_are_shown_in_exponent_form() {
+        let section = Section::new("battery");
+        let message = section.plausible("capacity_ah", 1e300, 0.1, 1000.0).unwrap_err().to_string();
+        assert_eq!(
+            message,
+            "battery.capacity_ah = 1e300: must be within [0.1, 1000], the plausible range for a road vehicle"
+        );
+        assert_eq!(number(2.5e-9), "2.5e-9");
+        assert_eq!(
+            (number(2100.0), number(-0.35), number(0.0), number(f64::NAN)),
+            ("2100".into(), "-0.35".into(), "0".into(), "NaN".into())
+        );
+        assert_eq!(number(-1e15), "-1e15");
     }
 }

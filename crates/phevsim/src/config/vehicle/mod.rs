@@ -343,12 +343,12 @@ mod tests {
             (
                 "final_drive_ratio = 4.27",
                 "final_drive_ratio = 1e-12",
-                "transmission.final_drive_ratio = 0.000000000001: must be within [1, 10]",
+                "transmission.final_drive_ratio = 1e-12: must be within [1, 10]",
             ),
             (
                 "wheel_inertia_kgm2 = 2.0",
                 "wheel_inertia_kgm2 = 1e-9",
-                "tires.wheel_inertia_kgm2 = 0.000000001: must be within [0.1, 50]",
+                "tires.wheel_inertia_kgm2 = 1e-9: must be within [0.1, 50]",
             ),
         ] {
             assert_edit_refused(from, to, key);
