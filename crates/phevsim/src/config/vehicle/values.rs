@@ -15,15 +15,24 @@ impl VehicleSpec {
         let mut tree =
             serde_json::to_value(self).map_err(|error| Error::invalid("spec", &self.name, error.to_string()))?;
         let mut added = Vec::new();
+        let mut given = Vec::new();
         for (path, value) in values {
+            given.push((path, value.to_string()));
             if let Some(unknown) = set_path(&mut tree, path, value)? {
                 added.push(unknown);
             }
         }
-        let spec: VehicleSpec = serde_json::from_value(tree).map_err(|error| {
-            match added.into_iter().next().filter(|_| error.to_string().contains("unknown field")) {
+        // By path, so that a value of the wrong kind is named by its key.
+        let spec: VehicleSpec = serde_path_to_error::deserialize(tree).map_err(|error| {
+            let key_path = error.path().to_string();
+            let inner = error.into_inner();
+            match added.into_iter().next().filter(|_| inner.to_string().contains("unknown field")) {
                 Some(unknown) => unknown,
-                None => Error::invalid("values", &self.name, format!("does not make a spec: {error}")),
+                None => {
+                    let value = given.iter().rev().find(|(path, _)| *path == key_path).map(|(_, value)| value.clone());
+                    let value = value.unwrap_or_else(|| format!("(set in {})", self.name));
+                    Error::invalid(key_path, value, inner.to_string())
+                }
             }
         })?;
         spec.validate()?;
@@ -50,7 +59,7 @@ fn set_path(tree: &mut serde_json::Value, path: &str, value: serde_json::Value) 
             return Ok(unknown);
         }
         node = table.get_mut(*key).ok_or_else(|| {
-            Error::invalid(path, "", format!("no table `{key}` here (known: {})", known.unwrap_or_default()))
+            Error::invalid(path, &value, format!("no table `{key}` here (known: {})", known.unwrap_or_default()))
         })?;
     }
     Err(Error::invalid(path, "", "an empty key path"))
@@ -80,5 +89,20 @@ mod tests {
         assert_eq!(low_pass.control.pps.as_ref().and_then(|pps| pps.low_pass_time_constant_s), Some(20.0));
         let message = spec.with_values([("chassis.mass_kg", (-1.0).into())]).unwrap_err().to_string();
         assert!(message.contains("chassis.mass_kg = -1"), "{message}");
+    }
+
+    /// Regression: a value of the wrong kind was refused as
+    /// `values = pacifica-phev: does not make a spec: invalid type: …`,
+    /// naming neither the key nor the value, and a path through a table
+    /// the spec lacks showed no value (`tire.road_friction_scale = : …`).
+    #[test]
+    fn a_value_of_the_wrong_kind_or_a_missing_table_is_named_with_its_key_and_value() {
+        let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        let message = spec.with_values([("chassis.mass_kg", "heavy".into())]).unwrap_err().to_string();
+        assert!(message.starts_with("chassis.mass_kg = \"heavy\": invalid type: string"), "{message}");
+        let message = spec.with_values([("battery.capacity_ah", serde_json::Value::Null)]).unwrap_err().to_string();
+        assert!(message.starts_with("battery.capacity_ah = null: invalid type: null, expected f64"), "{message}");
+        let message = spec.with_values([("tire.road_friction_scale", 0.5.into())]).unwrap_err().to_string();
+        assert!(message.starts_with("tire.road_friction_scale = 0.5: no table `tire` here"), "{message}");
     }
 }
