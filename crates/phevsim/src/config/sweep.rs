@@ -79,8 +79,26 @@ pub struct Sweep {
     pub designs: Vec<Design>,
 }
 
-/// A TOML value as JSON, the form `with_values` takes.
+/// A TOML value as JSON, the form `with_values` takes. TOML's nan and
+/// inf are refused here: JSON has no such numbers, and they became null
+/// (`invalid type: null` from the run, naming no key).
 fn json_value(key: &str, value: &toml::Value) -> Result<serde_json::Value> {
+    match value {
+        toml::Value::Float(number) if !number.is_finite() => {
+            return Err(Error::invalid(key, crate::validate::number(*number), "must be a finite number"))
+        }
+        toml::Value::Array(items) => {
+            for (index, item) in items.iter().enumerate() {
+                json_value(&format!("{key}[{index}]"), item)?;
+            }
+        }
+        toml::Value::Table(table) => {
+            for (name, item) in table {
+                json_value(&format!("{key}.{name}"), item)?;
+            }
+        }
+        _ => {}
+    }
     serde_json::to_value(value).map_err(|error| Error::invalid(key, value, error.to_string()))
 }
 
@@ -145,8 +163,8 @@ fn grid_designs(grid: &toml::Table) -> Result<(Vec<String>, Vec<Design>)> {
             toml::Value::Array(values) if !values.is_empty() => values,
             other => return Err(Error::invalid(format!("grid.{key}"), other, "must be a non-empty list of values")),
         };
-        let values =
-            values.iter().map(|value| json_value(&format!("grid.{key}"), value)).collect::<Result<Vec<_>>>()?;
+        let values = values.iter().enumerate().map(|(index, value)| json_value(&format!("grid.{key}[{index}]"), value));
+        let values = values.collect::<Result<Vec<_>>>()?;
         designs = designs
             .into_iter()
             .flat_map(|design| {
@@ -216,5 +234,17 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(message.contains("cycles[0] = \"nope\""), "{message}");
+    }
+
+    /// Regression: TOML's nan became JSON's null, and the run failed with
+    /// `invalid type: null`, naming neither the key nor the value.
+    #[test]
+    fn a_value_that_is_not_a_finite_number_is_refused_with_its_key() {
+        let grid = "vehicle = \"pacifica-phev\"\ncycles = [\"udds\"]\n[grid]\n\"battery.capacity_ah\" = [30.0, nan]\n";
+        let message = load(grid).unwrap_err().to_string();
+        assert!(message.contains("grid.battery.capacity_ah[1] = NaN: must be a finite number"), "{message}");
+        let listed = "vehicle = \"pacifica-phev\"\ncycles = [\"udds\"]\n[[designs]]\n\"chassis.mass_kg\" = -inf\n";
+        let message = load(listed).unwrap_err().to_string();
+        assert!(message.contains("designs[0].chassis.mass_kg = -inf: must be a finite number"), "{message}");
     }
 }
