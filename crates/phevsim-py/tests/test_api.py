@@ -30,6 +30,15 @@ def test_a_spec_round_trips_through_dict_and_pickle():
     assert vehicle.to_dict() == spec, "with_values returns a copy"
 
 
+def test_the_module_examples_hold():
+    # Regression: the module's example gave 0.0 kg of fuel for the hybrid
+    # over UDDS, which burns 0.08 kg in blend mode.
+    import doctest
+
+    failures, tried = doctest.testmod(phevsim)
+    assert tried > 0 and failures == 0
+
+
 def test_cycles_from_names_files_and_arrays():
     udds = phevsim.Cycle.builtin("udds")
     assert len(udds) == 1370 and udds.duration_s == 1369.0
@@ -82,6 +91,12 @@ def test_errors_map_to_their_exception_types(tmp_path):
         phevsim.Vehicle.builtin("pacifica-stock").with_values({"chassis.mass_kg": -1})
     with pytest.raises(phevsim.InputError, match="no key `mass_lb`"):
         phevsim.Vehicle.builtin("pacifica-stock").with_values({"chassis.mass_lb": 3})
+    # Regression: NaN reached the native side as a token JSON lacks
+    # ("values: expected value at line 1 column 21"), naming no key.
+    with pytest.raises(phevsim.InputError, match=r"chassis.mass_kg = nan: must be a finite number"):
+        phevsim.Vehicle.builtin("pacifica-stock").with_values({"chassis.mass_kg": float("nan")})
+    with pytest.raises(phevsim.InputError, match=r"chassis.mass_kg = \"heavy\": invalid type: string"):
+        phevsim.Vehicle.builtin("pacifica-stock").with_values({"chassis.mass_kg": "heavy"})
     with pytest.raises(phevsim.InputError, match="is negative"):
         phevsim.Cycle.from_arrays([0.0, 1.0], [0.0, -1.0])
     with pytest.raises(phevsim.InputError, match="mode"):

@@ -6,12 +6,13 @@ Every quantity is SI and every name carries its unit (``mass_kg``,
 >>> import phevsim
 >>> result = phevsim.run(phevsim.Vehicle.builtin("pacifica-phev"), phevsim.Cycle.builtin("udds"))
 >>> round(result.summary["fuel_used_kg"], 3)
-0.0
+0.08
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from typing import Any, Dict, List, Mapping, Optional, Sequence
@@ -31,6 +32,19 @@ __all__ = [
     "run_scenario",
     "sweep",
 ]
+
+
+def _require_finite(path: str, value: Any) -> None:
+    """JSON has no NaN or infinity (``json.dumps`` writes a token the
+    native side cannot read): refuse them here, naming the key."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise InputError(f"{path} = {value}: must be a finite number")
+    if isinstance(value, (list, tuple)):
+        for index, item in enumerate(value):
+            _require_finite(f"{path}[{index}]", item)
+    if isinstance(value, Mapping):
+        for key, item in value.items():
+            _require_finite(f"{path}.{key}", item)
 
 
 class Vehicle:
@@ -64,7 +78,10 @@ class Vehicle:
         """A validated copy with each ``"section.key"`` path set, e.g.
         ``{"chassis.mass_kg": 2100, "battery.capacity_ah": 40}``. An unknown
         path or a value the spec refuses raises :class:`InputError`."""
-        return Vehicle(self._native.with_values_json(json.dumps(dict(values))))
+        values = dict(values)
+        for path, value in values.items():
+            _require_finite(path, value)
+        return Vehicle(self._native.with_values_json(json.dumps(values)))
 
     def __repr__(self) -> str:
         return f"Vehicle({self.name!r})"
