@@ -27,6 +27,29 @@ pub(crate) fn parse_toml<T: DeserializeOwned>(label: &str, text: &str) -> Result
     })
 }
 
+/// A TOML value as JSON, the form `with_values` takes. TOML's nan and
+/// inf are refused here: JSON has no such numbers, and they became null
+/// (`invalid type: null` from the run, naming no key).
+pub(crate) fn json_value(key: &str, value: &toml::Value) -> Result<serde_json::Value> {
+    match value {
+        toml::Value::Float(number) if !number.is_finite() => {
+            return Err(Error::invalid(key, crate::validate::number(*number), "must be a finite number"))
+        }
+        toml::Value::Array(items) => {
+            for (index, item) in items.iter().enumerate() {
+                json_value(&format!("{key}[{index}]"), item)?;
+            }
+        }
+        toml::Value::Table(table) => {
+            for (name, item) in table {
+                json_value(&format!("{key}.{name}"), item)?;
+            }
+        }
+        _ => {}
+    }
+    serde_json::to_value(value).map_err(|error| Error::invalid(key, value, error.to_string()))
+}
+
 /// Reads a UTF-8 text file.
 pub(crate) fn read_text(path: &Path) -> Result<String> {
     let bytes = crate::input::read_limited(path, crate::input::MAX_SPEC_BYTES)?;

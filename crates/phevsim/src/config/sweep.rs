@@ -79,29 +79,6 @@ pub struct Sweep {
     pub designs: Vec<Design>,
 }
 
-/// A TOML value as JSON, the form `with_values` takes. TOML's nan and
-/// inf are refused here: JSON has no such numbers, and they became null
-/// (`invalid type: null` from the run, naming no key).
-fn json_value(key: &str, value: &toml::Value) -> Result<serde_json::Value> {
-    match value {
-        toml::Value::Float(number) if !number.is_finite() => {
-            return Err(Error::invalid(key, crate::validate::number(*number), "must be a finite number"))
-        }
-        toml::Value::Array(items) => {
-            for (index, item) in items.iter().enumerate() {
-                json_value(&format!("{key}[{index}]"), item)?;
-            }
-        }
-        toml::Value::Table(table) => {
-            for (name, item) in table {
-                json_value(&format!("{key}.{name}"), item)?;
-            }
-        }
-        _ => {}
-    }
-    serde_json::to_value(value).map_err(|error| Error::invalid(key, value, error.to_string()))
-}
-
 impl Sweep {
     /// Loads, validates and expands a sweep file.
     pub fn load(path: &Path) -> Result<Self> {
@@ -163,7 +140,8 @@ fn grid_designs(grid: &toml::Table) -> Result<(Vec<String>, Vec<Design>)> {
             toml::Value::Array(values) if !values.is_empty() => values,
             other => return Err(Error::invalid(format!("grid.{key}"), other, "must be a non-empty list of values")),
         };
-        let values = values.iter().enumerate().map(|(index, value)| json_value(&format!("grid.{key}[{index}]"), value));
+        let values =
+            values.iter().enumerate().map(|(index, value)| super::json_value(&format!("grid.{key}[{index}]"), value));
         let values = values.collect::<Result<Vec<_>>>()?;
         designs = designs
             .into_iter()
@@ -190,7 +168,7 @@ fn listed_designs(listed: &[toml::Table]) -> Result<(Vec<String>, Vec<Design>)> 
             if !keys.contains(key) {
                 keys.push(key.clone());
             }
-            design.push((key.clone(), json_value(&format!("designs[{index}].{key}"), value)?));
+            design.push((key.clone(), super::json_value(&format!("designs[{index}].{key}"), value)?));
         }
         designs.push(design);
     }

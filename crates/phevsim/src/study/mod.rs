@@ -286,9 +286,7 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
             .vehicle_values
             .iter()
             .map(|(path, value)| {
-                let value = serde_json::to_value(value)
-                    .map_err(|error| Error::invalid(format!("vehicle_values.{path}"), value, error.to_string()))?;
-                Ok((path.as_str(), value))
+                Ok((path.as_str(), crate::config::json_value(&format!("vehicle_values.{path}"), value)?))
             })
             .collect::<Result<Vec<_>>>()?;
         vehicle
@@ -363,6 +361,18 @@ max_repeats = 1
         assert!(error.is_input_error());
         let message = error.to_string();
         assert!(message.contains("s.toml: analysis.max_repeats = 1: the range did not end"), "{message}");
+    }
+
+    /// Regression: TOML's nan in `[vehicle_values]` became JSON's null, and
+    /// the run was refused as `invalid type: null`, not for what it is.
+    #[test]
+    fn a_vehicle_value_that_is_not_a_finite_number_is_refused_as_such() {
+        let text = format!("vehicle = \"pacifica-stock\"\n{STATISTICS}[vehicle_values]\n\"chassis.mass_kg\" = nan\n");
+        let out = tempfile::tempdir().expect("temp dir");
+        let error = run_scenario(&scenario(&text), out.path()).expect_err("NaN is no mass");
+        assert!(error.is_input_error());
+        let message = error.to_string();
+        assert!(message.contains("vehicle_values.chassis.mass_kg = NaN: must be a finite number"), "{message}");
     }
 
     fn metric(outcome: &RunOutcome, name: &str) -> f64 {
