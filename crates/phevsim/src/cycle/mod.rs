@@ -130,8 +130,10 @@ impl DriveCycle {
         }
         for index in 0..count {
             let previous = index.checked_sub(1).map(|i| (time_s[i], speed_mps[i]));
-            check_sample(previous, time_s[index], speed_mps[index], grade_fraction[index])
-                .map_err(|rule| Error::invalid(format!("cycle `{name}` sample {index}"), "", rule))?;
+            check_sample(previous, time_s[index], speed_mps[index], grade_fraction[index]).map_err(|rule| {
+                let sample = format!("({} s, {} m/s)", readable(time_s[index]), readable(speed_mps[index]));
+                Error::invalid(format!("cycle `{name}` sample {index}"), sample, rule)
+            })?;
         }
         let shortest_step_s = time_s.windows(2).map(|pair| pair[1] - pair[0]).fold(f64::INFINITY, f64::min);
         Ok(DriveCycle { name, time_s, speed_mps, grade_fraction, has_grade, shortest_step_s })
@@ -251,6 +253,14 @@ mod tests {
         assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, 0.31])).is_err());
         assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0], None).is_err());
         assert!(DriveCycle::new("a", vec![0.0, 1.0], vec![0.0, 1.0], Some(vec![0.0, -0.3])).is_ok());
+    }
+
+    /// Regression: a bad sample was refused as `sample 2 = : …`, the
+    /// value left blank.
+    #[test]
+    fn a_bad_sample_is_shown_with_its_time_and_speed() {
+        let error = DriveCycle::new("arrays", vec![0.0, 1.0, f64::NAN], vec![0.0, 1.0, 2.0], None).unwrap_err();
+        assert_eq!(error.to_string(), "cycle `arrays` sample 2 = (NaN s, 2 m/s): time NaN s is not a finite number");
     }
 
     /// The shortest step is the smallest difference of neighbouring times,
