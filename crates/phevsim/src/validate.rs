@@ -4,11 +4,11 @@
 use crate::error::{Error, Result};
 
 /// A number as a message shows it: as written for everyday magnitudes
-/// (2100, 0.35, -5), in exponent form from ten million up and below
+/// (2100, 0.35, -5), in exponent form from a million up and below
 /// 0.00001, where Rust's plain form spells 1e300 out in 301 digits.
 pub(crate) fn number(value: f64) -> String {
     let magnitude = value.abs();
-    if value.is_finite() && value != 0.0 && !(1e-5..1e7).contains(&magnitude) {
+    if value.is_finite() && value != 0.0 && !(1e-5..1e6).contains(&magnitude) {
         format!("{value:e}")
     } else {
         value.to_string()
@@ -149,8 +149,8 @@ mod tests {
             ("2100".into(), "-0.35".into(), "0".into(), "NaN".into())
         );
         assert_eq!(
-            (number(-1e15), number(1.2e7), number(9_999_999.0)),
-            ("-1e15".into(), "1.2e7".into(), "9999999".into())
+            (number(-1e15), number(1.2e6), number(999_999.0)),
+            ("-1e15".into(), "1.2e6".into(), "999999".into())
         );
     }
 }

@@ -49,15 +49,6 @@ pub struct DriveCycle {
     shortest_step_s: f64,
 }
 
-/// A number as a person reads it: 151, or 1e308 rather than 309 digits.
-fn readable(value: f64) -> String {
-    if value.abs() >= 1e6 {
-        format!("{value:e}")
-    } else {
-        format!("{value}")
-    }
-}
-
 /// Checks one sample against the previous sample's time and speed. Returns
 /// the problem as text, so loaders can prefix it with file and line.
 pub(crate) fn check_sample(
@@ -76,7 +67,7 @@ pub(crate) fn check_sample(
         return Err(format!("speed {speed_mps} m/s is negative"));
     }
     if speed_mps > MAX_SPEED_MPS {
-        return Err(format!("speed {} m/s is above {MAX_SPEED_MPS} m/s", readable(speed_mps)));
+        return Err(format!("speed {} m/s is above {MAX_SPEED_MPS} m/s", crate::validate::number(speed_mps)));
     }
     if let Some((previous_time_s, previous_speed_mps)) = previous {
         if time_s <= previous_time_s {
@@ -131,7 +122,11 @@ impl DriveCycle {
         for index in 0..count {
             let previous = index.checked_sub(1).map(|i| (time_s[i], speed_mps[i]));
             check_sample(previous, time_s[index], speed_mps[index], grade_fraction[index]).map_err(|rule| {
-                let sample = format!("({} s, {} m/s)", readable(time_s[index]), readable(speed_mps[index]));
+                let sample = format!(
+                    "({} s, {} m/s)",
+                    crate::validate::number(time_s[index]),
+                    crate::validate::number(speed_mps[index])
+                );
                 Error::invalid(format!("cycle `{name}` sample {index}"), sample, rule)
             })?;
         }

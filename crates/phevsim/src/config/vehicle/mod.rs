@@ -338,7 +338,7 @@ mod tests {
             (
                 "rolling_radius_m = 0.432",
                 "rolling_radius_m = 1e6",
-                "tires.rolling_radius_m = 1000000: must be within [0.15, 1.5]",
+                "tires.rolling_radius_m = 1e6: must be within [0.15, 1.5]",
             ),
             (
                 "final_drive_ratio = 4.27",
