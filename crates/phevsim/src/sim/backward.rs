@@ -331,12 +331,8 @@ fn electric(
         // Braking the motor does not take, or the bus cannot power, goes to
         // the friction brakes.
         let friction_power = ((point.wheel_torque_nm - wheel_nm) * wheel_radps).max(0.0) + unpowered.braking_w;
-        // Below a millionth of the demand, what is left is rounding.
         let shortfall = ((wheel_nm - point.wheel_torque_nm) * wheel_radps).max(0.0) + unpowered.lacking_w;
-        let unmet_power = if shortfall > 1e-6 * interval.wheel_power_w.abs().max(1.0) { shortfall } else { 0.0 };
-        if unmet_power > 0.0 {
-            run.unmet_time_s += step;
-        }
+        let unmet_power = book_unmet(run, shortfall, interval.wheel_power_w, step);
         run.friction_brake_energy_j += friction_power * step;
         let regenerative_power =
             met * ((-point.wheel_torque_nm) * wheel_radps).max(0.0).min((-wheel_nm * wheel_radps).max(0.0));
@@ -344,7 +340,6 @@ fn electric(
         let energy = &mut run.energy;
         energy.road_work_j += interval.wheel_power_w * step;
         energy.friction_brake_j += friction_power * step;
-        energy.unmet_work_j += unmet_power * step;
         audit_motor(energy, &point, met, ground_w, step);
         held = bus.held_interval_after(held, step);
         state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
@@ -399,6 +394,19 @@ pub(super) fn account_motor(
 /// air-gap work.
 fn audit_motor(energy: &mut EnergyAudit, point: &MotorOperatingPoint, met: f64, ground_w: f64, step_s: f64) {
     energy.motor_driveline_loss_j += met * (point.torque_nm * point.speed_radps - ground_w) * step_s;
+}
+
+/// Books the power the car lacked over an interval of `step_s`: the
+/// `shortfall_w`, unless it is below a millionth of the interval's wheel
+/// power `wheel_power_w` (rounding), in the run's unmet time and the
+/// audit's unmet work. Returns it, W.
+pub(super) fn book_unmet(run: &mut BackwardRun, shortfall_w: f64, wheel_power_w: f64, step_s: f64) -> f64 {
+    let unmet_w = if shortfall_w > 1e-6 * wheel_power_w.abs().max(1.0) { shortfall_w } else { 0.0 };
+    if unmet_w > 0.0 {
+        run.unmet_time_s += step_s;
+    }
+    run.energy.unmet_work_j += unmet_w * step_s;
+    unmet_w
 }
 
 /// The share of the motor's work at the ground that the bus could not

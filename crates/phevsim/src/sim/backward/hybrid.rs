@@ -17,8 +17,8 @@
 //! controls' start fuel. Nothing here allocates after the recorder is made.
 
 use super::{
-    account_motor, audit_engine, audit_motor, driving_with_kick_down, BackwardRecord, BackwardRun, ElectricalRun,
-    EnginePowers, Unpowered,
+    account_motor, audit_engine, audit_motor, book_unmet, driving_with_kick_down, BackwardRecord, BackwardRun,
+    ElectricalRun, EnginePowers, Unpowered,
 };
 use crate::control::hybrid::{HybridObservation, HybridState};
 use crate::control::pps::PpsObservation;
@@ -147,17 +147,12 @@ pub(super) fn through_the_road(
         let motor_short = !command.engine_on && request_n > motor_n;
         let shortfall_n = if engine_short || motor_short { (request_n - motor_n).max(0.0) } else { 0.0 };
         let shortfall = shortfall_n * speed + unpowered.lacking_w;
-        // Below a millionth of the demand, what is left is rounding.
-        let unmet_power = if shortfall > 1e-6 * interval.wheel_power_w.abs().max(1.0) { shortfall } else { 0.0 };
-        if unmet_power > 0.0 {
-            run.unmet_time_s += step;
-        }
+        let unmet_power = book_unmet(run, shortfall, interval.wheel_power_w, step);
         run.friction_brake_energy_j += friction_power * step;
         run.regenerative_brake_energy_j += regenerative_power * step;
         let energy = &mut run.energy;
         energy.road_work_j += interval.wheel_power_w * step;
         energy.friction_brake_j += friction_power * step;
-        energy.unmet_work_j += unmet_power * step;
         audit_motor(energy, &motor_point, met, motor_n * speed, step);
         if let Some(point) = engine_point {
             let given_w = if engine_short { 0.0 } else { engine_n * speed };
