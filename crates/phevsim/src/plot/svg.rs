@@ -206,12 +206,12 @@ pub fn contour_map(
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(|error| fail(&error))?;
-        let mut drawn: Vec<Vec<(f64, f64)>> = Vec::new();
+        let mut drawn: Vec<[(f64, f64); 2]> = Vec::new();
         let mut legend_labels = Vec::new();
         for (index, level) in levels.iter().enumerate() {
             let level_color = color(index);
             let segments = contour_segments(grid, *level);
-            drawn.extend(segments.iter().map(|segment| vec![segment.start, segment.end]));
+            drawn.extend(segments.iter().map(|segment| [segment.start, segment.end]));
             legend_labels.push(format!("{} = {level}", labels.z_label));
             chart
                 .draw_series(
@@ -235,7 +235,7 @@ pub fn contour_map(
             .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
         let mut legend: Vec<&str> = legend_labels.iter().map(String::as_str).collect();
         legend.push(labels.points_label);
-        let lines = drawn.iter().map(Vec::as_slice).chain(shown.chunks(1));
+        let lines = drawn.iter().map(|segment| segment.as_slice()).chain(shown.chunks(1));
         draw_legend(&mut chart, &legend, lines).map_err(|error| fail(&error))?;
         root.present().map_err(|error| fail(&error))?;
     }
