@@ -13,7 +13,9 @@ use crate::error::{Error, Result};
 
 const WIDTH_PX: u32 = 960;
 const PANEL_HEIGHT_PX: u32 = 300;
-const PALETTE: [RGBColor; 8] = [
+/// Matplotlib's ten "tab10" colours: an engine map's nine BSFC levels and
+/// its full-load points each get their own (eight made two levels alike).
+const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -21,6 +23,8 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];
 
@@ -110,29 +114,37 @@ fn draw_lines<DB: DrawingBackend>(
 }
 
 const LEGEND_FONT: (&str, u32) = ("sans-serif", 15);
+/// Between the axes and a legend drawn beside them, px.
+const LEGEND_GAP_PX: u32 = 12;
 
-/// The legend every figure carries, in the corner of the axes where it
-/// hides least of what is drawn (`lines`, in data coordinates), top right
-/// where that is free.
-fn draw_legend<'a, 'b, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
-    labels: &[&str],
-    lines: impl IntoIterator<Item = &'b [(f64, f64)]>,
-) -> std::result::Result<(), String> {
-    // The box as plotters lays it out: the labels' text, a 30 px key, 10 px
-    // margins about both, 5 px off the axes' edges.
+/// The legend box's width and height as plotters lays it out, px: the
+/// labels' text, a 30 px key and 10 px margins about both.
+fn legend_box_px(labels: &[&str]) -> std::result::Result<(u32, u32), String> {
     let mut text = MultiLineText::<_, &str>::new((0, 0), LEGEND_FONT);
     for label in labels {
         text.push_line(*label);
     }
     let (text_width, text_height) = text.estimate_dimension().map_err(|error| error.to_string())?;
+    let pixels = |length: i32| u32::try_from(length).unwrap_or(0);
+    Ok((pixels(text_width) + 30 + 20, pixels(text_height) + 20))
+}
+
+/// The legend of a figure with lines on one set of axes, in the corner of
+/// the axes where it hides least of `lines` (in data coordinates), top
+/// right where that is free.
+fn draw_legend<'a, 'b, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    labels: &[&str],
+    lines: impl IntoIterator<Item = &'b [(f64, f64)]>,
+) -> std::result::Result<(), String> {
     let (area_width, area_height) = chart.plotting_area().dim_in_pixel();
+    // The box stands 5 px off the axes' edges.
+    let (box_width, box_height) = legend_box_px(labels)?;
     let size = (
-        f64::from(text_width + 30 + 20 + 5) / f64::from(area_width.max(1)),
-        f64::from(text_height + 20 + 5) / f64::from(area_height.max(1)),
+        f64::from(box_width + 5) / f64::from(area_width.max(1)),
+        f64::from(box_height + 5) / f64::from(area_height.max(1)),
     );
-    let (x_range, y_range) = (chart.x_range(), chart.y_range());
-    let position = match super::legend_corner(lines, x_range, y_range, size) {
+    let position = match super::legend_corner(lines, chart.x_range(), chart.y_range(), size) {
         super::LegendCorner::UpperRight => SeriesLabelPosition::UpperRight,
         super::LegendCorner::UpperLeft => SeriesLabelPosition::UpperLeft,
         super::LegendCorner::LowerRight => SeriesLabelPosition::LowerRight,
@@ -146,6 +158,48 @@ fn draw_legend<'a, 'b, DB: DrawingBackend + 'a>(
         .label_font(LEGEND_FONT)
         .draw()
         .map_err(|error| error.to_string())
+}
+
+/// What a legend entry shows beside its label.
+#[derive(Debug, Clone, Copy)]
+enum LegendKey {
+    Line(RGBColor),
+    Dot,
+}
+
+/// A legend drawn on the figure (`root`) beside the axes rather than on
+/// them, its box's upper left corner at `corner` (px), laid out as
+/// plotters lays its own: the same box, key area and margins.
+fn draw_legend_beside<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    corner: (i32, i32),
+    entries: &[(&str, LegendKey)],
+) -> std::result::Result<(), String> {
+    const MARGIN_PX: i32 = 10;
+    const KEY_PX: i32 = 30;
+    let labels: Vec<&str> = entries.iter().map(|(label, _)| *label).collect();
+    let (width, height) = legend_box_px(&labels)?;
+    let pixels = |length: u32| i32::try_from(length).unwrap_or(i32::MAX);
+    let far = (corner.0 + pixels(width), corner.1 + pixels(height));
+    let fail = |error: DrawingAreaErrorKind<DB::ErrorType>| error.to_string();
+    root.draw(&Rectangle::new([corner, far], WHITE.filled())).map_err(fail)?;
+    root.draw(&Rectangle::new([corner, far], BLACK)).map_err(fail)?;
+    let mut text = MultiLineText::<_, &str>::new((corner.0 + MARGIN_PX + KEY_PX, corner.1 + MARGIN_PX), LEGEND_FONT);
+    for label in &labels {
+        text.push_line(*label);
+    }
+    root.draw(&text).map_err(fail)?;
+    let rows = text.compute_line_layout().map_err(|error| error.to_string())?;
+    for (((_, top), (_, bottom)), (_, key)) in rows.into_iter().zip(entries) {
+        let (x, y) = (corner.0 + MARGIN_PX, (top + bottom) / 2);
+        match key {
+            LegendKey::Line(line_color) => {
+                root.draw(&PathElement::new(vec![(x, y), (x + 20, y)], line_color.stroke_width(2))).map_err(fail)?;
+            }
+            LegendKey::Dot => root.draw(&Circle::new((x + 10, y), 3, BLACK.filled())).map_err(fail)?,
+        }
+    }
+    Ok(())
 }
 
 /// A time-series figure: one panel per set of axes, stacked, sharing x.
@@ -177,7 +231,8 @@ pub fn xy_curves(path: &Path, title: &str, x_label: &str, y_label: &str, curves:
     save_svg(path, &svg)
 }
 
-/// A map: contour lines of `grid` at `levels`, with operating points.
+/// A map: contour lines of `grid` at `levels`, with operating points, and
+/// the legend beside the axes (the contours reach every corner).
 pub fn contour_map(
     path: &Path,
     labels: &MapLabels<'_>,
@@ -185,14 +240,20 @@ pub fn contour_map(
     levels: &[f64],
     operating_points: &[(f64, f64)],
 ) -> Result<()> {
+    let fail = |error: &dyn std::fmt::Display| plot_error(path, error);
+    let level_labels: Vec<String> = levels.iter().map(|level| format!("{} = {level}", labels.z_label)).collect();
+    let mut legend: Vec<&str> = level_labels.iter().map(String::as_str).collect();
+    legend.push(labels.points_label);
+    let (legend_width, _) = legend_box_px(&legend).map_err(|error| fail(&error))?;
+    let beside = legend_width + 2 * LEGEND_GAP_PX;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, 720)).into_drawing_area();
-        root.fill(&WHITE).map_err(|error| plot_error(path, error))?;
-        let fail = |error: &dyn std::fmt::Display| plot_error(path, error);
+        let root = SVGBackend::with_string(&mut svg, (WIDTH_PX + beside, 720)).into_drawing_area();
+        root.fill(&WHITE).map_err(|error| fail(&error))?;
         let mut chart = ChartBuilder::on(&root)
             .caption(labels.title, title_font(labels.title, 22))
             .margin(12)
+            .margin_right(beside)
             .x_label_area_size(40)
             .y_label_area_size(64)
             .build_cartesian_2d(range(grid.x.iter()), range(grid.y.iter()))
@@ -206,37 +267,29 @@ pub fn contour_map(
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(|error| fail(&error))?;
-        let mut drawn: Vec<[(f64, f64); 2]> = Vec::new();
-        let mut legend_labels = Vec::new();
         for (index, level) in levels.iter().enumerate() {
             let level_color = color(index);
             let segments = contour_segments(grid, *level);
-            drawn.extend(segments.iter().map(|segment| [segment.start, segment.end]));
-            legend_labels.push(format!("{} = {level}", labels.z_label));
-            chart
-                .draw_series(
-                    segments
-                        .iter()
-                        .map(|segment| PathElement::new(vec![segment.start, segment.end], level_color.stroke_width(2))),
-                )
-                .map_err(|error| fail(&error))?
-                .label(&legend_labels[index])
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], level_color.stroke_width(2)));
+            // A segment shorter than a pixel is drawn as nothing (and a
+            // polyline of one point is an SVG renderer's warning).
+            let visible: Vec<PathElement<(f64, f64)>> = segments
+                .iter()
+                .filter(|segment| chart.backend_coord(&segment.start) != chart.backend_coord(&segment.end))
+                .map(|segment| PathElement::new(vec![segment.start, segment.end], level_color.stroke_width(2)))
+                .collect();
+            chart.draw_series(visible).map_err(|error| fail(&error))?;
         }
-        let shown: Vec<(f64, f64)> = operating_points
+        let shown = operating_points
             .iter()
             .step_by(operating_points.len().div_ceil(super::MAX_FIGURE_POINTS).max(1))
-            .copied()
-            .collect();
-        chart
-            .draw_series(shown.iter().map(|point| Circle::new(*point, 2, BLACK.filled())))
-            .map_err(|error| fail(&error))?
-            .label(labels.points_label)
-            .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
-        let mut legend: Vec<&str> = legend_labels.iter().map(String::as_str).collect();
-        legend.push(labels.points_label);
-        let lines = drawn.iter().map(|segment| segment.as_slice()).chain(shown.chunks(1));
-        draw_legend(&mut chart, &legend, lines).map_err(|error| fail(&error))?;
+            .map(|point| Circle::new(*point, 2, BLACK.filled()));
+        chart.draw_series(shown).map_err(|error| fail(&error))?;
+        let keys = (0..levels.len()).map(|index| LegendKey::Line(color(index))).chain([LegendKey::Dot]);
+        let entries: Vec<(&str, LegendKey)> = legend.iter().copied().zip(keys).collect();
+        let (axes_left, axes_top) = chart.plotting_area().get_base_pixel();
+        let axes_width = i32::try_from(chart.plotting_area().dim_in_pixel().0).unwrap_or(i32::MAX);
+        let corner = (axes_left + axes_width + LEGEND_GAP_PX as i32, axes_top);
+        draw_legend_beside(&root, corner, &entries).map_err(|error| fail(&error))?;
         root.present().map_err(|error| fail(&error))?;
     }
     save_svg(path, &svg)
@@ -284,6 +337,32 @@ mod tests {
         assert!(std::fs::read_to_string(&path).unwrap().contains("Fz = 4 kN"));
     }
 
+    /// The x of the `<text>` element holding `label`, px.
+    fn text_x(svg: &str, label: &str) -> Option<f64> {
+        let at = svg.find(&format!("\n{label}\n"))?;
+        let start = svg[..at].rfind("<text x=\"")? + 9;
+        svg[start..].split('"').next()?.parse().ok()
+    }
+
+    /// Each polyline's stroke colour and points, px.
+    fn polylines(svg: &str) -> Vec<(String, Vec<(f64, f64)>)> {
+        svg.split("<polyline")
+            .skip(1)
+            .filter_map(|element| {
+                let attribute = |name: &str| {
+                    let start = element.find(&format!(" {name}=\""))? + name.len() + 3;
+                    element[start..].split('"').next()
+                };
+                let points = attribute("points")?
+                    .split_whitespace()
+                    .filter_map(|pair| pair.split_once(','))
+                    .filter_map(|(x, y)| Some((x.parse().ok()?, y.parse().ok()?)))
+                    .collect();
+                Some((attribute("stroke")?.to_string(), points))
+            })
+            .collect()
+    }
+
     #[test]
     fn contour_map_draws_levels_and_points() {
         let directory = tempfile::tempdir().unwrap();
@@ -297,6 +376,39 @@ mod tests {
         let svg = std::fs::read_to_string(&path).unwrap();
         assert!(svg.contains("r2 (m2) = 0.25"));
         assert!(svg.contains("<circle"));
+    }
+
+    /// Regression: the engine map's nine levels shared eight colours (250
+    /// and 1000 g/kWh both blue), its legend covered the 250 g/kWh
+    /// contour in every corner, and sub-pixel segments were one-point
+    /// polylines (a warning each from resvg).
+    #[test]
+    fn a_map_s_levels_each_have_a_colour_and_its_legend_stands_beside_the_axes() {
+        let directory = tempfile::tempdir().unwrap();
+        let x: Vec<f64> = (0..41).map(|i| f64::from(i) / 20.0 - 1.0).collect();
+        let y = x.clone();
+        let z: Vec<Vec<f64>> = x.iter().map(|a| y.iter().map(|b| a * a + b * b).collect()).collect();
+        let levels: Vec<f64> = (1..=9).map(|i| f64::from(i) * 0.18).collect();
+        let path = directory.path().join("map.svg");
+        let labels =
+            MapLabels { title: "Bowl", x_label: "x (m)", y_label: "y (m)", z_label: "r2 (m2)", points_label: "points" };
+        contour_map(&path, &labels, &Grid { x: &x, y: &y, z: &z }, &levels, &[(0.0, 0.0)]).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let lines = polylines(&svg);
+        let mut colours: Vec<&str> =
+            lines.iter().map(|(stroke, _)| stroke.as_str()).filter(|stroke| *stroke != "#000000").collect();
+        colours.sort_unstable();
+        colours.dedup();
+        assert_eq!(colours.len(), levels.len(), "a colour a level: {colours:?}");
+        for (stroke, points) in &lines {
+            assert!(points.windows(2).any(|pair| pair[0] != pair[1]), "a {stroke} polyline of one point: {points:?}");
+        }
+        let rightmost = lines.iter().flat_map(|(_, points)| points).filter(|point| point.1 > 40.0).map(|p| p.0);
+        let axes_right = rightmost.fold(f64::NEG_INFINITY, f64::max);
+        for label in levels.iter().map(|level| format!("r2 (m2) = {level}")).chain(["points".to_string()]) {
+            let x = text_x(&svg, &label).unwrap_or_else(|| panic!("no legend entry {label}"));
+            assert!(x > axes_right, "{label} at x = {x} px, on the axes (right edge {axes_right} px)");
+        }
     }
 
     #[test]
