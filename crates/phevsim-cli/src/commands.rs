@@ -419,7 +419,8 @@ fn drive(
             let width = outcome.metrics.iter().map(|(name, _)| name.len()).max().unwrap_or(0);
             for (name, value) in &outcome.metrics {
                 let unit = phevsim::units::unit_of_name(name);
-                let _ = writeln!(text, "{name:<width$} {value:>14.4} {}", if unit == "1" { "" } else { unit });
+                let value = table_value(name, *value, 14);
+                let _ = writeln!(text, "{name:<width$} {value} {}", if unit == "1" { "" } else { unit });
             }
             text
         }
@@ -513,8 +514,9 @@ fn format_rows(rows: &[ValidationRow]) -> String {
         "{:<40} {:>10} {:>12} {:>12} {:>12} {:>14}  {}\n",
         "quantity", "unit", "thesis", "empirical", "analytic", "phevsim", "result"
     );
-    let optional = |value: Option<f64>| value.map_or_else(|| "-".to_string(), |value| format!("{value:.4}"));
     for row in rows {
+        let optional =
+            |value: Option<f64>| value.map_or_else(|| "-".to_string(), |value| table_value(&row.quantity, value, 12));
         let result = match row.pass {
             Some(true) => "pass",
             Some(false) => "FAIL",
@@ -522,16 +524,28 @@ fn format_rows(rows: &[ValidationRow]) -> String {
         };
         let _ = writeln!(
             text,
-            "{:<40} {:>10} {:>12} {:>12} {:>12} {:>14.4}  {result}",
+            "{:<40} {:>10} {:>12} {:>12} {:>12} {}  {result}",
             row.quantity,
             row.unit,
             optional(row.thesis),
             optional(row.empirical),
             optional(row.analytic),
-            row.phevsim
+            table_value(&row.quantity, row.phevsim, 14)
         );
     }
     text
+}
+
+/// A quantity's value for a table column `width` wide, to four decimals; a
+/// count (`…_count`) as a whole number, its last digit under the others'
+/// units digit (46 starts was printed 46.0000).
+fn table_value(name: &str, value: f64, width: usize) -> String {
+    const DECIMALS_WIDTH: usize = 5;
+    if name.ends_with("_count") && value.fract() == 0.0 && value.abs() < 1e15 {
+        format!("{:>whole$}{:DECIMALS_WIDTH$}", value as i64, "", whole = width.saturating_sub(DECIMALS_WIDTH))
+    } else {
+        format!("{value:>width$.4}")
+    }
 }
 
 fn run_one(path: &std::path::Path, out: Option<PathBuf>, force: bool, progress: Arc<RunProgress>) -> Result<String> {

@@ -219,16 +219,22 @@ fn the_drive_table_lines_its_values_up() {
     let text = String::from_utf8_lossy(&output.stdout).into_owned();
     let rows: Vec<&str> = text.lines().skip(1).filter(|row| !row.is_empty()).collect();
     assert!(rows.iter().any(|row| row.starts_with("vehicle_energy_balance_error_fraction ")), "{text}");
-    // Each value is right-aligned in its column: its last digit in the same place.
-    let value_ends: std::collections::BTreeSet<usize> = rows
+    // Each value's units digit in the same column: the decimal point's, or
+    // the end of a count's whole number.
+    let units_ends: std::collections::BTreeSet<usize> = rows
         .iter()
         .map(|row| {
             let name_end = row.find(' ').expect("a name, then its value");
             let value_start = name_end + row[name_end..].find(|c: char| c != ' ').expect("a value");
-            value_start + row[value_start..].find(' ').unwrap_or(row.len() - value_start)
+            let value = &row[value_start..];
+            value_start + value.find(['.', ' ']).unwrap_or(value.len())
         })
         .collect();
-    assert_eq!(value_ends.len(), 1, "values end at columns {value_ends:?}:\n{text}");
+    assert_eq!(units_ends.len(), 1, "units digits at columns {units_ends:?}:\n{text}");
+    // Regression: a count was printed 46.0000.
+    let starts = rows.iter().find(|row| row.starts_with("engine_starts_count ")).expect("the starts");
+    let count = starts.split_whitespace().nth(1).expect("a value");
+    assert!(count.parse::<u64>().is_ok(), "{starts}");
 }
 
 #[test]
