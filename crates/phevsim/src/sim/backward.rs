@@ -35,7 +35,11 @@ use crate::vehicle::{
 use crate::control::shift_logic::ShiftState;
 
 crate::record! {
-    /// One row per cycle interval, at its start.
+    /// One row per cycle interval, timed at its start. Speeds, torques,
+    /// rates and powers are the interval's (held over it); what accrues or
+    /// is stored, `fuel_used_kg`, `distance_m` and the SOCs, is at its end,
+    /// so that the last row holds the run's totals (the distance was at the
+    /// start, a row behind the fuel and SOC beside it).
     pub struct BackwardRecord {
         pub speed_mps: f64,
         pub acceleration_mps2: f64,
@@ -46,6 +50,7 @@ crate::record! {
         pub throttle_fraction: f64,
         pub converter_speed_ratio: f64,
         pub fuel_rate_kg_per_s: f64,
+        /// Through the interval's end.
         pub fuel_used_kg: f64,
         pub motor_speed_radps: f64,
         pub motor_torque_nm: f64,
@@ -60,11 +65,13 @@ crate::record! {
         /// Power at the wheels the powertrain could not give, W, ≥ 0: the
         /// rows add up to the audit's unmet work.
         pub unmet_power_w: f64,
+        /// At the interval's end, as is the ultracapacitor's.
         pub battery_soc: f64,
         pub ultracapacitor_soc: f64,
         pub battery_current_a: f64,
         pub battery_power_w: f64,
         pub ultracapacitor_current_a: f64,
+        /// Driven through the interval's end.
         pub distance_m: f64,
     }
 }
@@ -343,6 +350,7 @@ fn electric(
         audit_motor(energy, &point, met, ground_w, step);
         held = bus.held_interval_after(held, step);
         state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
+        run.distance_m += speed * step;
         run.records.record_step(
             interval.start_time_s,
             BackwardRecord {
@@ -365,7 +373,6 @@ fn electric(
                 ..BackwardRecord::default()
             },
         );
-        run.distance_m += speed * step;
     });
     electrical.end = state;
     run.energy.close_bus(bus, &electrical);

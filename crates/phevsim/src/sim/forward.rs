@@ -35,7 +35,11 @@ fn record_driveline_energy(row: &mut PowertrainRecord, driveline: &ConventionalD
 }
 
 crate::record! {
-    /// The powertrain's signals, at the plant's output instants.
+    /// The powertrain's signals, at the plant's output instants, each a
+    /// control tick's start: the commands, speeds, torques, currents and
+    /// powers are the tick's (held over it); the fuel, the SOCs and the
+    /// work since the start are through the tick's end, as the tick
+    /// advances the powertrain's own states (as in the backward run's rows).
     pub struct PowertrainRecord {
         /// The driver's pedal: accelerator > 0, brake < 0.
         pub pedal_fraction: f64,

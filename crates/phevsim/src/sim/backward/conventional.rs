@@ -154,6 +154,7 @@ fn account(
     let unmet_power = interval.wheel_power_w.max(0.0) - given_w;
     energy.unmet_work_j += unmet_power * interval.step_s;
     run.engine_on_time_s += interval.step_s;
+    run.distance_m += speed * interval.step_s;
     run.records.record_step(
         interval.start_time_s,
         BackwardRecord {
@@ -174,5 +175,4 @@ fn account(
             ..BackwardRecord::default()
         },
     );
-    run.distance_m += speed * interval.step_s;
 }

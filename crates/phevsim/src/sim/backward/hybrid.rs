@@ -164,6 +164,7 @@ pub(super) fn through_the_road(
         state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
         let (gear, engine_speed, engine_torque) = engine_point
             .map_or((0.0, 0.0, 0.0), |point| (point.gear as f64, point.engine_speed_radps, point.engine_torque_nm));
+        run.distance_m += speed * step;
         run.records.record_step(
             interval.start_time_s,
             BackwardRecord {
@@ -193,7 +194,6 @@ pub(super) fn through_the_road(
                 distance_m: run.distance_m,
             },
         );
-        run.distance_m += speed * step;
     }
     electrical.end = state;
     run.energy.close_fuel(run.fuel_kg, engine.engine.lower_heating_value_j_per_kg);

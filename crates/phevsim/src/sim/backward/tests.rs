@@ -340,3 +340,24 @@ fn regression_a_charge_that_cannot_be_is_refused() {
     let charge = Some(InitialCharge { battery_soc: 0.5, ultracapacitor_soc: 0.8 });
     assert!(run_backward(&vehicle, &udds, charge).is_ok());
 }
+
+/// Regression: a row's distance was its interval's start, a row behind the
+/// fuel and SOC beside it, which are its end (timeseries.csv paired each
+/// SOC with the distance an interval short of it). Every accruing column
+/// is now at the interval's end, so the last row holds the run's totals.
+#[test]
+fn each_row_holds_what_accrued_through_its_interval_s_end() {
+    let blend = Vehicle::builtin("pacifica-phev").expect("built-in");
+    for vehicle in [vehicle("pacifica-stock"), vehicle("pacifica-phev"), blend] {
+        let run = run_backward(&vehicle, &cruise(20.0, 10), None).expect("runs");
+        let rows = run.records.rows();
+        assert_eq!(rows.len(), 10, "{}", vehicle.name);
+        assert_relative_eq!(rows[0].distance_m, 20.0, max_relative = 1e-12);
+        let last = rows[rows.len() - 1];
+        assert_eq!(last.distance_m, run.distance_m, "{}", vehicle.name);
+        assert_eq!(last.fuel_used_kg, run.fuel_kg, "{}", vehicle.name);
+        if let Some(electrical) = &run.electrical {
+            assert_eq!(last.battery_soc, electrical.end.battery.soc, "{}", vehicle.name);
+        }
+    }
+}
