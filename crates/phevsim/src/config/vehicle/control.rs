@@ -181,6 +181,16 @@ impl ControlSpec {
                 ));
             }
             hybrid_section.within("bsfc_shape_exponent", hybrid.bsfc_shape_exponent, -20.0, 20.0)?;
+            if hybrid.bsfc_shape_exponent > 0.0 {
+                // D44: a positive c3 tolerates less BSFC as the SOCs fall, and
+                // with c1 + c2 ≤ 1 less than the engine's best: it would run
+                // only where the motor falls short, silently an EV mode.
+                return Err(hybrid_section.fail(
+                    "bsfc_shape_exponent",
+                    hybrid.bsfc_shape_exponent,
+                    "c3 must be ≤ 0, so that eq. 6.2 tolerates more BSFC as the SOCs fall (docs/DECISIONS.md D44)",
+                ));
+            }
             hybrid_section.within("charge_sustaining_soc", hybrid.charge_sustaining_soc, 0.0, 1.0)?;
             hybrid_section.within("charge_sustaining_band", hybrid.charge_sustaining_band, 0.005, 0.5)?;
             hybrid_section.plausible("charge_sustaining_power_w", hybrid.charge_sustaining_power_w, 0.0, 500_000.0)?;

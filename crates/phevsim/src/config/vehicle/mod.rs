@@ -355,6 +355,30 @@ mod tests {
         }
     }
 
+    /// Regression: a positive c3 (eq. 6.2) was taken, and the engine then
+    /// never ran below full charge but where the motor fell short: a sweep
+    /// over c3 = 1 and 2 gave the same zero fuel as EV mode, silently.
+    #[test]
+    fn a_shape_exponent_that_tolerates_less_bsfc_as_the_socs_fall_is_refused() {
+        let phev = BUILTINS.iter().find(|(name, _)| *name == "pacifica-phev").expect("built-in").1;
+        let from = "bsfc_shape_exponent = -1.5";
+        assert!(phev.contains(from));
+        for (to, refused) in [("1.0", true), ("0.5", true), ("0.0", false), ("-3.0", false)] {
+            let text = phev.replace(from, &format!("bsfc_shape_exponent = {to}"));
+            match VehicleSpec::from_toml("v.toml", &text) {
+                Ok(_) => assert!(!refused, "c3 = {to} taken"),
+                Err(error) => {
+                    let message = error.to_string();
+                    assert!(refused, "c3 = {to}: {message}");
+                    assert!(
+                        message.contains("control.hybrid.bsfc_shape_exponent") && message.contains("≤ 0"),
+                        "{message}"
+                    );
+                }
+            }
+        }
+    }
+
     /// The converter's pump-torque table must run from stall (1 at SR 0) to
     /// coupling (0 at SR 1) without rising, or the backward solve's bracket
     /// would not hold (D53).
