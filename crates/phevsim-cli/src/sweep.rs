@@ -31,18 +31,31 @@ pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>, force: b
     staged.commit()?;
     let failed = rows.iter().filter(|row| row.outcome.is_err()).count();
     let mut text = format!(
-        "{}: {} designs × {} cycles = {} runs in {elapsed_s:.2} s ({:.1} runs/s), {failed} failed\n",
+        "{}: {} × {} = {} in {elapsed_s:.2} s ({:.1} runs/s), {failed} failed\n",
         path.display(),
-        sweep.designs.len(),
-        sweep.cycles.len(),
-        rows.len(),
+        counted(sweep.designs.len(), "design"),
+        counted(sweep.cycles.len(), "cycle"),
+        counted(rows.len(), "run"),
         rows.len() as f64 / elapsed_s.max(1e-9),
     );
-    for row in rows.iter().filter(|row| row.outcome.is_err()).take(5) {
+    const SHOWN_FAILURES: usize = 5;
+    for row in rows.iter().filter(|row| row.outcome.is_err()).take(SHOWN_FAILURES) {
         if let Err(error) = &row.outcome {
             let _ = writeln!(text, "  design {} on {}: {error}", row.design_index, row.cycle);
         }
     }
+    if failed > SHOWN_FAILURES {
+        let _ = writeln!(text, "  and {} more (each row's error column says why)", failed - SHOWN_FAILURES);
+    }
     let _ = writeln!(text, "wrote {}", out.join("sweep.csv").display());
     Ok(text)
+}
+
+/// "1 cycle", "2 cycles".
+fn counted(count: usize, noun: &str) -> String {
+    if count == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{count} {noun}s")
+    }
 }

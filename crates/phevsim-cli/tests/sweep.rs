@@ -5,6 +5,27 @@ mod common;
 
 use common::phevsim;
 
+/// Regression: the summary said "1 cycles", and of more than five failures
+/// it listed five without saying that more had failed.
+#[test]
+fn the_summary_counts_in_words_and_says_how_many_failures_it_does_not_list() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let file = folder.path().join("bad.toml");
+    let masses = "[0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]";
+    std::fs::write(
+        &file,
+        format!("vehicle = \"pacifica-stock\"\ncycles = [\"udds\"]\n[grid]\n\"chassis.mass_kg\" = {masses}\n"),
+    )
+    .expect("writes");
+    let out = folder.path().join("out");
+    let output = phevsim(&["sweep", file.to_str().expect("utf-8"), "--out", out.to_str().expect("utf-8")]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(output.status.code(), Some(0), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("7 designs × 1 cycle = 7 runs"), "{stdout}");
+    assert_eq!(stdout.matches("chassis.mass_kg = ").count(), 5, "{stdout}");
+    assert!(stdout.contains("and 2 more"), "{stdout}");
+}
+
 #[test]
 fn a_sweep_writes_one_row_per_run_and_a_bad_design_fills_its_error_column() {
     let folder = tempfile::tempdir().expect("temp dir");
