@@ -153,7 +153,15 @@ def _cycle_from_bytes(name: str, time_s: bytes, speed_mps: bytes, grade: Optiona
 
 class Result:
     """One run: :attr:`summary` (unit-suffixed metrics) and :attr:`history`
-    (NumPy arrays by column name, ``time_s`` first), read on first use."""
+    (NumPy arrays by column name, ``time_s`` first), read on first use.
+
+    A backward run's row is timed at the start of its cycle interval:
+    speeds, torques and powers are held over the interval, while what
+    accrues or is stored (``fuel_used_kg``, ``distance_m``, the SOCs) is
+    at its end, so the last row holds the run's totals. A forward run's
+    row is the plant's state at its instant, beside the powertrain's
+    signals of the control tick that starts there (its fuel, SOCs and
+    work through the tick's end)."""
 
     __slots__ = ("_native", "_summary", "_history")
 
