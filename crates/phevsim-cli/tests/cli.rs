@@ -188,6 +188,14 @@ fn unknown_names_and_usage_errors_exit_2() {
         assert_eq!(output.status.code(), Some(2), "{step}");
         assert!(stderr(&output).contains(&format!("fixed_step_s = {step}")), "{step}: {}", stderr(&output));
     }
+    // Regression: a step past the 10 ms control period ran as 10 ms, silently.
+    let long = phevsim(&["drive", "pacifica-stock", "udds", "--mode", "forward", "--fixed-step-s", "0.5"]);
+    assert_eq!(long.status.code(), Some(2));
+    assert!(
+        stderr(&long).contains("fixed_step_s = 0.5: must be at most the vehicle's control period"),
+        "{}",
+        stderr(&long)
+    );
     let backward = phevsim(&["drive", "pacifica-stock", "udds", "--fixed-step-s", "0.01"]);
     assert_eq!(backward.status.code(), Some(2));
     assert!(stderr(&backward).contains("a backward run has no integrator"), "{}", stderr(&backward));

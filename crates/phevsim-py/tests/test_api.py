@@ -58,6 +58,8 @@ def test_cycles_from_names_files_and_arrays():
         phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, mode="forward", fixed_step_s=0.0)
     with pytest.raises(phevsim.InputError, match="a backward run has no integrator"):
         phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, fixed_step_s=0.01)
+    with pytest.raises(phevsim.InputError, match="fixed_step_s = 0.5: must be at most the vehicle's control period"):
+        phevsim.run(phevsim.Vehicle.builtin("pacifica-stock"), cycle, mode="forward", fixed_step_s=0.5)
 
 
 def test_a_run_gives_its_summary_history_and_frame():

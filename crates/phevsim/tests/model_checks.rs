@@ -227,3 +227,17 @@ fn regression_the_driver_holds_each_cycle_within_the_epa_trace_tolerance() {
     let highway = run(&load("thesis", "table-4.4-forward")).metrics;
     assert!(metric(&highway, "max_speed_error_mps") <= 1.0, "{highway:?}");
 }
+
+/// Regression: a scenario's fixed step past the control period ran as the
+/// period (the integrator stops at every control tick), silently.
+#[test]
+fn a_scenario_s_fixed_step_longer_than_the_control_period_is_refused_by_file_and_key() {
+    use phevsim::config::scenario::SolverSpec;
+    let mut scenario = load("checks", "stop-and-hold");
+    scenario.spec.solver = SolverSpec::RungeKutta4 { step_s: 0.05, max_steps: 1_000_000 };
+    let out = tempfile::tempdir().expect("temp dir");
+    let error = run_scenario(&scenario, out.path()).expect_err("refused").to_string();
+    assert!(error.contains("stop-and-hold.toml: solver.step_s = 0.05: must be at most"), "{error}");
+    scenario.spec.solver = SolverSpec::RungeKutta4 { step_s: 0.01, max_steps: 1_000_000 };
+    run(&scenario);
+}

@@ -215,8 +215,9 @@ def run(
     ``control.hybrid.mode``: ``"ev"``, ``"blend"`` (the built-in hybrid's)
     or ``"charge-sustaining"``. ``fixed_step_s`` integrates a forward run by
     fixed-step classical Runge–Kutta at that step in seconds (``0.01``, the
-    control period, is the fast choice) instead of adaptive Dormand–Prince;
-    a backward run, which has no integrator, refuses it.
+    control period, is the fast choice, and the longest: the integrator
+    stops at every control tick) instead of adaptive Dormand–Prince; a
+    backward run, which has no integrator, refuses it.
     The GIL is released while it runs.
     """
     if strategy is not None:

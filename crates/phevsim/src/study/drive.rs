@@ -108,6 +108,9 @@ pub fn drive_with_fixed_step(
         }
         (None, _) => SolverSpec::default(),
     };
+    if let Some(step_s) = fixed_step_s {
+        super::common::check_fixed_step(top, "fixed_step_s", step_s, spec.control.control_period_s)?;
+    }
     let vehicle = Vehicle::from_spec(spec)?;
     let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();
     let mut metrics: Metrics = Vec::new();
@@ -292,6 +295,21 @@ mod tests {
 
     fn metric(outcome: &DriveOutcome, name: &str) -> f64 {
         outcome.metrics.iter().find(|(key, _)| key == name).map(|(_, value)| *value).expect("reported")
+    }
+
+    /// Regression: the integrator stops at every control tick, so a fixed
+    /// step past the period ran as the period (0.5 s gave 10 ms's fuel).
+    #[test]
+    fn a_fixed_step_longer_than_the_control_period_is_refused() {
+        let spec = VehicleSpec::builtin("pacifica-stock").expect("built-in").expect("valid");
+        let short = DriveCycle::new("short", vec![0.0, 2.0], vec![0.0, 1.0], None).expect("valid");
+        let forward = RunMode::Forward(crate::chassis::VehicleModel::Ers);
+        let period = spec.control.control_period_s;
+        let error = drive_with_fixed_step(&spec, &short, forward, Some(2.0 * period), None).unwrap_err().to_string();
+        assert!(error.starts_with("fixed_step_s = 0.02: must be at most the vehicle's control period"), "{error}");
+        for step in [period, 0.5 * period] {
+            assert!(drive_with_fixed_step(&spec, &short, forward, Some(step), None).is_ok(), "{step}");
+        }
     }
 
     #[test]

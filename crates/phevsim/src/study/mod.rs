@@ -49,7 +49,7 @@ pub use validation::{Tolerance, ValidationRow};
 
 use common::Outcome;
 
-use crate::config::scenario::{AnalysisSpec, Scenario};
+use crate::config::scenario::{AnalysisSpec, Scenario, SolverSpec};
 use crate::config::vehicle::{HybridMode, VehicleSpec};
 use crate::error::{Error, Result};
 use crate::results::{write_json, History, Metrics};
@@ -293,6 +293,11 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
             .with_values(values)
             .map_err(|error| Error::invalid("vehicle_values", &scenario.spec.experiment, error.to_string()))?
     };
+    if let SolverSpec::RungeKutta4 { step_s, .. } = scenario.spec.solver {
+        let section = crate::validate::Section::new("solver");
+        common::check_fixed_step(section, "step_s", step_s, vehicle.control.control_period_s)
+            .map_err(|error| error.in_file(&scenario.path))?;
+    }
     let (metrics, history, figures) = run_analysis(scenario, &vehicle, out_dir)?;
     check_produced(scenario, &declared_metrics(&scenario.spec.analysis), &metrics)?;
     if let (Some(history), true) = (&history, scenario.spec.outputs.time_series) {
