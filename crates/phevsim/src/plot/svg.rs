@@ -13,8 +13,8 @@ use crate::error::{Error, Result};
 
 const WIDTH_PX: u32 = 960;
 const PANEL_HEIGHT_PX: u32 = 300;
-/// Matplotlib's ten "tab10" colours: an engine map's nine BSFC levels and
-/// its full-load points each get their own (eight made two levels alike).
+/// Matplotlib's ten "tab10" colours: an engine map's nine BSFC levels each
+/// get their own (with eight, 250 and 1000 g/kWh were both blue).
 const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
@@ -403,8 +403,9 @@ mod tests {
         for (stroke, points) in &lines {
             assert!(points.windows(2).any(|pair| pair[0] != pair[1]), "a {stroke} polyline of one point: {points:?}");
         }
-        let rightmost = lines.iter().flat_map(|(_, points)| points).filter(|point| point.1 > 40.0).map(|p| p.0);
-        let axes_right = rightmost.fold(f64::NEG_INFINITY, f64::max);
+        // The axes' right edge: the end of the x axis, the rightmost black line.
+        let black = lines.iter().filter(|(stroke, _)| stroke == "#000000").flat_map(|(_, points)| points);
+        let axes_right = black.map(|point| point.0).fold(f64::NEG_INFINITY, f64::max);
         for label in levels.iter().map(|level| format!("r2 (m2) = {level}")).chain(["points".to_string()]) {
             let x = text_x(&svg, &label).unwrap_or_else(|| panic!("no legend entry {label}"));
             assert!(x > axes_right, "{label} at x = {x} px, on the axes (right edge {axes_right} px)");
