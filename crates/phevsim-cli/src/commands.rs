@@ -393,7 +393,7 @@ fn drive(
 ) -> Result<String> {
     let spec = VehicleSpec::resolve(vehicle)?;
     let spec = match hybrid_mode {
-        Some(hybrid_mode) => spec.with_hybrid_mode(hybrid_mode),
+        Some(hybrid_mode) => spec.in_hybrid_mode(hybrid_mode)?,
         None => spec,
     };
     let drive_cycle = cycle::resolve(cycle_name)?;

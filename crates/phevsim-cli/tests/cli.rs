@@ -188,6 +188,11 @@ fn unknown_names_and_usage_errors_exit_2() {
         assert_eq!(output.status.code(), Some(2), "{step}");
         assert!(stderr(&output).contains(&format!("fixed_step_s = {step}")), "{step}: {}", stderr(&output));
     }
+    // Regression: a hybrid mode asked of a car without hybrid controls was ignored.
+    let mode = phevsim(&["drive", "pacifica-stock", "udds", "--hybrid-mode", "ev"]);
+    assert_eq!(mode.status.code(), Some(2));
+    let expected = "hybrid_mode = \"ev\": vehicle pacifica-stock has no [control.hybrid]";
+    assert!(stderr(&mode).contains(expected), "{}", stderr(&mode));
     // Regression: a step past the 10 ms control period ran as 10 ms, silently.
     let long = phevsim(&["drive", "pacifica-stock", "udds", "--mode", "forward", "--fixed-step-s", "0.5"]);
     assert_eq!(long.status.code(), Some(2));

@@ -96,11 +96,7 @@ impl Sweep {
         }
         .map_err(|error| keyed("vehicle", &file.vehicle, error))?;
         if let Some(mode) = file.hybrid_mode {
-            if vehicle.control.hybrid.is_none() {
-                let rule = format!("vehicle {} has no [control.hybrid]", vehicle.name);
-                return Err(Error::invalid("hybrid_mode", mode.name(), rule).in_file(path));
-            }
-            vehicle = vehicle.with_hybrid_mode(mode);
+            vehicle = vehicle.in_hybrid_mode(mode).map_err(|error| error.in_file(path))?;
         }
         if file.cycles.is_empty() {
             return Err(Error::invalid("cycles", "[]", "needs at least one cycle").in_file(path));

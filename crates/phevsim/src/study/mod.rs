@@ -268,14 +268,7 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
     check_references(scenario)?;
     let vehicle = scenario.vehicle()?;
     let vehicle = match scenario.spec.hybrid_mode {
-        Some(mode) if vehicle.control.hybrid.is_none() => {
-            return Err(Error::invalid(
-                "hybrid_mode",
-                format!("\"{}\"", mode.name()),
-                format!("vehicle {} has no [control.hybrid] to run in a mode", vehicle.name),
-            ))
-        }
-        Some(mode) => vehicle.with_hybrid_mode(mode),
+        Some(mode) => vehicle.in_hybrid_mode(mode)?,
         None => vehicle,
     };
     let vehicle = if scenario.spec.vehicle_values.is_empty() {

@@ -221,8 +221,6 @@ impl VehicleSpec {
         Ok(())
     }
 
-    /// The fuel's density, kg/L (isooctane's for a vehicle without an engine,
-    /// which burns none).
     /// This spec with its hybrid supervisor in `mode` (unchanged without
     /// one): the analyses that define a mode, such as EV driving, use it.
     pub fn with_hybrid_mode(&self, mode: HybridMode) -> Self {
@@ -233,6 +231,18 @@ impl VehicleSpec {
         spec
     }
 
+    /// This spec in the `mode` a user asked for (`hybrid_mode`), refused
+    /// for a vehicle without a hybrid supervisor rather than ignored.
+    pub fn in_hybrid_mode(&self, mode: HybridMode) -> crate::error::Result<Self> {
+        if self.control.hybrid.is_none() {
+            let rule = format!("vehicle {} has no [control.hybrid] to run in a mode", self.name);
+            return Err(crate::error::Error::invalid("hybrid_mode", format!("\"{}\"", mode.name()), rule));
+        }
+        Ok(self.with_hybrid_mode(mode))
+    }
+
+    /// The fuel's density, kg/L (isooctane's for a vehicle without an engine,
+    /// which burns none).
     pub fn fuel_density_kg_per_l(&self) -> f64 {
         self.engine.as_ref().map_or(crate::units::ISOOCTANE_DENSITY_KG_PER_L, |engine| engine.fuel_density_kg_per_l)
     }
