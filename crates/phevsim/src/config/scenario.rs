@@ -595,6 +595,21 @@ impl ScenarioSpec {
     }
 }
 
+/// Refuses a fixed step (`key` in `section`) longer than the vehicle's
+/// control period: the integrator stops at every control tick, so such a
+/// step was silently the period (RK4 at 0.5 s gave 0.01 s's results).
+pub(crate) fn check_fixed_step(section: Section<'_>, key: &str, step_s: f64, control_period_s: f64) -> Result<()> {
+    // A step that rounds to the period (0.01 against 0.01) is the period.
+    if step_s > control_period_s * (1.0 + 1e-9) {
+        let rule = format!(
+            "must be at most the vehicle's control period (control.control_period_s = {} s): the integrator stops at every control tick",
+            crate::validate::number(control_period_s)
+        );
+        return Err(section.fail(key, crate::validate::number(step_s), &rule));
+    }
+    Ok(())
+}
+
 /// `[analysis.ftp_cold_start]`: a bag within an hour, a cold bag burning at
 /// least what the hot one does and at most three times as much.
 fn validate_cold_start(spec: Option<&FtpColdStartSpec>) -> Result<()> {

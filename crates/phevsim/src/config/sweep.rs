@@ -6,6 +6,8 @@
 //! cycles = ["udds", "us06"]            # built-in names or paths relative to this file
 //! mode = "backward"                    # or "forward" (on `model`, default "ers")
 //! hybrid_mode = "blend"                # optional: the hybrid's mode for every run
+//! fixed_step_s = 0.01                  # optional, forward only: RK4 at this step, s,
+//!                                      # at most the control period (else adaptive DP45)
 //!
 //! [grid]                               # the Cartesian product, keys in name order
 //! "battery.capacity_ah" = [30.0, 35.0, 40.0]
@@ -55,6 +57,8 @@ struct SweepFile {
     #[serde(default)]
     hybrid_mode: Option<HybridMode>,
     #[serde(default)]
+    fixed_step_s: Option<f64>,
+    #[serde(default)]
     grid: toml::Table,
     #[serde(default)]
     designs: Vec<toml::Table>,
@@ -73,6 +77,8 @@ pub struct Sweep {
     pub cycles: Vec<DriveCycle>,
     pub mode: SweepMode,
     pub model: ModelSpec,
+    /// A forward sweep's fixed RK4 step, s (adaptive Dormand–Prince without).
+    pub fixed_step_s: Option<f64>,
     /// The swept key paths (the CSV's columns): a grid's in name order, a
     /// list's in the order first named.
     pub keys: Vec<String>,
@@ -123,7 +129,29 @@ impl Sweep {
                 return Err(Error::invalid("designs", "present", "give [grid] or [[designs]], not both").in_file(path))
             }
         };
-        Ok(Sweep { path: path.to_path_buf(), vehicle, cycles, mode: file.mode, model: file.model, keys, designs })
+        if let Some(step_s) = file.fixed_step_s {
+            if file.mode == SweepMode::Backward {
+                let rule = "applies to forward sweeps: a backward run has no integrator";
+                return Err(Error::invalid("fixed_step_s", crate::validate::number(step_s), rule).in_file(path));
+            }
+            // Checked against the vehicle here, once, rather than in every row.
+            let top = crate::validate::Section::new("");
+            top.within("fixed_step_s", step_s, 1e-6, 1.0)
+                .and_then(|()| {
+                    super::scenario::check_fixed_step(top, "fixed_step_s", step_s, vehicle.control.control_period_s)
+                })
+                .map_err(|error| error.in_file(path))?;
+        }
+        Ok(Sweep {
+            path: path.to_path_buf(),
+            vehicle,
+            cycles,
+            mode: file.mode,
+            model: file.model,
+            fixed_step_s: file.fixed_step_s,
+            keys,
+            designs,
+        })
     }
 }
 

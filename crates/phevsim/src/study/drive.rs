@@ -109,7 +109,7 @@ pub fn drive_with_fixed_step(
         (None, _) => SolverSpec::default(),
     };
     if let Some(step_s) = fixed_step_s {
-        super::common::check_fixed_step(top, "fixed_step_s", step_s, spec.control.control_period_s)?;
+        crate::config::scenario::check_fixed_step(top, "fixed_step_s", step_s, spec.control.control_period_s)?;
     }
     let vehicle = Vehicle::from_spec(spec)?;
     let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();

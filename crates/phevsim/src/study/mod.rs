@@ -288,7 +288,7 @@ pub fn run_scenario(scenario: &Scenario, out_dir: &Path) -> Result<RunOutcome> {
     };
     if let SolverSpec::RungeKutta4 { step_s, .. } = scenario.spec.solver {
         let section = crate::validate::Section::new("solver");
-        common::check_fixed_step(section, "step_s", step_s, vehicle.control.control_period_s)
+        crate::config::scenario::check_fixed_step(section, "step_s", step_s, vehicle.control.control_period_s)
             .map_err(|error| error.in_file(&scenario.path))?;
     }
     let (metrics, history, figures) = run_analysis(scenario, &vehicle, out_dir)?;

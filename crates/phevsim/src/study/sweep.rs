@@ -10,7 +10,7 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::drive::{drive, RunMode};
+use super::drive::{drive_with_fixed_step, RunMode};
 use crate::config::sweep::{Design, Sweep, SweepMode};
 use crate::error::{Error, Result};
 use crate::results::{write_atomic, Metrics};
@@ -41,7 +41,7 @@ pub fn run_sweep(sweep: &Sweep, threads: Option<usize>, done: &(dyn Fn() + Sync)
         let outcome = sweep
             .vehicle
             .with_values(design.iter().map(|(key, value)| (key.as_str(), value.clone())))
-            .and_then(|spec| drive(&spec, cycle, mode, None))
+            .and_then(|spec| drive_with_fixed_step(&spec, cycle, mode, sweep.fixed_step_s, None))
             .map(|outcome| outcome.metrics)
             .map_err(|error| error.to_string());
         done();
@@ -168,5 +168,35 @@ mod tests {
         assert_eq!(records.len(), 12);
         let bad = records.iter().filter(|record| !record[header.len() - 1].is_empty()).count();
         assert_eq!(bad, 4);
+    }
+
+    /// A forward sweep can take the fixed RK4 step `drive --fixed-step-s`
+    /// takes, its rows the same runs to the bit; a backward sweep, or a step
+    /// past the control period, is refused on load.
+    #[test]
+    fn a_forward_sweep_runs_at_its_fixed_step_and_a_step_it_cannot_take_is_refused() {
+        let short = "[grid]\n\"chassis.mass_kg\" = [2299.0]\n";
+        let file = |head: &str| format!("vehicle = \"pacifica-stock\"\ncycles = [\"udds\"]\n{head}{short}");
+        let fixed = sweep(&file("mode = \"forward\"\nfixed_step_s = 0.01\n"));
+        assert_eq!(fixed.fixed_step_s, Some(0.01));
+        let rows = run_sweep(&fixed, Some(1), &|| {}).expect("runs");
+        let spec = fixed.vehicle.with_values([("chassis.mass_kg", serde_json::json!(2299.0))]).expect("valid");
+        let forward = RunMode::Forward(crate::chassis::VehicleModel::Ers);
+        let alone = drive_with_fixed_step(&spec, &fixed.cycles[0], forward, Some(0.01), None).expect("runs");
+        assert_eq!(rows[0].outcome.as_ref().expect("runs"), &alone.metrics);
+        let folder = tempfile::tempdir().expect("temp dir");
+        for (head, message) in [
+            ("fixed_step_s = 0.01\n", "fixed_step_s = 0.01: applies to forward sweeps"),
+            (
+                "mode = \"forward\"\nfixed_step_s = 0.05\n",
+                "fixed_step_s = 0.05: must be at most the vehicle's control period",
+            ),
+            ("mode = \"forward\"\nfixed_step_s = 0.0\n", "fixed_step_s = 0: must be within"),
+        ] {
+            let path = folder.path().join("bad.toml");
+            std::fs::write(&path, file(head)).expect("writes");
+            let error = Sweep::load(&path).expect_err("refused").to_string();
+            assert!(error.contains("bad.toml: ") && error.contains(message), "{error}");
+        }
     }
 }
