@@ -177,3 +177,15 @@ def test_a_dask_sweep_equals_the_serial_one_and_records_a_bad_design():
     assert len(good) == 2 * (len(grid) - 1) and (good["fuel_used_kg"] >= 0.0).all()
     # Blend mode: US06's hard accelerations start the engine in every design.
     assert (good[good["cycle"] == "us06"]["fuel_used_kg"] > 0.0).all()
+
+
+def test_a_forward_sweep_takes_a_fixed_step_and_its_rows_are_the_runs():
+    vehicle = phevsim.Vehicle.builtin("pacifica-stock")
+    launch = phevsim.Cycle.from_arrays([0.0, 10.0, 30.0, 40.0], [0.0, 10.0, 10.0, 0.0], name="launch")
+    grid = {"chassis.mass_kg": [2100.0, 2300.0]}
+    frame = phevsim.sweep(vehicle, grid, launch, mode="forward", fixed_step_s=0.01, threads=2)
+    for mass, fuel in zip(frame["chassis.mass_kg"], frame["fuel_used_kg"]):
+        alone = phevsim.run(vehicle.with_values({"chassis.mass_kg": mass}), launch, mode="forward", fixed_step_s=0.01)
+        assert fuel == alone.summary["fuel_used_kg"]
+    refused = phevsim.sweep(vehicle, grid, launch, mode="forward", fixed_step_s=0.5, threads=1)
+    assert refused["error"].str.contains("fixed_step_s = 0.5: must be at most").all()

@@ -64,6 +64,7 @@ def sweep(
     client: Any = None,
     mode: str = "backward",
     model: str = "ers",
+    fixed_step_s: Optional[float] = None,
     batch_size: int = 64,
     threads: Optional[int] = None,
 ) -> Any: ...

@@ -25,18 +25,19 @@ def _designs(grid: Union[Mapping[str, Sequence[Any]], Sequence[Mapping[str, Any]
     return [dict(design) for design in grid]
 
 
-def _run_one(vehicle, design: Design, cycle, mode: str, model: str) -> Dict[str, Any]:
+def _run_one(vehicle, design: Design, cycle, how: Tuple[str, str, Optional[float]]) -> Dict[str, Any]:
     from . import run
 
+    mode, model, fixed_step_s = how
     try:
-        summary = run(vehicle.with_values(design), cycle, mode=mode, model=model).summary
+        summary = run(vehicle.with_values(design), cycle, mode=mode, model=model, fixed_step_s=fixed_step_s).summary
         return {**summary, "error": None}
     except Exception as error:  # a bad design fills its row's error column
         return {"error": f"{type(error).__name__}: {error}"}
 
 
-def _run_batch(vehicle, cycles: Dict[str, Any], batch: List[Tuple[int, Design, str]], mode: str, model: str):
-    return [(index, _run_one(vehicle, design, cycles[name], mode, model)) for index, design, name in batch]
+def _run_batch(vehicle, cycles: Dict[str, Any], batch: List[Tuple[int, Design, str]], how):
+    return [(index, _run_one(vehicle, design, cycles[name], how)) for index, design, name in batch]
 
 
 def sweep(
@@ -47,6 +48,7 @@ def sweep(
     client=None,
     mode: str = "backward",
     model: str = "ers",
+    fixed_step_s: Optional[float] = None,
     batch_size: int = DEFAULT_BATCH_SIZE,
     threads: Optional[int] = None,
 ):
@@ -59,7 +61,8 @@ def sweep(
     product) or a list of designs. With a ``dask.distributed.Client`` the
     runs go to its workers in batches of ``batch_size``; without one they
     run here on ``threads`` threads (default: one per CPU). The rows and
-    their values are the same either way, in the same order.
+    their values are the same either way, in the same order. ``mode``,
+    ``model`` and ``fixed_step_s`` are :func:`phevsim.run`'s, for every run.
     """
     import pandas
 
@@ -75,9 +78,10 @@ def sweep(
     tasks = [(index, design, cycle.name) for index, design in enumerate(designs) for cycle in cycles]
     if batch_size < 1:
         raise ValueError(f"batch_size = {batch_size}: must be >= 1")
+    how = (mode, model, fixed_step_s)
     if client is None:
         with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
-            results = list(pool.map(lambda task: _run_one(vehicle, task[1], by_name[task[2]], mode, model), tasks))
+            results = list(pool.map(lambda task: _run_one(vehicle, task[1], by_name[task[2]], how), tasks))
     else:
         batches = [tasks[start : start + batch_size] for start in range(0, len(tasks), batch_size)]
         # The vehicle and the cycles go to every worker once, not with each batch.
@@ -87,7 +91,7 @@ def sweep(
         cycles_future = client.scatter(by_name, broadcast=True, hash=False)
         futures = client.map(
             _run_batch, [vehicle_future] * len(batches), [cycles_future] * len(batches), batches,
-            [mode] * len(batches), [model] * len(batches), pure=False,
+            [how] * len(batches), pure=False,
         )
         results = [None] * len(tasks)
         for number, batch_results in enumerate(client.gather(futures)):
