@@ -363,17 +363,22 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn contour_map_draws_levels_and_points() {
+    /// The SVG of a map of r² = x² + y² on [-1, 1]², `cells` a side.
+    fn bowl_map(cells: i32, levels: &[f64], points: &[(f64, f64)]) -> String {
         let directory = tempfile::tempdir().unwrap();
-        let x: Vec<f64> = (0..21).map(|i| f64::from(i) / 10.0 - 1.0).collect();
+        let x: Vec<f64> = (0..=cells).map(|i| f64::from(2 * i) / f64::from(cells) - 1.0).collect();
         let y = x.clone();
         let z: Vec<Vec<f64>> = x.iter().map(|a| y.iter().map(|b| a * a + b * b).collect()).collect();
         let path = directory.path().join("map.svg");
         let labels =
             MapLabels { title: "Bowl", x_label: "x (m)", y_label: "y (m)", z_label: "r2 (m2)", points_label: "points" };
-        contour_map(&path, &labels, &Grid { x: &x, y: &y, z: &z }, &[0.25, 0.5], &[(0.0, 0.0), (0.5, 0.5)]).unwrap();
-        let svg = std::fs::read_to_string(&path).unwrap();
+        contour_map(&path, &labels, &Grid { x: &x, y: &y, z: &z }, levels, points).unwrap();
+        std::fs::read_to_string(&path).unwrap()
+    }
+
+    #[test]
+    fn contour_map_draws_levels_and_points() {
+        let svg = bowl_map(20, &[0.25, 0.5], &[(0.0, 0.0), (0.5, 0.5)]);
         assert!(svg.contains("r2 (m2) = 0.25"));
         assert!(svg.contains("<circle"));
     }
@@ -384,16 +389,8 @@ mod tests {
     /// polylines (a warning each from resvg).
     #[test]
     fn a_map_s_levels_each_have_a_colour_and_its_legend_stands_beside_the_axes() {
-        let directory = tempfile::tempdir().unwrap();
-        let x: Vec<f64> = (0..41).map(|i| f64::from(i) / 20.0 - 1.0).collect();
-        let y = x.clone();
-        let z: Vec<Vec<f64>> = x.iter().map(|a| y.iter().map(|b| a * a + b * b).collect()).collect();
         let levels: Vec<f64> = (1..=9).map(|i| f64::from(i) * 0.18).collect();
-        let path = directory.path().join("map.svg");
-        let labels =
-            MapLabels { title: "Bowl", x_label: "x (m)", y_label: "y (m)", z_label: "r2 (m2)", points_label: "points" };
-        contour_map(&path, &labels, &Grid { x: &x, y: &y, z: &z }, &levels, &[(0.0, 0.0)]).unwrap();
-        let svg = std::fs::read_to_string(&path).unwrap();
+        let svg = bowl_map(40, &levels, &[(0.0, 0.0)]);
         let lines = polylines(&svg);
         let mut colours: Vec<&str> =
             lines.iter().map(|(stroke, _)| stroke.as_str()).filter(|stroke| *stroke != "#000000").collect();
