@@ -61,9 +61,23 @@ pub fn write_json<T: Serialize + ?Sized>(path: &Path, value: &T) -> Result<()> {
     })
 }
 
+/// Refuses an output folder below a file, naming the file (creating the
+/// folder said only "cannot create: File exists" of its parent).
+fn no_file_above(directory: &Path) -> Result<()> {
+    match directory.ancestors().skip(1).find(|ancestor| ancestor.exists()) {
+        Some(file) if !file.is_dir() => Err(Error::io(
+            directory,
+            "cannot use as output directory",
+            std::io::Error::other(format!("{} is a file, not a folder", file.display())),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Creates `directory` if needed. An existing non-empty directory is
 /// refused unless `force` is set.
 pub fn prepare_output_dir(directory: &Path, force: bool) -> Result<()> {
+    no_file_above(directory)?;
     if directory.exists() {
         if !directory.is_dir() {
             return Err(Error::io(
@@ -109,6 +123,7 @@ impl StagedOutput {
             .ok_or_else(|| refuse("an output folder needs a name of its own"))?
             .to_string_lossy()
             .into_owned();
+        no_file_above(directory)?;
         let parent = directory.parent().filter(|parent| !parent.as_os_str().is_empty()).unwrap_or(Path::new("."));
         fs::create_dir_all(parent).map_err(|source| Error::io(parent, "cannot create", source))?;
         if directory.exists() {
@@ -296,5 +311,19 @@ mod tests {
             entries(parent.path())
         );
         assert!(StagedOutput::begin(Path::new("."), true).is_err());
+    }
+
+    /// Regression: an output folder below a file was refused as the file's
+    /// "cannot create: File exists", naming neither the folder nor why.
+    #[test]
+    fn an_output_folder_below_a_file_is_refused_by_name() {
+        let parent = tempfile::tempdir().unwrap();
+        let file = parent.path().join("notes.txt");
+        fs::write(&file, "x").unwrap();
+        let out = file.join("run").join("deeper");
+        let error = StagedOutput::begin(&out, false).unwrap_err().to_string();
+        let expected =
+            format!("{}: cannot use as output directory: {} is a file, not a folder", out.display(), file.display());
+        assert_eq!(error, expected);
     }
 }
