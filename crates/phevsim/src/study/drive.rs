@@ -214,19 +214,12 @@ pub fn write_drive_outputs(outcome: &DriveOutcome, out_dir: &Path) -> Result<Vec
             let speed = run.records.series(|row| units::kmph_from_mps(row.speed_mps));
             let fuel_g = run.records.series(|row| row.fuel_used_kg * 1000.0);
             let soc = run.records.series(|row| row.battery_soc);
+            let uc_soc = run.records.series(|row| row.ultracapacitor_soc);
             let mut panels =
                 vec![Panel { y_label: "speed (km/h)", series: vec![Series { label: "cycle", x: time, y: &speed }] }];
-            if run.electrical.is_some() {
-                panels.push(Panel {
-                    y_label: "battery SOC (-)",
-                    series: vec![Series { label: "battery", x: time, y: &soc }],
-                });
-            } else {
-                panels.push(Panel {
-                    y_label: "fuel used (g)",
-                    series: vec![Series { label: "fuel", x: time, y: &fuel_g }],
-                });
-            }
+            let sources =
+                EnergySeries { time_s: time, battery_soc: &soc, ultracapacitor_soc: &uc_soc, fuel_g: &fuel_g };
+            panels.extend(energy_panels(&sources, run.electrical.as_ref()));
             let title = format!("{} on {name}, backward run", outcome.vehicle);
             draw(&out_dir.join("drive.svg"), &title, &panels)?
         }
@@ -250,20 +243,13 @@ pub fn write_drive_outputs(outcome: &DriveOutcome, out_dir: &Path) -> Result<Vec
                     Series { label: "vehicle", x: time, y: &speed },
                 ],
             }];
-            if run.electrical.is_some() {
-                panels.push(Panel {
-                    y_label: "state of charge (-)",
-                    series: vec![
-                        Series { label: "battery", x: powertrain_time, y: &soc },
-                        Series { label: "ultracapacitor, V/V_max", x: powertrain_time, y: &uc_soc },
-                    ],
-                });
-            } else {
-                panels.push(Panel {
-                    y_label: "fuel used (g)",
-                    series: vec![Series { label: "fuel", x: powertrain_time, y: &fuel_g }],
-                });
-            }
+            let sources = EnergySeries {
+                time_s: powertrain_time,
+                battery_soc: &soc,
+                ultracapacitor_soc: &uc_soc,
+                fuel_g: &fuel_g,
+            };
+            panels.extend(energy_panels(&sources, run.electrical.as_ref()));
             let title = format!("{} on {name}, forward run", outcome.vehicle);
             draw(&out_dir.join("drive.svg"), &title, &panels)?
         }
@@ -287,6 +273,36 @@ fn draw(path: &Path, title: &str, panels: &[Panel<'_>]) -> Result<bool> {
         let _ = (path, title, panels);
         Ok(false)
     }
+}
+
+/// A drive's stored and burnt energy over time, for its figure.
+struct EnergySeries<'a> {
+    time_s: &'a [f64],
+    battery_soc: &'a [f64],
+    ultracapacitor_soc: &'a [f64],
+    fuel_g: &'a [f64],
+}
+
+/// The drive figure's panels below the speed, the same for both runs: the
+/// SOCs where there is a bus (the ultracapacitor's where it has one), the
+/// fuel where any was burnt or there is no bus. The backward figure showed
+/// the battery alone, so a hybrid's fuel and ultracapacitor were missing.
+fn energy_panels<'a>(series: &EnergySeries<'a>, electrical: Option<&ElectricalRun>) -> Vec<Panel<'a>> {
+    let mut panels = Vec::new();
+    if let Some(electrical) = electrical {
+        let mut socs = vec![Series { label: "battery", x: series.time_s, y: series.battery_soc }];
+        if electrical.start.ultracapacitor.is_some() {
+            socs.push(Series { label: "ultracapacitor, V/V_max", x: series.time_s, y: series.ultracapacitor_soc });
+        }
+        panels.push(Panel { y_label: "state of charge (-)", series: socs });
+    }
+    if electrical.is_none() || series.fuel_g.iter().any(|fuel| *fuel > 0.0) {
+        panels.push(Panel {
+            y_label: "fuel used (g)",
+            series: vec![Series { label: "fuel", x: series.time_s, y: series.fuel_g }],
+        });
+    }
+    panels
 }
 
 #[cfg(test)]
@@ -330,6 +346,32 @@ mod tests {
         for file in files {
             assert!(out.path().join(&file).is_file(), "{file}");
         }
+    }
+
+    /// Regression: the backward drive figure showed a hybrid's battery
+    /// alone, without its ultracapacitor or the fuel it burnt (US06 in
+    /// blend mode: 0.7 kg); the forward figure had no fuel either.
+    #[cfg(feature = "plots")]
+    #[test]
+    fn the_drive_figure_shows_each_store_and_the_fuel_a_vehicle_has() {
+        let us06 = crate::cycle::builtin("us06").expect("built-in").expect("valid");
+        let short = DriveCycle::new("short", vec![0.0, 5.0, 10.0], vec![0.0, 5.0, 0.0], None).expect("valid");
+        let forward = RunMode::Forward(crate::chassis::VehicleModel::Ers);
+        let figure = |name: &str, cycle: &DriveCycle, mode: RunMode| {
+            let spec = VehicleSpec::builtin(name).expect("built-in").expect("valid");
+            let outcome = drive(&spec, cycle, mode, None).expect("runs");
+            let out = tempfile::tempdir().expect("temporary folder");
+            write_drive_outputs(&outcome, out.path()).expect("writes");
+            std::fs::read_to_string(out.path().join("drive.svg")).expect("a figure")
+        };
+        let blend = figure("pacifica-phev", &us06, RunMode::Backward);
+        for label in ["state of charge (-)", "ultracapacitor, V/V_max", "fuel used (g)"] {
+            assert!(blend.contains(label), "no {label}");
+        }
+        let stock = figure("pacifica-stock", &short, forward);
+        assert!(stock.contains("fuel used (g)") && !stock.contains("state of charge"));
+        let electric = figure("pacifica-phev", &short, RunMode::Backward);
+        assert!(electric.contains("ultracapacitor, V/V_max") && !electric.contains("fuel used"), "no fuel burnt");
     }
 
     #[test]
