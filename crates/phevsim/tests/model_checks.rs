@@ -241,3 +241,18 @@ fn a_scenario_s_fixed_step_longer_than_the_control_period_is_refused_by_file_and
     scenario.spec.solver = SolverSpec::RungeKutta4 { step_s: 0.01, max_steps: 1_000_000 };
     run(&scenario);
 }
+
+/// D73: a metric of an event that did not happen is NaN in the outcome and
+/// null in summary.json. Over UDDS in EV mode the ultracapacitor never
+/// reaches its floor (Table 7.1's run).
+#[test]
+fn an_event_that_did_not_happen_is_nan_and_null_in_the_summary() {
+    let scenario = load("thesis", "table-7.1-udds");
+    let out = tempfile::tempdir().expect("temp dir");
+    let outcome = run_scenario(&scenario, out.path()).expect("runs");
+    let empty = metric(&outcome.metrics, "ultracapacitor_first_empty_time_s");
+    assert!(empty.is_nan(), "{empty}");
+    assert!(metric(&outcome.metrics, "min_ultracapacitor_soc") > 0.6, "above the floor throughout");
+    let text = std::fs::read_to_string(out.path().join("summary.json")).expect("a summary");
+    assert!(text.contains("\"ultracapacitor_first_empty_time_s\": null"), "{text}");
+}
