@@ -321,9 +321,9 @@ mod tests {
         let file = parent.path().join("notes.txt");
         fs::write(&file, "x").unwrap();
         let out = file.join("run").join("deeper");
-        let error = StagedOutput::begin(&out, false).unwrap_err().to_string();
         let expected =
             format!("{}: cannot use as output directory: {} is a file, not a folder", out.display(), file.display());
-        assert_eq!(error, expected);
+        assert_eq!(StagedOutput::begin(&out, false).unwrap_err().to_string(), expected);
+        assert_eq!(prepare_output_dir(&out, true).unwrap_err().to_string(), expected);
     }
 }
