@@ -586,7 +586,9 @@ impl ScenarioSpec {
                 solver.within("absolute_tolerance", absolute_tolerance, 1e-16, 1.0)?;
                 solver.within("max_step_s", max_step_s, 1e-6, 10.0)?;
             }
-            SolverSpec::RungeKutta4 { step_s, .. } => solver.within("step_s", step_s, 1e-6, 1.0)?,
+            SolverSpec::RungeKutta4 { step_s, .. } => {
+                solver.within("step_s", step_s, FIXED_STEP_RANGE_S.0, FIXED_STEP_RANGE_S.1)?;
+            }
         }
         if self.solver.max_steps() == 0 {
             return Err(solver.fail("max_steps", 0, "must be >= 1"));
@@ -595,10 +597,15 @@ impl ScenarioSpec {
     }
 }
 
-/// Refuses a fixed step (`key` in `section`) longer than the vehicle's
-/// control period: the integrator stops at every control tick, so such a
-/// step was silently the period (RK4 at 0.5 s gave 0.01 s's results).
+/// The fixed steps RK4 takes, s, before the vehicle is known.
+const FIXED_STEP_RANGE_S: (f64, f64) = (1e-6, 1.0);
+
+/// Checks a fixed step (`key` in `section`): within
+/// [`FIXED_STEP_RANGE_S`] and no longer than the vehicle's control period.
+/// The integrator stops at every control tick, so a longer step was
+/// silently the period (RK4 at 0.5 s gave 0.01 s's results).
 pub(crate) fn check_fixed_step(section: Section<'_>, key: &str, step_s: f64, control_period_s: f64) -> Result<()> {
+    section.within(key, step_s, FIXED_STEP_RANGE_S.0, FIXED_STEP_RANGE_S.1)?;
     // A step that rounds to the period (0.01 against 0.01) is the period.
     if step_s > control_period_s * (1.0 + 1e-9) {
         let rule = format!(

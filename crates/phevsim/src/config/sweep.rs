@@ -134,12 +134,10 @@ impl Sweep {
                 let rule = "applies to forward sweeps: a backward run has no integrator";
                 return Err(Error::invalid("fixed_step_s", crate::validate::number(step_s), rule).in_file(path));
             }
-            // Checked against the vehicle here, once, rather than in every row.
+            // Refused here against the vehicle as given, not in every row; a
+            // design that changes the control period is checked in its row.
             let top = crate::validate::Section::new("");
-            top.within("fixed_step_s", step_s, 1e-6, 1.0)
-                .and_then(|()| {
-                    super::scenario::check_fixed_step(top, "fixed_step_s", step_s, vehicle.control.control_period_s)
-                })
+            super::scenario::check_fixed_step(top, "fixed_step_s", step_s, vehicle.control.control_period_s)
                 .map_err(|error| error.in_file(path))?;
         }
         Ok(Sweep {

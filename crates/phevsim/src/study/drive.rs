@@ -103,14 +103,11 @@ pub fn drive_with_fixed_step(
             return Err(top.fail("fixed_step_s", step_s, "applies to forward runs: a backward run has no integrator"));
         }
         (Some(step_s), RunMode::Forward(_)) => {
-            top.within("fixed_step_s", step_s, 1e-6, 1.0)?;
+            crate::config::scenario::check_fixed_step(top, "fixed_step_s", step_s, spec.control.control_period_s)?;
             SolverSpec::RungeKutta4 { step_s, max_steps: crate::solver::DEFAULT_MAX_STEPS }
         }
         (None, _) => SolverSpec::default(),
     };
-    if let Some(step_s) = fixed_step_s {
-        crate::config::scenario::check_fixed_step(top, "fixed_step_s", step_s, spec.control.control_period_s)?;
-    }
     let vehicle = Vehicle::from_spec(spec)?;
     let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();
     let mut metrics: Metrics = Vec::new();
