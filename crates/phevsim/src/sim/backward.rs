@@ -219,31 +219,46 @@ fn for_each_wheel_demand(
 }
 
 /// Calls `each` with the [`WheelDemand`]s of each block of at most
-/// [`DEMAND_BLOCK`] intervals, in time order. None of a demand depends on
-/// the powertrain's state, so a block's demands are worked out in a pass
-/// of their own before `each` runs the stateful loop over them: out of
-/// that loop, the slip's exponential and the divisions of one interval
-/// overlap the next's, and a stock car's run is some 19 % faster, bit for
-/// bit the same (docs/PERFORMANCE.md). The block is on the stack: a run's
-/// extra heap would be one more chance for the allocator to hand memory
-/// back to the system and fault it in again, run after run.
+/// [`DEMAND_BLOCK`] intervals, in time order (see [`for_each_block`]).
 fn for_each_demand_block(
     vehicle: &Vehicle,
     wheels: &DrivenWheels,
     radius_m: f64,
     drive_cycle: &DriveCycle,
     slipping_force_n: impl Fn(f64) -> f64,
-    mut each: impl FnMut(&[WheelDemand]),
+    each: impl FnMut(&[WheelDemand]),
+) {
+    let demand = |interval: Interval| {
+        let speed = interval.mean_speed_mps;
+        let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius_m } else { 0.0 };
+        let slip = vehicle.slip_ratio(wheels, slipping_force_n(wheel_nm), interval.acceleration_mps2);
+        WheelDemand { interval, wheel_nm, wheel_speed_mps: speed * (1.0 + slip) }
+    };
+    for_each_block(vehicle, drive_cycle, demand, each);
+}
+
+/// Calls `each` with the demands `demand` makes of each block of at most
+/// [`DEMAND_BLOCK`] of the cycle's intervals, in time order. None of a
+/// demand may depend on the powertrain's state, so a block's demands are
+/// worked out in a pass of their own before `each` runs the stateful loop
+/// over them: out of that loop, the slip's exponential and the divisions of
+/// one interval overlap the next's, and a stock car's run is some 19 %
+/// faster, the hybrid's some 10 %, bit for bit the same
+/// (docs/PERFORMANCE.md). The block is on the
+/// stack: a run's extra heap would be one more chance for the allocator to
+/// hand memory back to the system and fault it in again, run after run.
+pub(super) fn for_each_block<D: Copy + Default>(
+    vehicle: &Vehicle,
+    drive_cycle: &DriveCycle,
+    mut demand: impl FnMut(Interval) -> D,
+    mut each: impl FnMut(&[D]),
 ) {
     let mut intervals = cycle::intervals(drive_cycle, &vehicle.road_load);
-    let mut block = [WheelDemand::default(); DEMAND_BLOCK];
+    let mut block = [D::default(); DEMAND_BLOCK];
     loop {
         let mut count = 0;
         for (slot, interval) in block.iter_mut().zip(intervals.by_ref()) {
-            let speed = interval.mean_speed_mps;
-            let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius_m } else { 0.0 };
-            let slip = vehicle.slip_ratio(wheels, slipping_force_n(wheel_nm), interval.acceleration_mps2);
-            *slot = WheelDemand { interval, wheel_nm, wheel_speed_mps: speed * (1.0 + slip) };
+            *slot = demand(interval);
             count += 1;
         }
         if count > 0 {

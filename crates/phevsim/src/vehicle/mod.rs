@@ -75,6 +75,42 @@ impl DrivenWheels {
 /// slip of the Magic Formula's peak.
 const MAX_BACKWARD_SLIP: f64 = 0.15;
 
+/// The longitudinal slip stiffness C_κ of one corner of each axle, N (both
+/// corners of an axle carry the same load), 0 for an axle whose wheels do
+/// not drive: [`Vehicle::slip_stiffness`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SlipStiffness {
+    pub front_n: f64,
+    pub rear_n: f64,
+}
+
+impl SlipStiffness {
+    /// [`Vehicle::slip_ratio`] at these stiffnesses, bit for bit: each
+    /// driving corner's share of `force_n` over its stiffness, held to the
+    /// backward run's largest slip, weighted by the share.
+    #[inline]
+    pub fn slip_ratio(&self, wheels: &DrivenWheels, force_n: f64) -> f64 {
+        if force_n == 0.0 {
+            return 0.0;
+        }
+        let axle = |left: f64, right: f64, stiffness: f64| {
+            if left <= 0.0 && right <= 0.0 {
+                return 0.0;
+            }
+            let corner = |share: f64| {
+                if share > 0.0 {
+                    share * (share * force_n / stiffness).clamp(-MAX_BACKWARD_SLIP, MAX_BACKWARD_SLIP)
+                } else {
+                    0.0
+                }
+            };
+            corner(left) + corner(right)
+        };
+        let [front_left, front_right, rear_left, rear_right] = wheels.share;
+        axle(front_left, front_right, self.front_n) + axle(rear_left, rear_right, self.rear_n)
+    }
+}
+
 /// The closed set of powertrain layouts.
 // One per vehicle, built once: the variants' sizes cost nothing worth a box.
 #[allow(clippy::large_enum_variant)]
@@ -157,6 +193,15 @@ impl Vehicle {
         if force_n == 0.0 {
             return 0.0;
         }
+        self.slip_stiffness(wheels, acceleration_mps2).slip_ratio(wheels, force_n)
+    }
+
+    /// The longitudinal stiffness C_κ of each axle that `wheels` drive, at
+    /// its load at a steady acceleration `acceleration_mps2` (static plus
+    /// the transfer m·a·h/L, D33): what [`Self::slip_ratio`] divides by,
+    /// for a caller that works it out ahead of the force.
+    #[inline]
+    pub fn slip_stiffness(&self, wheels: &DrivenWheels, acceleration_mps2: f64) -> SlipStiffness {
         let chassis = &self.chassis;
         let wheelbase = chassis.cg_to_front_axle_m + chassis.cg_to_rear_axle_m;
         let weight = chassis.mass_kg * crate::units::GRAVITY_MPS2;
@@ -167,20 +212,13 @@ impl Vehicle {
         // for the axles that drive.
         let axle = |left: f64, right: f64, load_n: f64| {
             if left <= 0.0 && right <= 0.0 {
-                return 0.0;
+                0.0
+            } else {
+                self.tire.longitudinal_stiffness_n(load_n.max(1.0))
             }
-            let stiffness = self.tire.longitudinal_stiffness_n(load_n.max(1.0));
-            let corner = |share: f64| {
-                if share > 0.0 {
-                    share * (share * force_n / stiffness).clamp(-MAX_BACKWARD_SLIP, MAX_BACKWARD_SLIP)
-                } else {
-                    0.0
-                }
-            };
-            corner(left) + corner(right)
         };
         let [front_left, front_right, rear_left, rear_right] = wheels.share;
-        axle(front_left, front_right, front) + axle(rear_left, rear_right, rear)
+        SlipStiffness { front_n: axle(front_left, front_right, front), rear_n: axle(rear_left, rear_right, rear) }
     }
 
     /// This vehicle with a hybrid's supervisor in EV mode (itself

@@ -23,9 +23,11 @@ use super::{
 use crate::control::hybrid::{HybridObservation, HybridState};
 use crate::control::pps::PpsObservation;
 use crate::control::shift_logic::ShiftState;
-use crate::cycle::{self, DriveCycle};
+use crate::cycle::{DriveCycle, Interval};
 use crate::electric::{BusParams, BusState};
-use crate::vehicle::{motor_drive_force_n, motor_regenerate_force_n, EngineDrive, HybridControls, MotorDrive, Vehicle};
+use crate::vehicle::{
+    motor_drive_force_n, motor_regenerate_force_n, EngineDrive, HybridControls, MotorDrive, SlipStiffness, Vehicle,
+};
 
 /// The hybrid's powertrain, borrowed from its vehicle.
 pub(super) struct Parts<'a> {
@@ -33,6 +35,21 @@ pub(super) struct Parts<'a> {
     pub motor: &'a MotorDrive,
     pub bus: &'a BusParams,
     pub controls: &'a HybridControls,
+}
+
+/// What an interval asks of the hybrid, from the cycle and the car alone,
+/// worked out ahead of the stateful loop (super::for_each_block).
+#[derive(Debug, Clone, Copy, Default)]
+struct HybridDemand {
+    interval: Interval,
+    /// F = T_w/r, N (0 at rest).
+    request_n: f64,
+    /// At the wheels' rolling speed v̄/r, rad/s.
+    motor_radps: f64,
+    /// Moving, what the rear (motor's) and front (engine's) tires slip by;
+    /// at rest none is worked out.
+    rear: SlipStiffness,
+    front: SlipStiffness,
 }
 
 pub(super) fn through_the_road(
@@ -51,150 +68,176 @@ pub(super) fn through_the_road(
     let mut electrical = ElectricalRun::starting(start);
     // The cycle's intervals are mostly alike: one leakage decay for each run of them.
     let mut held = bus.held_interval(drive_cycle.shortest_step_s());
-    for interval in cycle::intervals(drive_cycle, &vehicle.road_load) {
-        let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
-        let request_n = if speed > 0.0 { interval.wheel_power_w / speed } else { 0.0 };
-        let wheel_radps = speed / radius;
-        let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
-        let mut sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
-        let physical = bus.limits(&state, step);
-        let levels = controls.pps.levels(pps_levels, &sources);
-        let limits = controls.pps.limits(&physical, levels);
-        let motor_radps = motor.motor_speed_radps(wheel_radps);
-        let motor_drive_n = motor_drive_force_n(motor, motor_radps, motor.most_driving_torque_nm(motor_radps, &limits));
-        // From full charge the regenerating end is a solve: driving, it is
-        // worked out only where the supervisor's command would regenerate.
-        let most_braking = || motor.most_braking_torque_nm(motor_radps, &limits);
-        let regenerate_n = || motor_regenerate_force_n(motor, speed, motor_radps, most_braking);
-        let braking = request_n < 0.0;
-        // Not worked out (infinite) unless braking.
-        let motor_regenerate_n = if braking { regenerate_n() } else { f64::INFINITY };
-        let pedal = engine.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
-        shift = engine.schedule.tick(shift, step, speed, pedal);
-        let window = controls
-            .supervisor
-            .reads_engine_window(&supervisor, battery_soc, speed, (request_n, motor_drive_n))
-            .then(|| {
-                let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
-                controls.engine_window(engine, shift.gear, speed, ratio)
-            });
-        let observation = HybridObservation {
-            speed_mps: speed,
-            battery_soc,
-            ultracapacitor_soc,
-            request_n,
-            motor_drive_n,
-            motor_regenerate_n,
-            engine: window,
-        };
-        let (command, next) = if braking {
-            controls.supervisor.tick(supervisor, step, &observation)
-        } else {
-            controls.supervisor.tick_unless_regenerating(supervisor, step, &observation).unwrap_or_else(|| {
-                let limited = HybridObservation { motor_regenerate_n: regenerate_n(), ..observation };
-                controls.supervisor.tick(supervisor, step, &limited)
-            })
-        };
-        supervisor = next;
-        let motor_target_n = if braking {
-            -controls.regen.split(-request_n, motor_regenerate_n).regenerative_n
-        } else {
-            command.motor_n
-        };
-        // The rear tires slip by the motor's force, the front by the engine's.
-        let rear_slip = vehicle.slip_ratio(&motor.wheels, motor_target_n, acceleration);
-        let motor_point = motor.backward(motor_target_n * radius, speed * (1.0 + rear_slip), acceleration, &limits);
-        let motor_n = motor_point.wheel_torque_nm / radius;
-        let engine_n = if command.engine_on { (request_n - motor_n).max(0.0) } else { 0.0 };
-        let engine_point = match (command.engine_on, engine_n > 0.0) {
-            (false, _) => None,
-            (true, true) => {
-                let front_slip = vehicle.slip_ratio(&engine.wheels, engine_n, acceleration);
-                let wheel_speed = speed * (1.0 + front_slip);
-                Some(driving_with_kick_down(engine, &mut shift, engine_n * radius, wheel_speed, acceleration))
+    let demand = |interval: Interval| {
+        let speed = interval.mean_speed_mps;
+        let moving = speed > 0.0;
+        let stiffness = |wheels| {
+            if moving {
+                vehicle.slip_stiffness(wheels, interval.acceleration_mps2)
+            } else {
+                SlipStiffness::default()
             }
-            (true, false) => Some(engine.not_driving(shift.gear, speed)),
         };
-        let fuel_rate = engine_point.map_or(0.0, |point| engine.fuel_rate_kg_per_s(&point));
-        let start_fuel_kg = if command.started { controls.engine_start_fuel_kg } else { 0.0 };
-        run.fuel_kg += fuel_rate * step + start_fuel_kg;
-        run.energy.engine_loss_j += start_fuel_kg * engine.engine.lower_heating_value_j_per_kg;
-        if command.engine_on {
-            run.engine_on_time_s += step;
+        HybridDemand {
+            interval,
+            request_n: if moving { interval.wheel_power_w / speed } else { 0.0 },
+            motor_radps: motor.motor_speed_radps(speed / radius),
+            rear: stiffness(&motor.wheels),
+            front: stiffness(&engine.wheels),
         }
-        if command.started {
-            run.engine_starts_count += 1;
-        }
-        if let Some(point) = engine_point {
-            let power = point.engine_torque_nm * point.engine_speed_radps;
-            if power > 0.0 {
-                run.engine_work_j += power * step;
-                run.fuel_energy_j += fuel_rate * step * engine.engine.lower_heating_value_j_per_kg;
-            }
-        }
-        sources.demand_w = motor_point.electrical_power_w;
-        let (_, flow, next) = controls.pps.tick(bus, (&state, &physical), levels, &sources, step);
-        pps_levels = Some(next);
-        let met = account_motor(&mut electrical, &motor_point, &flow, step);
-        let unpowered = Unpowered::of(motor_n * speed, met);
-        // Braking the motor does not take, or the bus cannot power, goes to
-        // the friction brakes.
-        let braking_n = (-request_n).max(0.0);
-        let regenerative_n = (-motor_n).clamp(0.0, braking_n);
-        let friction_power = (braking_n - regenerative_n) * speed + unpowered.braking_w;
-        let regenerative_power = met * regenerative_n * speed;
-        let engine_short = engine_point.is_some_and(|point| !point.met);
-        let motor_short = !command.engine_on && request_n > motor_n;
-        let shortfall_n = if engine_short || motor_short { (request_n - motor_n).max(0.0) } else { 0.0 };
-        let shortfall = shortfall_n * speed + unpowered.lacking_w;
-        let unmet_power = book_unmet(run, shortfall, interval.wheel_power_w, step);
-        run.friction_brake_energy_j += friction_power * step;
-        run.regenerative_brake_energy_j += regenerative_power * step;
-        let energy = &mut run.energy;
-        energy.road_work_j += interval.wheel_power_w * step;
-        energy.friction_brake_j += friction_power * step;
-        audit_motor(energy, &motor_point, met, motor_n * speed, step);
-        if let Some(point) = engine_point {
-            let given_w = if engine_short { 0.0 } else { engine_n * speed };
-            let crank_w = point.engine_torque_nm * point.engine_speed_radps;
-            let powers = EnginePowers { crank_w, accessory_w: point.accessory_w, ground_w: given_w };
-            audit_engine(energy, &engine.engine, fuel_rate, powers, step);
-        }
-        held = bus.held_interval_after(held, step);
-        state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
-        let (gear, engine_speed, engine_torque) = engine_point
-            .map_or((0.0, 0.0, 0.0), |point| (point.gear as f64, point.engine_speed_radps, point.engine_torque_nm));
-        run.distance_m += speed * step;
-        run.records.record_step(
-            interval.start_time_s,
-            BackwardRecord {
+    };
+    super::for_each_block(vehicle, drive_cycle, demand, |block| {
+        for &HybridDemand { interval, request_n, motor_radps, rear, front } in block {
+            let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
+            // At rest no force reaches the ground, and no stiffness was worked out.
+            let slip = |stiffness: SlipStiffness, wheels, force_n| {
+                if speed > 0.0 {
+                    stiffness.slip_ratio(wheels, force_n)
+                } else {
+                    0.0
+                }
+            };
+            let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
+            let mut sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
+            let physical = bus.limits(&state, step);
+            let levels = controls.pps.levels(pps_levels, &sources);
+            let limits = controls.pps.limits(&physical, levels);
+            let motor_drive_n =
+                motor_drive_force_n(motor, motor_radps, motor.most_driving_torque_nm(motor_radps, &limits));
+            // From full charge the regenerating end is a solve: driving, it is
+            // worked out only where the supervisor's command would regenerate.
+            let most_braking = || motor.most_braking_torque_nm(motor_radps, &limits);
+            let regenerate_n = || motor_regenerate_force_n(motor, speed, motor_radps, most_braking);
+            let braking = request_n < 0.0;
+            // Not worked out (infinite) unless braking.
+            let motor_regenerate_n = if braking { regenerate_n() } else { f64::INFINITY };
+            let pedal = engine.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
+            shift = engine.schedule.tick(shift, step, speed, pedal);
+            let window = controls
+                .supervisor
+                .reads_engine_window(&supervisor, battery_soc, speed, (request_n, motor_drive_n))
+                .then(|| {
+                    let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
+                    controls.engine_window(engine, shift.gear, speed, ratio)
+                });
+            let observation = HybridObservation {
                 speed_mps: speed,
-                acceleration_mps2: acceleration,
-                wheel_torque_nm: request_n * radius,
-                gear_index: gear,
-                engine_speed_radps: engine_speed,
-                engine_torque_nm: engine_torque,
-                throttle_fraction: engine_point.map_or(0.0, |point| point.throttle_fraction),
-                converter_speed_ratio: engine_point.map_or(0.0, |point| point.speed_ratio),
-                fuel_rate_kg_per_s: fuel_rate,
-                fuel_used_kg: run.fuel_kg,
-                motor_speed_radps: motor_point.speed_radps,
-                motor_torque_nm: motor_point.torque_nm,
-                motor_electrical_power_w: motor_point.electrical_power_w,
-                friction_brake_power_w: friction_power,
-                regenerative_brake_power_w: regenerative_power,
-                resistor_power_w: flow.resistor_power_w,
-                engine_on_flag: if command.engine_on { 1.0 } else { 0.0 },
-                unmet_power_w: unmet_power,
-                battery_soc: state.battery.soc,
-                ultracapacitor_soc: state.ultracapacitor_soc(bus),
-                battery_current_a: flow.battery_current_a,
-                battery_power_w: flow.battery_power_w,
-                ultracapacitor_current_a: flow.ultracapacitor_current_a,
-                distance_m: run.distance_m,
-            },
-        );
-    }
+                battery_soc,
+                ultracapacitor_soc,
+                request_n,
+                motor_drive_n,
+                motor_regenerate_n,
+                engine: window,
+            };
+            let (command, next) = if braking {
+                controls.supervisor.tick(supervisor, step, &observation)
+            } else {
+                controls.supervisor.tick_unless_regenerating(supervisor, step, &observation).unwrap_or_else(|| {
+                    let limited = HybridObservation { motor_regenerate_n: regenerate_n(), ..observation };
+                    controls.supervisor.tick(supervisor, step, &limited)
+                })
+            };
+            supervisor = next;
+            let motor_target_n = if braking {
+                -controls.regen.split(-request_n, motor_regenerate_n).regenerative_n
+            } else {
+                command.motor_n
+            };
+            // The rear tires slip by the motor's force, the front by the engine's.
+            let rear_slip = slip(rear, &motor.wheels, motor_target_n);
+            let motor_point = motor.backward(motor_target_n * radius, speed * (1.0 + rear_slip), acceleration, &limits);
+            let motor_n = motor_point.wheel_torque_nm / radius;
+            let engine_n = if command.engine_on { (request_n - motor_n).max(0.0) } else { 0.0 };
+            let engine_point = match (command.engine_on, engine_n > 0.0) {
+                (false, _) => None,
+                (true, true) => {
+                    let front_slip = slip(front, &engine.wheels, engine_n);
+                    let wheel_speed = speed * (1.0 + front_slip);
+                    Some(driving_with_kick_down(engine, &mut shift, engine_n * radius, wheel_speed, acceleration))
+                }
+                (true, false) => Some(engine.not_driving(shift.gear, speed)),
+            };
+            let fuel_rate = engine_point.map_or(0.0, |point| engine.fuel_rate_kg_per_s(&point));
+            let start_fuel_kg = if command.started { controls.engine_start_fuel_kg } else { 0.0 };
+            run.fuel_kg += fuel_rate * step + start_fuel_kg;
+            run.energy.engine_loss_j += start_fuel_kg * engine.engine.lower_heating_value_j_per_kg;
+            if command.engine_on {
+                run.engine_on_time_s += step;
+            }
+            if command.started {
+                run.engine_starts_count += 1;
+            }
+            if let Some(point) = engine_point {
+                let power = point.engine_torque_nm * point.engine_speed_radps;
+                if power > 0.0 {
+                    run.engine_work_j += power * step;
+                    run.fuel_energy_j += fuel_rate * step * engine.engine.lower_heating_value_j_per_kg;
+                }
+            }
+            sources.demand_w = motor_point.electrical_power_w;
+            let (_, flow, next) = controls.pps.tick(bus, (&state, &physical), levels, &sources, step);
+            pps_levels = Some(next);
+            let met = account_motor(&mut electrical, &motor_point, &flow, step);
+            let unpowered = Unpowered::of(motor_n * speed, met);
+            // Braking the motor does not take, or the bus cannot power, goes to
+            // the friction brakes.
+            let braking_n = (-request_n).max(0.0);
+            let regenerative_n = (-motor_n).clamp(0.0, braking_n);
+            let friction_power = (braking_n - regenerative_n) * speed + unpowered.braking_w;
+            let regenerative_power = met * regenerative_n * speed;
+            let engine_short = engine_point.is_some_and(|point| !point.met);
+            let motor_short = !command.engine_on && request_n > motor_n;
+            let shortfall_n = if engine_short || motor_short { (request_n - motor_n).max(0.0) } else { 0.0 };
+            let shortfall = shortfall_n * speed + unpowered.lacking_w;
+            let unmet_power = book_unmet(run, shortfall, interval.wheel_power_w, step);
+            run.friction_brake_energy_j += friction_power * step;
+            run.regenerative_brake_energy_j += regenerative_power * step;
+            let energy = &mut run.energy;
+            energy.road_work_j += interval.wheel_power_w * step;
+            energy.friction_brake_j += friction_power * step;
+            audit_motor(energy, &motor_point, met, motor_n * speed, step);
+            if let Some(point) = engine_point {
+                let given_w = if engine_short { 0.0 } else { engine_n * speed };
+                let crank_w = point.engine_torque_nm * point.engine_speed_radps;
+                let powers = EnginePowers { crank_w, accessory_w: point.accessory_w, ground_w: given_w };
+                audit_engine(energy, &engine.engine, fuel_rate, powers, step);
+            }
+            held = bus.held_interval_after(held, step);
+            state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
+            let (gear, engine_speed, engine_torque) = engine_point
+                .map_or((0.0, 0.0, 0.0), |point| (point.gear as f64, point.engine_speed_radps, point.engine_torque_nm));
+            run.distance_m += speed * step;
+            run.records.record_step(
+                interval.start_time_s,
+                BackwardRecord {
+                    speed_mps: speed,
+                    acceleration_mps2: acceleration,
+                    wheel_torque_nm: request_n * radius,
+                    gear_index: gear,
+                    engine_speed_radps: engine_speed,
+                    engine_torque_nm: engine_torque,
+                    throttle_fraction: engine_point.map_or(0.0, |point| point.throttle_fraction),
+                    converter_speed_ratio: engine_point.map_or(0.0, |point| point.speed_ratio),
+                    fuel_rate_kg_per_s: fuel_rate,
+                    fuel_used_kg: run.fuel_kg,
+                    motor_speed_radps: motor_point.speed_radps,
+                    motor_torque_nm: motor_point.torque_nm,
+                    motor_electrical_power_w: motor_point.electrical_power_w,
+                    friction_brake_power_w: friction_power,
+                    regenerative_brake_power_w: regenerative_power,
+                    resistor_power_w: flow.resistor_power_w,
+                    engine_on_flag: if command.engine_on { 1.0 } else { 0.0 },
+                    unmet_power_w: unmet_power,
+                    battery_soc: state.battery.soc,
+                    ultracapacitor_soc: state.ultracapacitor_soc(bus),
+                    battery_current_a: flow.battery_current_a,
+                    battery_power_w: flow.battery_power_w,
+                    ultracapacitor_current_a: flow.ultracapacitor_current_a,
+                    distance_m: run.distance_m,
+                },
+            );
+        }
+    });
     electrical.end = state;
     run.energy.close_fuel(run.fuel_kg, engine.engine.lower_heating_value_j_per_kg);
     run.energy.close_bus(bus, &electrical);

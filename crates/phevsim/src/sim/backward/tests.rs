@@ -361,3 +361,31 @@ fn each_row_holds_what_accrued_through_its_interval_s_end() {
         }
     }
 }
+
+proptest::proptest! {
+    /// The hybrid's run works each interval's slip stiffnesses out ahead
+    /// of its force (one axle drives for each of its engine and motor):
+    /// the mean slip of an axle's two tires, each carrying half the force,
+    /// is F/2 over C_κ at the axle's half load, static plus the transfer
+    /// m·a·h/L, held to ±0.15.
+    #[test]
+    fn the_slip_from_stiffness_worked_out_ahead_is_each_axle_s_own(
+        force_n in -20_000.0..20_000.0f64,
+        acceleration_mps2 in -4.0..4.0f64,
+    ) {
+        let vehicle = vehicle("pacifica-phev");
+        let Powertrain::ThroughTheRoad { engine, motor, .. } = &vehicle.powertrain else { panic!("a hybrid") };
+        let chassis = &vehicle.chassis;
+        let wheelbase = chassis.cg_to_front_axle_m + chassis.cg_to_rear_axle_m;
+        let weight = chassis.mass_kg * crate::units::GRAVITY_MPS2;
+        let transfer = chassis.mass_kg * acceleration_mps2 * chassis.cg_height_m / wheelbase;
+        let front_load = 0.5 * (weight * chassis.cg_to_rear_axle_m / wheelbase - transfer);
+        let rear_load = 0.5 * (weight * chassis.cg_to_front_axle_m / wheelbase + transfer);
+        for (wheels, load) in [(&engine.wheels, front_load), (&motor.wheels, rear_load)] {
+            let ahead = vehicle.slip_stiffness(wheels, acceleration_mps2).slip_ratio(wheels, force_n);
+            let expected = (0.5 * force_n / vehicle.tire.longitudinal_stiffness_n(load)).clamp(-0.15, 0.15);
+            approx::assert_relative_eq!(ahead, expected, max_relative = 1e-12);
+            proptest::prop_assert_eq!(ahead, vehicle.slip_ratio(wheels, force_n, acceleration_mps2));
+        }
+    }
+}
