@@ -268,9 +268,24 @@ fn power(x: f64, exponent: f64) -> f64 {
     // The floor's power, times √x for a half.
     let whole = exponent.floor() as i32;
     if exponent == f64::from(whole) {
-        x.powi(whole)
+        integer_power(x, whole)
     } else {
-        x.sqrt() * x.powi(whole)
+        x.sqrt() * integer_power(x, whole)
+    }
+}
+
+/// `x.powi(n)` to the bit, with the powers within ±2 (−2 for eq. 6.2's
+/// −1.5) written out: `powi` with an exponent known only at run time is a
+/// call to a loop (compiler-builtins' `__powidf2`), which for these takes
+/// the same one product and one reciprocal.
+fn integer_power(x: f64, n: i32) -> f64 {
+    match n {
+        -2 => 1.0 / (x * x),
+        -1 => 1.0 / x,
+        0 => 1.0,
+        1 => x,
+        2 => x * x,
+        _ => x.powi(n),
     }
 }
 
@@ -284,6 +299,18 @@ mod tests {
         for exponent in [-3.5, -1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5, 2.0, 4.5, -0.3, 0.7] {
             for x in [1e-3, 0.05, 0.3, 0.77, 1.0, 1.9] {
                 assert_relative_eq!(power(x, exponent), x.powf(exponent), max_relative = 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn the_written_out_integer_powers_are_powi_s_to_the_bit() {
+        // `black_box` keeps the exponent unknown to the compiler, so that
+        // powi is the library's loop, as a spec's exponent makes it.
+        for n in -3..=3 {
+            for x in [1e-3, 0.05, 0.3, 0.1 + 0.2, 0.77, 1.0, 1.9, 3.0e5, f64::MIN_POSITIVE] {
+                let loop_power = x.powi(std::hint::black_box(n));
+                assert_eq!(integer_power(x, n).to_bits(), loop_power.to_bits(), "{x}^{n}");
             }
         }
     }
