@@ -19,7 +19,7 @@
 //!   the rows that share). A source short of its share leaves the rest to
 //!   the other (the table is silent; D47). The row "both HIGH,
 //!   regenerating" gives both 0: the bus accepts nothing, so the motor does
-//!   not regenerate and the friction brakes take the stop ([`Self::limits`]).
+//!   not regenerate and the friction brakes take the stop ([`PpsController::limits`]).
 //! - **Recharging** (section 6.3.2): with the ultracapacitor LOW and the
 //!   battery HIGH, the battery also sends up to `max_recharge_current_a`
 //!   to the ultracapacitor, within what both can give and take.

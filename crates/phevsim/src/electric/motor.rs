@@ -108,7 +108,7 @@ impl MotorParams {
     /// the monotonic P_dc(T); where no torque reaches it, the limit. Used
     /// only when a bus limit binds, at every interval of a full battery, so
     /// it solves the loss model's quadratic where it can
-    /// ([`Self::closed_form_torque_nm`]) and otherwise brackets the root by
+    /// (`closed_form_torque_nm`) and otherwise brackets the root by
     /// the Illinois method (crate::root); it returns the feasible side,
     /// P_dc ≤ target, within 10⁻¹² of the limit.
     pub fn torque_for_electrical_power_nm(&self, target_w: f64, speed_radps: f64, limit_nm: f64) -> f64 {

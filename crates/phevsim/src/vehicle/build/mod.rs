@@ -1,6 +1,6 @@
 //! Every Spec→Params builder, in one place: the spec's sections go in,
 //! validated component parameters come out (the per-section builders are
-//! in [`components`]; this module assembles them). A spec has been
+//! in `components`; this module assembles them). A spec has been
 //! validated when it was loaded, so the builders only assemble, except for
 //! the names of coefficient sets, which only the tire module knows.
 
