@@ -13,6 +13,10 @@
 //!    driving request (with kick-down), so the two always add to the
 //!    request where they can; the bus meets the motor's power.
 //!
+//! What depends on the cycle alone (the request, the motor's rolling speed,
+//! the tires' slip stiffnesses) is worked out a block of intervals ahead
+//! of the stateful loop ([`super::for_each_block`]).
+//!
 //! An engine that is off burns nothing and is declutched; a start costs the
 //! controls' start fuel. Nothing here allocates after the recorder is made.
 
