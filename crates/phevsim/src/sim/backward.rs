@@ -76,6 +76,22 @@ crate::record! {
     }
 }
 
+impl BackwardRecord {
+    /// This row with the bus's columns: its flow over the interval and
+    /// its state at the interval's end.
+    pub(super) fn with_bus(self, bus: &BusParams, state: &BusState, flow: &BusFlow) -> Self {
+        BackwardRecord {
+            resistor_power_w: flow.resistor_power_w,
+            battery_soc: state.battery.soc,
+            ultracapacitor_soc: state.ultracapacitor_soc(bus),
+            battery_current_a: flow.battery_current_a,
+            battery_power_w: flow.battery_power_w,
+            ultracapacitor_current_a: flow.ultracapacitor_current_a,
+            ..self
+        }
+    }
+}
+
 /// Where the stored energy starts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InitialCharge {
@@ -377,16 +393,11 @@ fn electric(
                 motor_electrical_power_w: point.electrical_power_w,
                 friction_brake_power_w: friction_power,
                 regenerative_brake_power_w: regenerative_power,
-                resistor_power_w: flow.resistor_power_w,
                 unmet_power_w: unmet_power,
-                battery_soc: state.battery.soc,
-                ultracapacitor_soc: state.ultracapacitor_soc(bus),
-                battery_current_a: flow.battery_current_a,
-                battery_power_w: flow.battery_power_w,
-                ultracapacitor_current_a: flow.ultracapacitor_current_a,
                 distance_m: run.distance_m,
                 ..BackwardRecord::default()
-            },
+            }
+            .with_bus(bus, &state, &flow),
         );
     });
     electrical.end = state;

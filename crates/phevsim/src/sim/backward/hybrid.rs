@@ -229,16 +229,12 @@ pub(super) fn through_the_road(
                     motor_electrical_power_w: motor_point.electrical_power_w,
                     friction_brake_power_w: friction_power,
                     regenerative_brake_power_w: regenerative_power,
-                    resistor_power_w: flow.resistor_power_w,
                     engine_on_flag: if command.engine_on { 1.0 } else { 0.0 },
                     unmet_power_w: unmet_power,
-                    battery_soc: state.battery.soc,
-                    ultracapacitor_soc: state.ultracapacitor_soc(bus),
-                    battery_current_a: flow.battery_current_a,
-                    battery_power_w: flow.battery_power_w,
-                    ultracapacitor_current_a: flow.ultracapacitor_current_a,
                     distance_m: run.distance_m,
-                },
+                    ..BackwardRecord::default()
+                }
+                .with_bus(bus, &state, &flow),
             );
         }
     });
