@@ -14,7 +14,7 @@
 //!    request where they can; the bus meets the motor's power.
 //!
 //! What depends on the cycle alone (the request, the motor's rolling speed,
-//! the tires' slip stiffnesses) is worked out a block of intervals ahead
+//! the rear tires' slip stiffness) is worked out a block of intervals ahead
 //! of the stateful loop ([`super::for_each_block`]).
 //!
 //! An engine that is off burns nothing and is declutched; a start costs the
@@ -50,10 +50,10 @@ struct HybridDemand {
     request_n: f64,
     /// At the wheels' rolling speed v̄/r, rad/s.
     motor_radps: f64,
-    /// Moving, what the rear (motor's) and front (engine's) tires slip by;
-    /// at rest none is worked out.
+    /// Moving, what the rear tires slip by under the motor's force; at rest
+    /// none is worked out. The front tires' is worked out in the loop, only
+    /// where the engine drives (22 s of UDDS in blend mode).
     rear: SlipStiffness,
-    front: SlipStiffness,
 }
 
 pub(super) fn through_the_road(
@@ -87,11 +87,10 @@ pub(super) fn through_the_road(
             request_n: if moving { interval.wheel_power_w / speed } else { 0.0 },
             motor_radps: motor.motor_speed_radps(speed / radius),
             rear: stiffness(&motor.wheels),
-            front: stiffness(&engine.wheels),
         }
     };
     super::for_each_block(vehicle, drive_cycle, demand, |block| {
-        for &HybridDemand { interval, request_n, motor_radps, rear, front } in block {
+        for &HybridDemand { interval, request_n, motor_radps, rear } in block {
             let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
             // At rest no force reaches the ground, and no stiffness was worked out.
             let slip = |stiffness: SlipStiffness, wheels, force_n| {
@@ -155,7 +154,7 @@ pub(super) fn through_the_road(
             let engine_point = match (command.engine_on, engine_n > 0.0) {
                 (false, _) => None,
                 (true, true) => {
-                    let front_slip = slip(front, &engine.wheels, engine_n);
+                    let front_slip = vehicle.slip_ratio(&engine.wheels, engine_n, acceleration);
                     let wheel_speed = speed * (1.0 + front_slip);
                     Some(driving_with_kick_down(engine, &mut shift, engine_n * radius, wheel_speed, acceleration))
                 }
