@@ -88,7 +88,6 @@ impl SlipStiffness {
     /// [`Vehicle::slip_ratio`] at these stiffnesses, bit for bit: each
     /// driving corner's share of `force_n` over its stiffness, held to the
     /// backward run's largest slip, weighted by the share.
-    #[inline]
     pub fn slip_ratio(&self, wheels: &DrivenWheels, force_n: f64) -> f64 {
         if force_n == 0.0 {
             return 0.0;
@@ -200,7 +199,6 @@ impl Vehicle {
     /// its load at a steady acceleration `acceleration_mps2` (static plus
     /// the transfer m·a·h/L, D33): what [`Self::slip_ratio`] divides by,
     /// for a caller that works it out ahead of the force.
-    #[inline]
     pub fn slip_stiffness(&self, wheels: &DrivenWheels, acceleration_mps2: f64) -> SlipStiffness {
         let chassis = &self.chassis;
         let wheelbase = chassis.cg_to_front_axle_m + chassis.cg_to_rear_axle_m;
