@@ -75,31 +75,20 @@ pub(super) fn through_the_road(
     let demand = |interval: Interval| {
         let speed = interval.mean_speed_mps;
         let moving = speed > 0.0;
-        let stiffness = |wheels| {
-            if moving {
-                vehicle.slip_stiffness(wheels, interval.acceleration_mps2)
-            } else {
-                SlipStiffness::default()
-            }
-        };
         HybridDemand {
             interval,
             request_n: if moving { interval.wheel_power_w / speed } else { 0.0 },
             motor_radps: motor.motor_speed_radps(speed / radius),
-            rear: stiffness(&motor.wheels),
+            rear: if moving {
+                vehicle.slip_stiffness(&motor.wheels, interval.acceleration_mps2)
+            } else {
+                SlipStiffness::default()
+            },
         }
     };
     super::for_each_block(vehicle, drive_cycle, demand, |block| {
         for &HybridDemand { interval, request_n, motor_radps, rear } in block {
             let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
-            // At rest no force reaches the ground, and no stiffness was worked out.
-            let slip = |stiffness: SlipStiffness, wheels, force_n| {
-                if speed > 0.0 {
-                    stiffness.slip_ratio(wheels, force_n)
-                } else {
-                    0.0
-                }
-            };
             let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
             let mut sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
             let physical = bus.limits(&state, step);
@@ -147,7 +136,8 @@ pub(super) fn through_the_road(
                 command.motor_n
             };
             // The rear tires slip by the motor's force, the front by the engine's.
-            let rear_slip = slip(rear, &motor.wheels, motor_target_n);
+            // At rest no force reaches the ground, and no stiffness was worked out.
+            let rear_slip = if speed > 0.0 { rear.slip_ratio(&motor.wheels, motor_target_n) } else { 0.0 };
             let motor_point = motor.backward(motor_target_n * radius, speed * (1.0 + rear_slip), acceleration, &limits);
             let motor_n = motor_point.wheel_torque_nm / radius;
             let engine_n = if command.engine_on { (request_n - motor_n).max(0.0) } else { 0.0 };
