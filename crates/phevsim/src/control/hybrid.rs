@@ -189,6 +189,9 @@ impl HybridController {
     /// the same whatever the limit, and is returned. `None` where the motor
     /// would regenerate: the caller then ticks with the limit.
     /// `observation.motor_regenerate_n` is not read.
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn tick_unless_regenerating(
         &self,
         state: HybridState,
@@ -201,6 +204,9 @@ impl HybridController {
     }
 
     /// One tick.
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn tick(
         &self,
         state: HybridState,

@@ -174,6 +174,9 @@ impl PpsController {
     /// within the sources' `physical` limits, the currents and losses it
     /// gives over `interval_s`, and the controller's next state.
     /// Returns (plan, flow, next state).
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn tick(
         &self,
         bus: &BusParams,
@@ -231,6 +234,9 @@ impl PpsController {
     /// Shares the demand within the sources' physical `limits` (the motor
     /// was held to [`Self::limits`], so a regenerating demand in Table
     /// 6.1's "both HIGH" row does not arise but is burnt if it does).
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn plan(&self, limits: &BusLimits, levels: PpsLevels, observation: &PpsObservation) -> PowerPlan {
         let demand = observation.demand_w;
         if self.strategy == PpsStrategy::LowPass {

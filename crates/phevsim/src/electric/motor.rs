@@ -123,6 +123,9 @@ impl MotorParams {
     /// [`Self::torque_for_electrical_power_nm`] where the limit is known to
     /// overshoot: `high_excess` > 0 is how far, s·P_dc(s·limit) − |target|
     /// with s the target's sign (the caller has P_dc at the limit already).
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn torque_short_of_limit_nm(&self, target_w: f64, speed_radps: f64, limit_nm: f64, high_excess: f64) -> f64 {
         let sign = if target_w >= 0.0 { 1.0 } else { -1.0 };
         let excess = |magnitude: f64| sign * self.electrical_power_w(sign * magnitude, speed_radps) - target_w.abs();

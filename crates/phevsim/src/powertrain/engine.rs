@@ -183,6 +183,9 @@ impl EngineParams {
     /// line's BSFC, (T + T_f + T_h)/(η·LHV·T), falls with load, so its band
     /// runs from a closed-form minimum to full load; a tabulated map is
     /// scanned and bisected on either side of its best torque.
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn torque_band_within_bsfc_nm(&self, speed_radps: f64, bsfc_max_kg_per_j: f64) -> Option<(f64, f64)> {
         let full = self.full_load_torque_nm(speed_radps);
         if full <= 0.0 || speed_radps <= 0.0 {

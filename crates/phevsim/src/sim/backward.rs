@@ -311,6 +311,9 @@ pub(super) fn audit_engine(
 
 /// The engine's point in the scheduled gear, or, when it cannot make the
 /// torque there, in the highest lower gear that can (kick-down).
+// Called each interval of a backward run: a call there spills the
+// loop's live floats to the stack (docs/PERFORMANCE.md).
+#[inline(always)]
 pub(super) fn driving_with_kick_down(
     drive: &EngineDrive,
     shift: &mut ShiftState,

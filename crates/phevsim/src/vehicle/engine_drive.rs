@@ -103,6 +103,9 @@ impl EngineDrive {
     }
 
     /// The engine's point in `gear` for a wheel torque and speed, driving.
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn driving(&self, gear: usize, wheel_nm: f64, speed_mps: f64, acceleration_mps2: f64) -> EngineOperatingPoint {
         let ratio = self.transmission.overall_ratio(gear);
         let wheel_radps = speed_mps / self.rolling_radius_m;
@@ -143,6 +146,9 @@ impl EngineDrive {
 
     /// Braking, coasting or at rest: the engine idles against the
     /// converter or is cut off.
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn not_driving(&self, gear: usize, speed_mps: f64) -> EngineOperatingPoint {
         let turbine_radps = speed_mps / self.rolling_radius_m * self.transmission.overall_ratio(gear);
         let idle = self.engine.idle_speed_radps;

@@ -28,6 +28,9 @@ pub struct HybridControls {
 impl HybridControls {
     /// The engine's window in `gear` at `speed_mps` for a tolerated BSFC of
     /// `bsfc_ratio`·BSFC_min.
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn engine_window(&self, drive: &EngineDrive, gear: usize, speed_mps: f64, bsfc_ratio: f64) -> EngineWindow {
         let (engine, transmission) = (&drive.engine, &drive.transmission);
         let ratio = transmission.overall_ratio(gear);

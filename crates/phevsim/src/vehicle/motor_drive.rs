@@ -72,6 +72,9 @@ impl MotorDrive {
 
     /// The driving end of [`Self::torque_range_nm`], ≥ 0, for a caller that
     /// needs only it (each end may take a solve).
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn most_driving_torque_nm(&self, speed_radps: f64, bus: &BusLimits) -> f64 {
         let motor = &self.motor;
         let envelope = motor.max_torque_nm(speed_radps);
@@ -88,6 +91,9 @@ impl MotorDrive {
 
     /// The braking end of [`Self::torque_range_nm`], ≤ 0: generating,
     /// P_dc ≥ −(what the storage accepts).
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn most_braking_torque_nm(&self, speed_radps: f64, bus: &BusLimits) -> f64 {
         let motor = &self.motor;
         let envelope = motor.max_torque_nm(speed_radps);
@@ -139,6 +145,9 @@ impl MotorDrive {
     /// own spin-up J·α_m comes on top. Braking beyond what it may take is
     /// left to the friction brakes: the point's wheel torque is what the
     /// motor gives.
+    // Called each interval of a backward run: a call there spills the
+    // loop's live floats to the stack (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn backward(
         &self,
         wheel_nm: f64,
