@@ -65,11 +65,30 @@ pub struct AxisPosition {
     fraction: f64,
 }
 
+impl AxisPosition {
+    /// The cell: nodes `cell` and `cell + 1`.
+    pub fn cell(&self) -> usize {
+        self.cell
+    }
+}
+
 impl SharedAxis {
     /// Where `x` lies, held to the axis's ends.
     pub fn position(&self, x: f64) -> AxisPosition {
         let (cell, fraction) = locate(&self.x, x);
         AxisPosition { cell, fraction }
+    }
+
+    /// [`Self::position`], trying first the cell `cell` (where the last
+    /// value lay: a battery's SOC stays in one cell for many intervals), and
+    /// searching only where `x` is not inside it. The cell tried is taken
+    /// only where the search would find it (`x[cell] ≤ x < x[cell + 1]`), so
+    /// the position is the search's to the bit.
+    pub fn position_from_cell(&self, x: f64, cell: usize) -> AxisPosition {
+        if cell < self.x.len() - 1 && self.x[cell] <= x && x < self.x[cell + 1] {
+            return AxisPosition { cell, fraction: fraction_across(&self.x, cell, x) };
+        }
+        self.position(x)
     }
 
     /// The value of `y`, one per node of this axis, at `position`.
@@ -255,6 +274,21 @@ mod tests {
             for cell in 0..6 {
                 assert_eq!(table.lookup_in_cell(cell, x).to_bits(), table.lookup(x).to_bits(), "{cell} {x}");
             }
+        }
+    }
+
+    proptest::proptest! {
+        // The cell tried first, right, wrong, out of range or none, never
+        // changes the position: between nodes, on them, beyond the ends.
+        #[test]
+        fn a_position_from_a_cell_is_the_searched_position_to_the_bit(
+            x in proptest::prop_oneof![-0.5..1.5_f64, proptest::sample::select(vec![0.0, 0.1, 0.35, 0.6, 1.0])],
+            cell in proptest::prop_oneof![0..7_usize, proptest::strategy::Just(usize::MAX)],
+        ) {
+            let axis = SharedAxis { x: vec![0.0, 0.1, 0.35, 0.6, 1.0] };
+            let (searched, tried) = (axis.position(x), axis.position_from_cell(x, cell));
+            proptest::prop_assert_eq!(tried.cell, searched.cell);
+            proptest::prop_assert_eq!(tried.fraction.to_bits(), searched.fraction.to_bits());
         }
     }
 

@@ -11,7 +11,7 @@
 //! parameter. Signs: current and power positive discharging.
 
 use super::current_for_power_a;
-use crate::table::SharedAxis;
+use crate::table::{AxisPosition, SharedAxis};
 
 /// Validated battery parameters, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,8 +76,19 @@ impl BatteryParams {
     /// The pack's circuit at `soc`, the SOC placed on the tables once, for
     /// a caller that needs it at several currents.
     pub fn circuit(&self, soc: f64) -> PackCircuit {
+        self.circuit_at(self.cell_tables.soc.position(soc))
+    }
+
+    /// [`Self::circuit`], bit for bit, the SOC placed from the cell of the
+    /// SOC axis where it lay last (`SharedAxis::position_from_cell`): the
+    /// circuit and the cell it lies in now.
+    pub fn circuit_from_cell(&self, soc: f64, cell: usize) -> (PackCircuit, usize) {
+        let position = self.cell_tables.soc.position_from_cell(soc, cell);
+        (self.circuit_at(position), position.cell())
+    }
+
+    fn circuit_at(&self, position: AxisPosition) -> PackCircuit {
         let tables = &self.cell_tables;
-        let position = tables.soc.position(soc);
         let pack = |values: &[f64]| self.cells_in_series * SharedAxis::value(values, position);
         PackCircuit {
             open_circuit_voltage_v: pack(&tables.open_circuit_voltage_v),

@@ -163,9 +163,22 @@ impl BusParams {
     /// limits; the ultracapacitor inside [floor, V_max] and its power limit,
     /// and the converter inside its own.
     pub fn limits(&self, state: &BusState, interval_s: f64) -> BusLimits {
+        self.limits_in(state, interval_s, self.battery.circuit(state.battery.soc))
+    }
+
+    /// [`Self::limits`], bit for bit, the battery's SOC placed on its tables
+    /// from the cell `soc_cell` of the SOC axis where it lay last (a run's
+    /// SOC stays in one cell for many intervals; the search was some 5 % of
+    /// a hybrid's backward run): the limits and the cell it lies in now.
+    pub fn limits_from_cell(&self, state: &BusState, interval_s: f64, soc_cell: usize) -> (BusLimits, usize) {
+        let (circuit, cell) = self.battery.circuit_from_cell(state.battery.soc, soc_cell);
+        (self.limits_in(state, interval_s, circuit), cell)
+    }
+
+    /// The limits from `state`, the pack's circuit at its SOC given.
+    fn limits_in(&self, state: &BusState, interval_s: f64, circuit: PackCircuit) -> BusLimits {
         let battery = &self.battery;
         let soc = state.battery.soc;
-        let circuit = battery.circuit(soc);
         let mut limits = BusLimits { battery_circuit: circuit, ..BusLimits::default() };
         if soc > battery.soc_min {
             // The pack delivers at most V²/(4R); past that current the power falls.
@@ -419,6 +432,21 @@ mod tests {
         assert_eq!(bus.limits(&top, 0.01).battery_charge_w, 0.0);
         let bottom = BusState { battery: BatteryState { soc: bus.battery.soc_min }, ..state };
         assert_eq!(bus.limits(&bottom, 0.01).battery_discharge_w, 0.0);
+    }
+
+    #[test]
+    fn limits_from_the_last_cell_are_the_searched_limits_and_name_the_cell_of_the_soc() {
+        let bus = bus();
+        let mut cell = usize::MAX;
+        // Down the pack's SOC and back, nodes and all, as a run moves.
+        for step in (0..=100).chain((0..=100).rev()) {
+            let state = BusState { battery: BatteryState { soc: 0.01 * f64::from(step) }, ..full(&bus) };
+            let (limits, next) = bus.limits_from_cell(&state, 1.0, cell);
+            assert_eq!(limits, bus.limits(&state, 1.0), "SOC {}", state.battery.soc);
+            let axis = &bus.battery.cell_tables.soc.x;
+            assert!(axis[next] <= state.battery.soc.max(axis[0]) && next + 1 < axis.len(), "SOC {}", state.battery.soc);
+            cell = next;
+        }
     }
 
     #[test]

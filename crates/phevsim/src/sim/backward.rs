@@ -351,6 +351,8 @@ fn electric(
     let mut electrical = ElectricalRun::starting(start);
     // The cycle's intervals are mostly alike: one leakage decay for each run of them.
     let mut held = bus.held_interval(drive_cycle.shortest_step_s());
+    // Where the SOC lay on the battery's tables last interval (none yet).
+    let mut soc_cell = usize::MAX;
     // The rear tires slip by the force the motor puts through them, ahead
     // of the road driving and behind it regenerating.
     let slipping_force_n = |wheel_nm: f64| wheel_nm / radius;
@@ -358,7 +360,8 @@ fn electric(
         let WheelDemand { interval, wheel_nm, wheel_speed_mps } = *demand;
         let speed = interval.mean_speed_mps;
         let step = interval.step_s;
-        let limits = bus.limits(&state, step);
+        let (limits, cell) = bus.limits_from_cell(&state, step, soc_cell);
+        soc_cell = cell;
         let point = drive.backward(wheel_nm, wheel_speed_mps, interval.acceleration_mps2, &limits);
         let flow = if point.electrical_power_w == 0.0 {
             BusFlow::default()

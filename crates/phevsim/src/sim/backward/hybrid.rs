@@ -72,6 +72,8 @@ pub(super) fn through_the_road(
     let mut electrical = ElectricalRun::starting(start);
     // The cycle's intervals are mostly alike: one leakage decay for each run of them.
     let mut held = bus.held_interval(drive_cycle.shortest_step_s());
+    // Where the SOC lay on the battery's tables last interval (none yet).
+    let mut soc_cell = usize::MAX;
     let demand = |interval: Interval| {
         let speed = interval.mean_speed_mps;
         let moving = speed > 0.0;
@@ -91,7 +93,8 @@ pub(super) fn through_the_road(
             let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
             let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
             let mut sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
-            let physical = bus.limits(&state, step);
+            let (physical, cell) = bus.limits_from_cell(&state, step, soc_cell);
+            soc_cell = cell;
             let levels = controls.pps.levels(pps_levels, &sources);
             let limits = controls.pps.limits(&physical, levels);
             let motor_drive_n =
