@@ -29,7 +29,8 @@ use crate::error::Result;
 use crate::powertrain::EngineParams;
 use crate::results::Recorder;
 use crate::vehicle::{
-    DrivenWheels, EngineDrive, EngineOperatingPoint, MotorDrive, MotorOperatingPoint, Powertrain, Vehicle,
+    DrivenWheels, EngineDrive, EngineOperatingPoint, MotorDrive, MotorOperatingPoint, Powertrain, SlipStiffness,
+    Vehicle,
 };
 
 use crate::control::shift_logic::ShiftState;
@@ -244,13 +245,55 @@ fn for_each_demand_block(
     slipping_force_n: impl Fn(f64) -> f64,
     each: impl FnMut(&[WheelDemand]),
 ) {
+    let mut stiffness = StiffnessMemo::new(vehicle, wheels);
     let demand = |interval: Interval| {
         let speed = interval.mean_speed_mps;
         let wheel_nm = if speed > 0.0 { interval.wheel_power_w / speed * radius_m } else { 0.0 };
-        let slip = vehicle.slip_ratio(wheels, slipping_force_n(wheel_nm), interval.acceleration_mps2);
+        let force_n = slipping_force_n(wheel_nm);
+        // No force, no slip (Vehicle::slip_ratio): no stiffness is asked.
+        let slip =
+            if force_n == 0.0 { 0.0 } else { stiffness.at(interval.acceleration_mps2).slip_ratio(wheels, force_n) };
         WheelDemand { interval, wheel_nm, wheel_speed_mps: speed * (1.0 + slip) }
     };
     for_each_block(vehicle, drive_cycle, demand, each);
+}
+
+/// The driven axles' slip stiffness at each acceleration a run has met,
+/// kept by the acceleration's bits: bit for bit
+/// [`Vehicle::slip_stiffness`], whose exponential (the tire's load
+/// sensitivity) is then worked out once an acceleration, not once an
+/// interval. A cycle sampled at 0.1 mph a second meets few accelerations
+/// (UDDS: 67 in its 1128 moving intervals); one that meets more only
+/// works more of them out.
+pub(super) struct StiffnessMemo<'a> {
+    vehicle: &'a Vehicle,
+    wheels: &'a DrivenWheels,
+    slots: [Option<(u64, SlipStiffness)>; STIFFNESS_SLOTS],
+}
+
+/// Slots of a [`StiffnessMemo`], a power of two.
+const STIFFNESS_SLOTS: usize = 64;
+
+impl<'a> StiffnessMemo<'a> {
+    pub(super) fn new(vehicle: &'a Vehicle, wheels: &'a DrivenWheels) -> Self {
+        StiffnessMemo { vehicle, wheels, slots: [None; STIFFNESS_SLOTS] }
+    }
+
+    /// The stiffness at `acceleration_mps2`, from its slot if the slot
+    /// holds it; else worked out, and kept in place of what the slot held.
+    pub(super) fn at(&mut self, acceleration_mps2: f64) -> SlipStiffness {
+        let key = acceleration_mps2.to_bits();
+        // Fibonacci hashing: the top bits of the key times 2⁶⁴/φ.
+        let slot = &mut self.slots[(key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 58) as usize];
+        match *slot {
+            Some((held, stiffness)) if held == key => stiffness,
+            _ => {
+                let stiffness = self.vehicle.slip_stiffness(self.wheels, acceleration_mps2);
+                *slot = Some((key, stiffness));
+                stiffness
+            }
+        }
+    }
 }
 
 /// Calls `each` with the demands `demand` makes of each block of at most

@@ -22,7 +22,7 @@
 
 use super::{
     account_motor, audit_engine, audit_motor, book_unmet, driving_with_kick_down, BackwardRecord, BackwardRun,
-    ElectricalRun, EnginePowers, Unpowered,
+    ElectricalRun, EnginePowers, StiffnessMemo, Unpowered,
 };
 use crate::control::hybrid::{HybridObservation, HybridState};
 use crate::control::pps::PpsObservation;
@@ -74,6 +74,7 @@ pub(super) fn through_the_road(
     let mut held = bus.held_interval(drive_cycle.shortest_step_s());
     // Where the SOC lay on the battery's tables last interval (none yet).
     let mut soc_cell = usize::MAX;
+    let mut rear_stiffness = StiffnessMemo::new(vehicle, &motor.wheels);
     let demand = |interval: Interval| {
         let speed = interval.mean_speed_mps;
         let moving = speed > 0.0;
@@ -81,11 +82,7 @@ pub(super) fn through_the_road(
             interval,
             request_n: if moving { interval.wheel_power_w / speed } else { 0.0 },
             motor_radps: motor.motor_speed_radps(speed / radius),
-            rear: if moving {
-                vehicle.slip_stiffness(&motor.wheels, interval.acceleration_mps2)
-            } else {
-                SlipStiffness::default()
-            },
+            rear: if moving { rear_stiffness.at(interval.acceleration_mps2) } else { SlipStiffness::default() },
         }
     };
     super::for_each_block(vehicle, drive_cycle, demand, |block| {
