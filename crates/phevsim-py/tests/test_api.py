@@ -141,19 +141,23 @@ def test_runs_release_the_gil_and_threaded_results_equal_serial_ones():
         threaded = list(pool.map(lambda _: phevsim.run(vehicle, cycle).summary, range(runs)))
     assert threaded == serial
     # The GIL is released for the run: Python keeps running on this thread
-    # while a forward run (about 0.7 s) works on another. Were the GIL held,
-    # this loop would stall for the whole run; released, its longest stall
-    # is a scheduling hiccup. The scaling itself is measured outside the
-    # tests (docs/PERFORMANCE.md): a speed-up asserted here failed on a busy
-    # machine (1.30x once in CI, where 1.4x was asked).
+    # while a forward run works on another. Were the GIL held, this loop
+    # would stall for the whole run; released, its longest stall is a
+    # scheduling hiccup. The scaling itself is measured outside the tests
+    # (docs/PERFORMANCE.md): a speed-up asserted here failed on a busy
+    # machine (1.30x once in CI, where 1.4x was asked). Regression: a
+    # forward UDDS run took 0.198 s in CI on a fast machine, under the 0.2 s
+    # that tells a held GIL from a hiccup; 5000 s of cruise take some 0.7 s.
+    time_s = np.arange(5001.0)
+    cruise = phevsim.Cycle.from_arrays(time_s, 12.0 + 4.0 * np.sin(time_s / 40.0), name="cruise")
     with ThreadPoolExecutor(max_workers=1) as pool:
         start = time.perf_counter()
-        running = pool.submit(phevsim.run, vehicle, cycle, mode="forward")
+        running = pool.submit(phevsim.run, vehicle, cruise, mode="forward")
         last, longest_stall_s = start, 0.0
         while not running.done():
             now = time.perf_counter()
             longest_stall_s, last = max(longest_stall_s, now - last), now
-        assert running.result().summary["distance_km"] > 11
+        assert running.result().summary["distance_km"] > 50
     run_s = time.perf_counter() - start
     assert run_s > 0.2 and longest_stall_s < 0.5 * run_s, (longest_stall_s, run_s)
 
