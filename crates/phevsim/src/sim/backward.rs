@@ -261,22 +261,27 @@ fn for_each_demand_block(
 /// The driven axles' slip stiffness at each acceleration a run has met,
 /// kept by the acceleration's bits: bit for bit
 /// [`Vehicle::slip_stiffness`], whose exponential (the tire's load
-/// sensitivity) is then worked out once an acceleration, not once an
-/// interval. A cycle sampled at 0.1 mph a second meets few accelerations
-/// (UDDS: 67 in its 1128 moving intervals); one that meets more only
-/// works more of them out.
+/// sensitivity) is then worked out about once an acceleration, not once an
+/// interval. UDDS's 1128 moving intervals hold 374 accelerations to the
+/// bit; in 256 slots, 506 of the intervals work theirs out (64 slots: 731;
+/// more than 256 cost more to clear at each run than they save).
 pub(super) struct StiffnessMemo<'a> {
     vehicle: &'a Vehicle,
     wheels: &'a DrivenWheels,
-    slots: [Option<(u64, SlipStiffness)>; STIFFNESS_SLOTS],
+    slots: [(u64, SlipStiffness); STIFFNESS_SLOTS],
 }
 
-/// Slots of a [`StiffnessMemo`], a power of two.
-const STIFFNESS_SLOTS: usize = 64;
+/// log₂ of the slots of a [`StiffnessMemo`].
+const STIFFNESS_SLOT_BITS: u32 = 8;
+const STIFFNESS_SLOTS: usize = 1 << STIFFNESS_SLOT_BITS;
+
+/// An empty slot's key: the bits of a NaN that no arithmetic makes, and no
+/// acceleration of a validated cycle (finite speeds, increasing times) is.
+const EMPTY_SLOT: u64 = u64::MAX;
 
 impl<'a> StiffnessMemo<'a> {
     pub(super) fn new(vehicle: &'a Vehicle, wheels: &'a DrivenWheels) -> Self {
-        StiffnessMemo { vehicle, wheels, slots: [None; STIFFNESS_SLOTS] }
+        StiffnessMemo { vehicle, wheels, slots: [(EMPTY_SLOT, SlipStiffness::default()); STIFFNESS_SLOTS] }
     }
 
     /// The stiffness at `acceleration_mps2`, from its slot if the slot
@@ -284,15 +289,13 @@ impl<'a> StiffnessMemo<'a> {
     pub(super) fn at(&mut self, acceleration_mps2: f64) -> SlipStiffness {
         let key = acceleration_mps2.to_bits();
         // Fibonacci hashing: the top bits of the key times 2⁶⁴/φ.
-        let slot = &mut self.slots[(key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 58) as usize];
-        match *slot {
-            Some((held, stiffness)) if held == key => stiffness,
-            _ => {
-                let stiffness = self.vehicle.slip_stiffness(self.wheels, acceleration_mps2);
-                *slot = Some((key, stiffness));
-                stiffness
-            }
+        let slot = &mut self.slots[(key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - STIFFNESS_SLOT_BITS)) as usize];
+        if slot.0 == key {
+            return slot.1;
         }
+        let stiffness = self.vehicle.slip_stiffness(self.wheels, acceleration_mps2);
+        *slot = (key, stiffness);
+        stiffness
     }
 }
 

@@ -392,19 +392,19 @@ proptest::proptest! {
 
 proptest::proptest! {
     /// The memo's stiffness is the one worked out, to the bit, whether it
-    /// is met first, again, or after another took its slot: 200 draws of
-    /// 100 accelerations fill 64 slots with collisions.
+    /// is met first, again, or after another took its slot: 1000 draws of
+    /// 600 accelerations meet some 490, more than the memo's 256 slots.
     #[test]
     fn a_remembered_stiffness_is_the_one_worked_out(
-        picks in proptest::collection::vec(0..100usize, 200),
-        step_mps2 in 0.01..0.1f64,
+        picks in proptest::collection::vec(0..600usize, 1000),
+        step_mps2 in 0.001..0.02f64,
     ) {
         let vehicle = vehicle("pacifica-phev");
         let Powertrain::ThroughTheRoad { engine, motor, .. } = &vehicle.powertrain else { panic!("a hybrid") };
         for wheels in [&engine.wheels, &motor.wheels] {
             let mut memo = StiffnessMemo::new(&vehicle, wheels);
             for &pick in &picks {
-                let acceleration_mps2 = (pick as f64 - 50.0) * step_mps2;
+                let acceleration_mps2 = (pick as f64 - 300.0) * step_mps2;
                 let remembered = memo.at(acceleration_mps2);
                 let worked_out = vehicle.slip_stiffness(wheels, acceleration_mps2);
                 proptest::prop_assert_eq!(remembered.front_n.to_bits(), worked_out.front_n.to_bits());
