@@ -147,7 +147,7 @@ def test_runs_release_the_gil_and_threaded_results_equal_serial_ones():
     # (docs/PERFORMANCE.md): a speed-up asserted here failed on a busy
     # machine (1.30x once in CI, where 1.4x was asked). Regression: a
     # forward UDDS run took 0.198 s in CI on a fast machine, under the 0.2 s
-    # that tells a held GIL from a hiccup; 5000 s of cruise take some 0.7 s.
+    # that tells a held GIL from a hiccup; 5000 s of cruise take some 0.65 s.
     time_s = np.arange(5001.0)
     cruise = phevsim.Cycle.from_arrays(time_s, 12.0 + 4.0 * np.sin(time_s / 40.0), name="cruise")
     with ThreadPoolExecutor(max_workers=1) as pool:
