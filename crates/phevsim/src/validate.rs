@@ -1,6 +1,8 @@
 //! Small helpers for parameter validation. Each returns an [`Error::Invalid`]
 //! naming the full key path, the value and the rule it broke.
 
+use std::fmt::Display;
+
 use crate::error::{Error, Result};
 
 /// A number as a message shows it: as written for everyday magnitudes
@@ -15,7 +17,12 @@ pub(crate) fn number(value: f64) -> String {
     }
 }
 
-/// Builds key paths below a prefix, such as `chassis.mass_kg`.
+/// Builds key paths below a prefix, such as `chassis.mass_kg`. A name is
+/// anything displayed, so that an element's, such as
+/// `format_args!("{key}[{row}][{column}]")`, is written out only when its
+/// value fails: a vehicle's tables hold some thousand numbers, and their
+/// names, formatted whatever the check found, were most of the cost of
+/// building a vehicle in a sweep (docs/PERFORMANCE.md).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Section<'a> {
     prefix: &'a str,
@@ -26,7 +33,7 @@ impl<'a> Section<'a> {
         Section { prefix }
     }
 
-    pub(crate) fn key(&self, name: &str) -> String {
+    pub(crate) fn key(&self, name: impl Display) -> String {
         if self.prefix.is_empty() {
             name.to_string()
         } else {
@@ -34,11 +41,11 @@ impl<'a> Section<'a> {
         }
     }
 
-    pub(crate) fn fail(&self, name: &str, value: impl ToString, rule: &str) -> Error {
+    pub(crate) fn fail(&self, name: impl Display, value: impl ToString, rule: &str) -> Error {
         Error::invalid(self.key(name), value, rule)
     }
 
-    pub(crate) fn finite(&self, name: &str, value: f64) -> Result<()> {
+    pub(crate) fn finite(&self, name: impl Display + Copy, value: f64) -> Result<()> {
         if value.is_finite() {
             Ok(())
         } else {
@@ -46,7 +53,7 @@ impl<'a> Section<'a> {
         }
     }
 
-    pub(crate) fn positive(&self, name: &str, value: f64) -> Result<()> {
+    pub(crate) fn positive(&self, name: impl Display + Copy, value: f64) -> Result<()> {
         self.finite(name, value)?;
         if value > 0.0 {
             Ok(())
@@ -55,7 +62,7 @@ impl<'a> Section<'a> {
         }
     }
 
-    pub(crate) fn non_negative(&self, name: &str, value: f64) -> Result<()> {
+    pub(crate) fn non_negative(&self, name: impl Display + Copy, value: f64) -> Result<()> {
         self.finite(name, value)?;
         if value >= 0.0 {
             Ok(())
@@ -65,7 +72,7 @@ impl<'a> Section<'a> {
     }
 
     /// `low <= value <= high`.
-    pub(crate) fn within(&self, name: &str, value: f64, low: f64, high: f64) -> Result<()> {
+    pub(crate) fn within(&self, name: impl Display + Copy, value: f64, low: f64, high: f64) -> Result<()> {
         self.finite(name, value)?;
         if (low..=high).contains(&value) {
             Ok(())
@@ -77,7 +84,7 @@ impl<'a> Section<'a> {
     /// A physical parameter within the range that encloses road vehicles
     /// from a city car to a light truck (docs/DECISIONS.md D40): a typo of
     /// a few orders of magnitude is refused here, not found by the solver.
-    pub(crate) fn plausible(&self, name: &str, value: f64, low: f64, high: f64) -> Result<()> {
+    pub(crate) fn plausible(&self, name: impl Display + Copy, value: f64, low: f64, high: f64) -> Result<()> {
         self.within(name, value, low, high).map_err(|_| {
             let rule =
                 format!("must be within [{}, {}], the plausible range for a road vehicle", number(low), number(high));
@@ -86,7 +93,7 @@ impl<'a> Section<'a> {
     }
 
     /// `0 < value <= 1`, such as an efficiency.
-    pub(crate) fn efficiency(&self, name: &str, value: f64) -> Result<()> {
+    pub(crate) fn efficiency(&self, name: impl Display + Copy, value: f64) -> Result<()> {
         self.finite(name, value)?;
         if value > 0.0 && value <= 1.0 {
             Ok(())
@@ -96,7 +103,7 @@ impl<'a> Section<'a> {
     }
 
     /// `a < b` for two keys of this section.
-    pub(crate) fn less(&self, name_a: &str, a: f64, name_b: &str, b: f64) -> Result<()> {
+    pub(crate) fn less(&self, name_a: impl Display, a: f64, name_b: impl Display, b: f64) -> Result<()> {
         if a < b {
             Ok(())
         } else {
@@ -105,12 +112,12 @@ impl<'a> Section<'a> {
     }
 
     /// Every element finite, with at least `min_len` elements.
-    pub(crate) fn finite_list(&self, name: &str, values: &[f64], min_len: usize) -> Result<()> {
+    pub(crate) fn finite_list(&self, name: impl Display, values: &[f64], min_len: usize) -> Result<()> {
         if values.len() < min_len {
             return Err(self.fail(name, format!("{values:?}"), &format!("needs at least {min_len} values")));
         }
         for (index, value) in values.iter().enumerate() {
-            self.finite(&format!("{name}[{index}]"), *value)?;
+            self.finite(format_args!("{name}[{index}]"), *value)?;
         }
         Ok(())
     }
@@ -130,7 +137,11 @@ mod tests {
         assert!(section.finite("x", f64::NAN).is_err());
         assert!(section.within("x", 0.5, 0.0, 1.0).is_ok());
         assert!(section.less("a", 2.0, "b", 1.0).is_err());
-        assert!(section.finite_list("list", &[1.0, f64::INFINITY], 1).is_err());
+        let message = section.finite_list("list", &[1.0, f64::INFINITY], 1).unwrap_err().to_string();
+        assert_eq!(message, "chassis.list[1] = inf: must be a finite number");
+        let (row, column) = (2, 5);
+        let message = section.positive(format_args!("table[{row}][{column}]"), 0.0).unwrap_err().to_string();
+        assert_eq!(message, "chassis.table[2][5] = 0: must be > 0");
     }
 
     /// Regression: a swept `battery.capacity_ah = 1e300` was refused with

@@ -405,9 +405,9 @@ impl ScenarioSpec {
         self.validate_analysis()?;
         for (name, reference) in &self.thesis {
             let section = Section::new("thesis");
-            section.finite(&format!("{name}.value"), reference.value)?;
+            section.finite(format_args!("{name}.value"), reference.value)?;
             if let Some(tolerance) = reference.tolerance {
-                section.within(&format!("{name}.tolerance"), tolerance, 0.0, 10.0)?;
+                section.within(format_args!("{name}.tolerance"), tolerance, 0.0, 10.0)?;
             }
         }
         let mut tolerances: BTreeMap<&str, &str> = self
@@ -419,19 +419,19 @@ impl ScenarioSpec {
         for (table, references) in [("empirical", &self.empirical), ("analytic", &self.analytic)] {
             let section = Section::new(table);
             for (name, reference) in references {
-                section.finite(&format!("{name}.value"), reference.value)?;
+                section.finite(format_args!("{name}.value"), reference.value)?;
                 if let Some(tolerance) = reference.tolerance {
-                    section.within(&format!("{name}.tolerance"), tolerance, 0.0, 10.0)?;
+                    section.within(format_args!("{name}.tolerance"), tolerance, 0.0, 10.0)?;
                     if let Some(other) = tolerances.insert(name, table) {
                         return Err(section.fail(
-                            &format!("{name}.tolerance"),
+                            format!("{name}.tolerance"),
                             tolerance,
                             &format!("{other}.{name} carries a tolerance already: only one reference may"),
                         ));
                     }
                 }
                 if reference.source.trim().is_empty() {
-                    return Err(section.fail(&format!("{name}.source"), "\"\"", "must name the source"));
+                    return Err(section.fail(format!("{name}.source"), "\"\"", "must name the source"));
                 }
             }
         }
@@ -448,7 +448,7 @@ impl ScenarioSpec {
             AnalysisSpec::TireCurves { loads_n, .. } => {
                 section.finite_list("loads_n", loads_n, 1)?;
                 for (index, load) in loads_n.iter().enumerate() {
-                    section.within(&format!("loads_n[{index}]"), *load, 100.0, 20_000.0)?;
+                    section.within(format_args!("loads_n[{index}]"), *load, 100.0, 20_000.0)?;
                 }
             }
             AnalysisSpec::CoastDown { initial_speed_mps, duration_s, .. } => {
@@ -501,23 +501,23 @@ impl ScenarioSpec {
             AnalysisSpec::FuelSensitivity { throttle_fractions, speeds_mps, .. } => {
                 section.finite_list("throttle_fractions", throttle_fractions, 1)?;
                 for (index, throttle) in throttle_fractions.iter().enumerate() {
-                    section.within(&format!("throttle_fractions[{index}]"), *throttle, 0.0, 1.0)?;
+                    section.within(format_args!("throttle_fractions[{index}]"), *throttle, 0.0, 1.0)?;
                 }
                 section.finite_list("speeds_mps", speeds_mps, 1)?;
                 for (index, speed) in speeds_mps.iter().enumerate() {
-                    section.within(&format!("speeds_mps[{index}]"), *speed, 0.5, 70.0)?;
+                    section.within(format_args!("speeds_mps[{index}]"), *speed, 0.5, 70.0)?;
                 }
             }
             AnalysisSpec::HybridSocSweep { battery_socs } => {
                 section.finite_list("battery_socs", battery_socs, 2)?;
                 for (index, soc) in battery_socs.iter().enumerate() {
-                    section.within(&format!("battery_socs[{index}]"), *soc, 0.0, 1.0)?;
+                    section.within(format_args!("battery_socs[{index}]"), *soc, 0.0, 1.0)?;
                 }
             }
             AnalysisSpec::BrakeDistribution { adhesions } => {
                 section.finite_list("adhesions", adhesions, 0)?;
                 for (index, adhesion) in adhesions.iter().enumerate() {
-                    section.within(&format!("adhesions[{index}]"), *adhesion, 0.05, 1.5)?;
+                    section.within(format_args!("adhesions[{index}]"), *adhesion, 0.05, 1.5)?;
                 }
             }
             AnalysisSpec::BrakeStability {
@@ -567,7 +567,7 @@ impl ScenarioSpec {
                 section.within("duration_s", *duration_s, 1.0, 600.0)?;
                 section.finite_list("speeds_mph", speeds_mph, 1)?;
                 for (index, speed) in speeds_mph.iter().enumerate() {
-                    section.within(&format!("speeds_mph[{index}]"), *speed, 1.0, 200.0)?;
+                    section.within(format_args!("speeds_mph[{index}]"), *speed, 1.0, 200.0)?;
                 }
             }
             AnalysisSpec::VehicleDynamics { initial_speed_mps, duration_s, steer, torque, .. } => {

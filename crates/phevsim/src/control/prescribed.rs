@@ -24,7 +24,7 @@ impl TorqueSchedule {
         section.finite_list("time_s", &self.time_s, 1)?;
         if let Some(index) = self.time_s.windows(2).position(|pair| pair[1] <= pair[0]) {
             return Err(section.fail(
-                &format!("time_s[{}]", index + 1),
+                format!("time_s[{}]", index + 1),
                 self.time_s[index + 1],
                 "must be strictly increasing",
             ));

@@ -87,7 +87,7 @@ impl MotorSpec {
             validate_grid(map_section, "efficiency", &map.efficiency, map.speed_rpm.len(), map.torque_nm.len())?;
             for (row, values) in map.efficiency.iter().enumerate() {
                 for (column, value) in values.iter().enumerate() {
-                    map_section.efficiency(&format!("efficiency[{row}][{column}]"), *value)?;
+                    map_section.efficiency(format_args!("efficiency[{row}][{column}]"), *value)?;
                 }
             }
         }
@@ -156,14 +156,14 @@ impl BatterySpec {
             validate_grid(tables, key, grid, rows, columns)?;
             for (row, values) in grid.iter().enumerate() {
                 for (column, value) in values.iter().enumerate() {
-                    tables.positive(&format!("{key}[{row}][{column}]"), *value)?;
+                    tables.positive(format_args!("{key}[{row}][{column}]"), *value)?;
                 }
             }
         }
         for (row, values) in self.tables.open_circuit_voltage_v.iter().enumerate() {
             if let Some(column) = values.windows(2).position(|pair| pair[1] < pair[0]) {
                 return Err(tables.fail(
-                    &format!("open_circuit_voltage_v[{row}][{}]", column + 1),
+                    format!("open_circuit_voltage_v[{row}][{}]", column + 1),
                     values[column + 1],
                     "must not fall as SOC rises",
                 ));

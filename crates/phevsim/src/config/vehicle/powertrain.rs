@@ -23,12 +23,12 @@ pub(crate) fn validate_grid(
     for (row, row_values) in values.iter().enumerate() {
         if row_values.len() != columns {
             return Err(section.fail(
-                &format!("{key}[{row}]"),
+                format!("{key}[{row}]"),
                 format!("{} values", row_values.len()),
                 &format!("must have {columns} values, one per value of its second axis"),
             ));
         }
-        section.finite_list(&format!("{key}[{row}]"), row_values, columns)?;
+        section.finite_list(format_args!("{key}[{row}]"), row_values, columns)?;
     }
     Ok(())
 }
@@ -37,11 +37,7 @@ pub(crate) fn validate_grid(
 pub(crate) fn validate_axis(section: Section, key: &str, axis: &[f64], min_len: usize) -> Result<()> {
     section.finite_list(key, axis, min_len)?;
     if let Some(index) = axis.windows(2).position(|pair| pair[1] <= pair[0]) {
-        return Err(section.fail(
-            &format!("{key}[{}]", index + 1),
-            axis[index + 1],
-            "axis must be strictly increasing",
-        ));
+        return Err(section.fail(format!("{key}[{}]", index + 1), axis[index + 1], "axis must be strictly increasing"));
     }
     Ok(())
 }
@@ -267,11 +263,11 @@ impl TransmissionSpec {
     pub(crate) fn validate(&self, section: Section) -> Result<()> {
         section.finite_list("gear_ratios", &self.gear_ratios, 1)?;
         for (index, ratio) in self.gear_ratios.iter().enumerate() {
-            section.plausible(&format!("gear_ratios[{index}]"), *ratio, 0.2, 10.0)?;
+            section.plausible(format_args!("gear_ratios[{index}]"), *ratio, 0.2, 10.0)?;
         }
         if let Some(index) = self.gear_ratios.windows(2).position(|pair| pair[1] >= pair[0]) {
             return Err(section.fail(
-                &format!("gear_ratios[{}]", index + 1),
+                format!("gear_ratios[{}]", index + 1),
                 self.gear_ratios[index + 1],
                 "ratios must decrease from first gear up",
             ));
@@ -294,7 +290,7 @@ impl TransmissionSpec {
             }
             validate_axis(schedule, key, speeds, upshifts.min(1))?;
             if let Some(first) = speeds.first() {
-                schedule.positive(&format!("{key}[0]"), *first)?;
+                schedule.positive(format_args!("{key}[0]"), *first)?;
             }
         }
         for (index, (light, full)) in self
@@ -306,7 +302,7 @@ impl TransmissionSpec {
         {
             if full < light {
                 return Err(schedule.fail(
-                    &format!("upshift_full_throttle_mps[{index}]"),
+                    format!("upshift_full_throttle_mps[{index}]"),
                     full,
                     "must be >= the light-throttle up-shift speed",
                 ));
