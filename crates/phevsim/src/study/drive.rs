@@ -97,24 +97,45 @@ pub fn drive_with_fixed_step(
     fixed_step_s: Option<f64>,
     progress: Option<std::sync::Arc<crate::solver::RunProgress>>,
 ) -> Result<DriveOutcome> {
+    let solver = solver_for(spec, mode, fixed_step_s)?;
+    let vehicle = Vehicle::from_spec(spec)?;
+    drive_built(spec, &vehicle, drive_cycle, mode, solver, progress)
+}
+
+/// The integrator of a forward run of `spec` in `mode`: fixed-step
+/// Runge–Kutta at `fixed_step_s` where it is given, adaptive
+/// Dormand–Prince otherwise. A step given to a backward run is refused.
+pub(crate) fn solver_for(spec: &VehicleSpec, mode: RunMode, fixed_step_s: Option<f64>) -> Result<SolverSpec> {
     let top = crate::validate::Section::new("");
-    let solver = match (fixed_step_s, mode) {
+    match (fixed_step_s, mode) {
         (Some(step_s), RunMode::Backward) => {
-            return Err(top.fail("fixed_step_s", step_s, "applies to forward runs: a backward run has no integrator"));
+            Err(top.fail("fixed_step_s", step_s, "applies to forward runs: a backward run has no integrator"))
         }
         (Some(step_s), RunMode::Forward(_)) => {
             crate::config::scenario::check_fixed_step(top, "fixed_step_s", step_s, spec.control.control_period_s)?;
-            SolverSpec::RungeKutta4 { step_s, max_steps: crate::solver::DEFAULT_MAX_STEPS }
+            Ok(SolverSpec::RungeKutta4 { step_s, max_steps: crate::solver::DEFAULT_MAX_STEPS })
         }
-        (None, _) => SolverSpec::default(),
-    };
-    let vehicle = Vehicle::from_spec(spec)?;
+        (None, _) => Ok(SolverSpec::default()),
+    }
+}
+
+/// [`drive_with_fixed_step`] of a `vehicle` already built from `spec`
+/// (`Vehicle::from_spec`), by `solver` ([`solver_for`]): a sweep builds
+/// each design once for all of its cycles.
+pub(crate) fn drive_built(
+    spec: &VehicleSpec,
+    vehicle: &Vehicle,
+    drive_cycle: &DriveCycle,
+    mode: RunMode,
+    solver: SolverSpec,
+    progress: Option<std::sync::Arc<crate::solver::RunProgress>>,
+) -> Result<DriveOutcome> {
     let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();
     let mut metrics: Metrics = Vec::new();
     let mut target_speed_mps = Vec::new();
     let run = match mode {
         RunMode::Backward => {
-            let run = run_backward(&vehicle, drive_cycle, None)?;
+            let run = run_backward(vehicle, drive_cycle, None)?;
             metrics.extend([
                 ("distance_km".into(), units::km_from_m(run.distance_m)),
                 ("fuel_used_kg".into(), run.fuel_kg),
@@ -132,7 +153,7 @@ pub fn drive_with_fixed_step(
             if let Some(electrical) = &run.electrical {
                 metrics
                     .push(("regenerative_brake_energy_kwh".into(), units::kwh_from_j(run.regenerative_brake_energy_j)));
-                electrical_metrics(&vehicle, electrical, run.distance_m, &mut metrics);
+                electrical_metrics(vehicle, electrical, run.distance_m, &mut metrics);
             }
             // Fuel heat and stored energy against road work and every loss
             // (sim::energy_audit).
@@ -148,7 +169,7 @@ pub fn drive_with_fixed_step(
                 max_steps: crate::solver::DEFAULT_MAX_STEPS,
                 progress,
             };
-            let run = run_forward_cycle(&vehicle, drive_cycle, model, &options, None)?;
+            let run = run_forward_cycle(vehicle, drive_cycle, model, &options, None)?;
             let history = &run.run.history;
             let (time, speed, position) =
                 (history.time_s(), &history.series(|row| row.speed_x_mps), &history.series(|row| row.position_x_m));
@@ -174,7 +195,7 @@ pub fn drive_with_fixed_step(
             if let Some(electrical) = &run.electrical {
                 metrics
                     .push(("regenerative_brake_energy_kwh".into(), units::kwh_from_j(run.regenerative_brake_energy_j)));
-                electrical_metrics(&vehicle, electrical, distance, &mut metrics);
+                electrical_metrics(vehicle, electrical, distance, &mut metrics);
             }
             DriveRun::Forward(Box::new(run))
         }

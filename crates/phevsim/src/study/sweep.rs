@@ -10,10 +10,11 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::drive::{drive_with_fixed_step, RunMode};
+use super::drive::{drive_built, solver_for, RunMode};
 use crate::config::sweep::{Design, Sweep, SweepMode};
 use crate::error::{Error, Result};
 use crate::results::{write_atomic, Metrics};
+use crate::vehicle::Vehicle;
 
 /// One run's row.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,19 +34,37 @@ pub fn run_sweep(sweep: &Sweep, threads: Option<usize>, done: &(dyn Fn() + Sync)
         SweepMode::Backward => RunMode::Backward,
         SweepMode::Forward => RunMode::Forward(sweep.model.into()),
     };
-    let jobs: Vec<(usize, usize)> =
-        (0..sweep.designs.len()).flat_map(|design| (0..sweep.cycles.len()).map(move |cycle| (design, cycle))).collect();
-    let run = |&(design_index, cycle_index): &(usize, usize)| {
+    // Each design's vehicle is built once, for all of its cycles: the spec's
+    // edit, validation and build cost some 420 000 instructions, a fifth
+    // of a blend-mode backward run over UDDS (docs/PERFORMANCE.md). A
+    // design's cycles run in parallel too, so that a sweep of few designs
+    // still fills the pool.
+    let run_design = |design_index: usize| {
         let design = &sweep.designs[design_index];
-        let cycle = &sweep.cycles[cycle_index];
-        let outcome = sweep
+        let built = sweep
             .vehicle
             .with_values(design.iter().map(|(key, value)| (key.as_str(), value.clone())))
-            .and_then(|spec| drive_with_fixed_step(&spec, cycle, mode, sweep.fixed_step_s, None))
-            .map(|outcome| outcome.metrics)
+            .and_then(|spec| {
+                let solver = solver_for(&spec, mode, sweep.fixed_step_s)?;
+                let vehicle = Vehicle::from_spec(&spec)?;
+                Ok((spec, vehicle, solver))
+            })
             .map_err(|error| error.to_string());
-        done();
-        SweepRow { design_index, cycle: cycle.name().to_string(), design: design.clone(), outcome }
+        let built = &built;
+        let rows: Vec<SweepRow> = sweep
+            .cycles
+            .par_iter()
+            .map(move |cycle| {
+                let outcome = built.as_ref().map_err(Clone::clone).and_then(|(spec, vehicle, solver)| {
+                    drive_built(spec, vehicle, cycle, mode, *solver, None)
+                        .map(|outcome| outcome.metrics)
+                        .map_err(|error| error.to_string())
+                });
+                done();
+                SweepRow { design_index, cycle: cycle.name().to_string(), design: design.clone(), outcome }
+            })
+            .collect();
+        rows
     };
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(threads) = threads {
@@ -54,7 +73,7 @@ pub fn run_sweep(sweep: &Sweep, threads: Option<usize>, done: &(dyn Fn() + Sync)
     let pool = builder
         .build()
         .map_err(|error| Error::invalid("threads", format!("{threads:?}"), format!("no thread pool: {error}")))?;
-    Ok(pool.install(|| jobs.par_iter().map(run).collect()))
+    Ok(pool.install(|| (0..sweep.designs.len()).into_par_iter().flat_map(run_design).collect()))
 }
 
 /// The metric columns: every metric any row has, in the order first seen.
@@ -115,6 +134,7 @@ pub fn write_sweep_csv(path: &Path, keys: &[String], rows: &[SweepRow]) -> Resul
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::study::drive_with_fixed_step;
 
     fn sweep(text: &str) -> Sweep {
         let folder = tempfile::tempdir().expect("temp dir");
@@ -140,6 +160,15 @@ mod tests {
             .iter()
             .all(|row| row.design.iter().any(|(key, value)| key == "chassis.mass_kg" && *value == -1.0)));
         assert!(failed[0].outcome.as_ref().unwrap_err().contains("chassis.mass_kg = -1"), "{:?}", failed[0].outcome);
+        // A design's vehicle is built once for all of its cycles: each row is
+        // still, to the bit, its design driven alone over its cycle.
+        for row in serial.iter().filter(|row| row.outcome.is_ok()) {
+            let values = row.design.iter().map(|(key, value)| (key.as_str(), value.clone()));
+            let spec = sweep.vehicle.with_values(values).expect("valid");
+            let cycle = sweep.cycles.iter().find(|cycle| cycle.name() == row.cycle).expect("its cycle");
+            let alone = drive_with_fixed_step(&spec, cycle, RunMode::Backward, None, None).expect("runs");
+            assert_eq!(row.outcome.as_ref().expect("runs"), &alone.metrics, "design {}", row.design_index);
+        }
         // A heavier car uses more energy, fuel and electricity together, on
         // the same cycle (blend mode may move its split either way).
         let energy_wh_per_km = |index: usize| {
