@@ -35,7 +35,7 @@ pub fn run_sweep(sweep: &Sweep, threads: Option<usize>, done: &(dyn Fn() + Sync)
         SweepMode::Forward => RunMode::Forward(sweep.model.into()),
     };
     // Each design's vehicle is built once, for all of its cycles: the spec's
-    // edit, validation and build cost some 420 000 instructions, a fifth
+    // edit, validation and build cost some 310 000 instructions, a sixth
     // of a blend-mode backward run over UDDS (docs/PERFORMANCE.md). A
     // design's cycles run in parallel too, so that a sweep of few designs
     // still fills the pool.

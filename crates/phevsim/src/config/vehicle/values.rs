@@ -22,21 +22,36 @@ impl VehicleSpec {
                 added.push(unknown);
             }
         }
-        // By path, so that a value of the wrong kind is named by its key.
-        let spec: VehicleSpec = serde_path_to_error::deserialize(tree).map_err(|error| {
-            let key_path = error.path().to_string();
-            let inner = error.into_inner();
-            match added.into_iter().next().filter(|_| inner.to_string().contains("unknown field")) {
-                Some(unknown) => unknown,
-                None => {
-                    let value = given.iter().rev().find(|(path, _)| *path == key_path).map(|(_, value)| value.clone());
-                    let value = value.unwrap_or_else(|| format!("(set in {})", self.name));
-                    Error::invalid(key_path, value, inner.to_string())
-                }
-            }
-        })?;
+        // Read straight from the tree; only a tree that does not make a spec
+        // is read again by path, so that a value of the wrong kind is named
+        // by its key (tracking the path costs as much as the reading).
+        let spec = match <VehicleSpec as serde::Deserialize>::deserialize(&tree) {
+            Ok(spec) => spec,
+            Err(_) => return Err(refusal(tree, added, &given, &self.name)),
+        };
         spec.validate()?;
         Ok(spec)
+    }
+}
+
+/// Why `tree`, which does not make a spec, is refused: the key path the
+/// reading stopped at, with the value given there (`given`, in the order
+/// set), or the first key `added` that the spec has no place for.
+fn refusal(tree: serde_json::Value, added: Vec<Error>, given: &[(&str, String)], name: &str) -> Error {
+    let error = match serde_path_to_error::deserialize::<_, VehicleSpec>(tree) {
+        // Both readings are serde's of the same tree: they agree.
+        Ok(_) => return Error::invalid("spec", name, "was refused, then read by path"),
+        Err(error) => error,
+    };
+    let key_path = error.path().to_string();
+    let inner = error.into_inner();
+    match added.into_iter().next().filter(|_| inner.to_string().contains("unknown field")) {
+        Some(unknown) => unknown,
+        None => {
+            let value = given.iter().rev().find(|(path, _)| *path == key_path).map(|(_, value)| value.clone());
+            let value = value.unwrap_or_else(|| format!("(set in {name})"));
+            Error::invalid(key_path, value, inner.to_string())
+        }
     }
 }
 
@@ -104,5 +119,25 @@ mod tests {
         assert!(message.starts_with("battery.capacity_ah = null: invalid type: null, expected f64"), "{message}");
         let message = spec.with_values([("tire.road_friction_scale", 0.5.into())]).unwrap_err().to_string();
         assert!(message.starts_with("tire.road_friction_scale = 0.5: no table `tire` here"), "{message}");
+    }
+
+    /// An element of a list or a table is named by its index, as its
+    /// name was written out only once its value failed (validate::Section).
+    #[test]
+    fn a_bad_element_of_a_list_or_a_table_is_named_by_its_indices() {
+        let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        let message =
+            spec.with_values([("transmission.gear_ratios", serde_json::json!([2.8, 1.6, 0.1, 0.7]))]).unwrap_err();
+        assert!(
+            message.to_string().starts_with("transmission.gear_ratios[2] = 0.1: must be within [0.2, 10]"),
+            "{message}"
+        );
+        let mut resistances = spec.battery.as_ref().expect("a battery").tables.charge_resistance_ohm.clone();
+        resistances[1][3] = -0.01;
+        let message = spec
+            .with_values([("battery.tables.charge_resistance_ohm", serde_json::json!(resistances))])
+            .unwrap_err()
+            .to_string();
+        assert!(message.starts_with("battery.tables.charge_resistance_ohm[1][3] = -0.01: must be > 0"), "{message}");
     }
 }
