@@ -1,7 +1,7 @@
-//! A sweep's work: one design's vehicle (the spec changed by key path,
-//! validated and built, once for all of the design's cycles), and a small
-//! sweep on one thread and on two (`phevsim sweep`'s rows, without the
-//! loading or the CSV). Throughput is in runs.
+//! A sweep's work: one design's vehicle (the spec's tree changed by key
+//! path, read, validated and built, once for all of the design's cycles),
+//! and a small sweep on one thread and on two (`phevsim sweep`'s rows,
+//! without the loading or the CSV). Throughput is in runs.
 //!
 //! Run with `cargo bench -p phevsim --bench sweep`.
 
@@ -17,10 +17,11 @@ const SWEEP: &str = "vehicle = \"pacifica-phev\"\ncycles = [\"udds\", \"us06\"]\
 
 fn benchmarks(c: &mut Criterion) {
     let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
-    c.bench_function("sweep: one design's vehicle (with_values, from_spec)", |b| {
+    let mut editor = spec.editor().expect("a tree");
+    c.bench_function("sweep: one design's vehicle (edit, from_spec)", |b| {
         b.iter(|| {
             let design = [("battery.capacity_ah", serde_json::json!(35.0)), ("chassis.mass_kg", 2300.0.into())];
-            let changed = spec.with_values(design).expect("valid");
+            let changed = editor.with_values(design).expect("valid");
             Vehicle::from_spec(&changed).expect("builds").chassis.mass_kg
         })
     });

@@ -12,6 +12,7 @@ use rayon::prelude::*;
 
 use super::drive::{drive_built, solver_for, RunMode};
 use crate::config::sweep::{Design, Sweep, SweepMode};
+use crate::config::vehicle::SpecEditor;
 use crate::error::{Error, Result};
 use crate::results::{write_atomic, Metrics};
 use crate::vehicle::Vehicle;
@@ -35,14 +36,14 @@ pub fn run_sweep(sweep: &Sweep, threads: Option<usize>, done: &(dyn Fn() + Sync)
         SweepMode::Forward => RunMode::Forward(sweep.model.into()),
     };
     // Each design's vehicle is built once, for all of its cycles: the spec's
-    // edit, validation and build cost some 310 000 instructions, a sixth
-    // of a blend-mode backward run over UDDS (docs/PERFORMANCE.md). A
+    // edit and validation (some 90 000 instructions) and the build (some
+    // 140 000) are an eighth of a blend-mode backward run over UDDS. A
     // design's cycles run in parallel too, so that a sweep of few designs
     // still fills the pool.
-    let run_design = |design_index: usize| {
+    let editor = sweep.vehicle.editor()?;
+    let run_design = |editor: &mut SpecEditor, design_index: usize| {
         let design = &sweep.designs[design_index];
-        let built = sweep
-            .vehicle
+        let built = editor
             .with_values(design.iter().map(|(key, value)| (key.as_str(), value.clone())))
             .and_then(|spec| {
                 let solver = solver_for(&spec, mode, sweep.fixed_step_s)?;
@@ -73,7 +74,10 @@ pub fn run_sweep(sweep: &Sweep, threads: Option<usize>, done: &(dyn Fn() + Sync)
     let pool = builder
         .build()
         .map_err(|error| Error::invalid("threads", format!("{threads:?}"), format!("no thread pool: {error}")))?;
-    Ok(pool.install(|| (0..sweep.designs.len()).into_par_iter().flat_map(run_design).collect()))
+    // Each of the pool's jobs edits a copy of the spec's tree of its own.
+    Ok(pool.install(|| {
+        (0..sweep.designs.len()).into_par_iter().map_init(|| editor.clone(), run_design).flatten().collect()
+    }))
 }
 
 /// The metric columns: every metric any row has, in the order first seen.

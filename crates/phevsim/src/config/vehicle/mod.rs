@@ -24,6 +24,7 @@ pub use powertrain::{
     AbsSpec, BrakeSpec, DrivelineLayout, DrivelineSpec, EngineSpec, FuelMapTable, ShiftScheduleSpec,
     TorqueConverterSpec, TransmissionSpec,
 };
+pub use values::SpecEditor;
 
 use crate::error::{Error, Result};
 use crate::validate::Section;
