@@ -44,7 +44,7 @@ use serde::Serialize;
 pub use common::Figure;
 pub use drive::{drive, drive_with_fixed_step, write_drive_outputs, DriveOutcome, DriveRun, RunMode};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceOutcome, ScenarioFailure};
-pub use sweep::{run_sweep, write_sweep_csv, SweepRow};
+pub use sweep::{run_designs, run_sweep, write_sweep_csv, FailureKind, RunFailure, SweepRow, SweepRuns};
 pub use validation::{Tolerance, ValidationRow};
 
 use common::Outcome;

@@ -12,7 +12,8 @@ use rayon::prelude::*;
 
 use super::drive::{drive_built, solver_for, RunMode};
 use crate::config::sweep::{Design, Sweep, SweepMode};
-use crate::config::vehicle::SpecEditor;
+use crate::config::vehicle::{SpecEditor, VehicleSpec};
+use crate::cycle::DriveCycle;
 use crate::error::{Error, Result};
 use crate::results::{write_atomic, Metrics};
 use crate::vehicle::Vehicle;
@@ -24,7 +25,39 @@ pub struct SweepRow {
     pub cycle: String,
     pub design: Design,
     /// The run's summary metrics, or why it failed.
-    pub outcome: std::result::Result<Metrics, String>,
+    pub outcome: std::result::Result<Metrics, RunFailure>,
+}
+
+/// Why a run of a sweep failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunFailure {
+    pub kind: FailureKind,
+    /// The error's message, with its key path and value.
+    pub message: String,
+}
+
+/// What kind of error failed a run, as the Python package names them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FailureKind {
+    /// The design, or an option, was refused (`Error::is_input_error`).
+    Input,
+    /// The integrator failed (`Error::Solver`).
+    Solver,
+    /// Anything else.
+    Other,
+}
+
+impl RunFailure {
+    fn of(error: &Error) -> Self {
+        let kind = if error.is_input_error() {
+            FailureKind::Input
+        } else if matches!(error, Error::Solver { .. }) {
+            FailureKind::Solver
+        } else {
+            FailureKind::Other
+        };
+        RunFailure { kind, message: error.to_string() }
+    }
 }
 
 /// Runs every design of `sweep` over each of its cycles on `threads`
@@ -35,31 +68,54 @@ pub fn run_sweep(sweep: &Sweep, threads: Option<usize>, done: &(dyn Fn() + Sync)
         SweepMode::Backward => RunMode::Backward,
         SweepMode::Forward => RunMode::Forward(sweep.model.into()),
     };
+    let runs = SweepRuns { vehicle: &sweep.vehicle, designs: &sweep.designs, cycles: &sweep.cycles, mode };
+    run_designs(&runs, sweep.fixed_step_s, threads, done)
+}
+
+/// What a sweep runs: `vehicle` changed by each of `designs`, over each of
+/// `cycles`, in `mode`.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepRuns<'a> {
+    pub vehicle: &'a VehicleSpec,
+    pub designs: &'a [Design],
+    pub cycles: &'a [DriveCycle],
+    pub mode: RunMode,
+}
+
+/// [`run_sweep`] without a sweep file: the rows of `runs`, design by
+/// design, each over the cycles in turn, a forward run at `fixed_step_s`
+/// where given (checked per design, as `drive` checks it).
+pub fn run_designs(
+    runs: &SweepRuns<'_>,
+    fixed_step_s: Option<f64>,
+    threads: Option<usize>,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepRow>> {
+    let SweepRuns { vehicle, designs, cycles, mode } = *runs;
     // Each design's vehicle is built once, for all of its cycles: the spec's
     // edit and validation (some 90 000 instructions) and the build (some
     // 140 000) are an eighth of a blend-mode backward run over UDDS. A
     // design's cycles run in parallel too, so that a sweep of few designs
     // still fills the pool.
-    let editor = sweep.vehicle.editor()?;
+    let editor = vehicle.editor()?;
     let run_design = |editor: &mut SpecEditor, design_index: usize| {
-        let design = &sweep.designs[design_index];
+        let design = &designs[design_index];
         let built = editor
             .with_values(design.iter().map(|(key, value)| (key.as_str(), value.clone())))
             .and_then(|spec| {
-                let solver = solver_for(&spec, mode, sweep.fixed_step_s)?;
+                let solver = solver_for(&spec, mode, fixed_step_s)?;
                 let vehicle = Vehicle::from_spec(&spec)?;
                 Ok((spec, vehicle, solver))
             })
-            .map_err(|error| error.to_string());
+            .map_err(|error| RunFailure::of(&error));
         let built = &built;
-        let rows: Vec<SweepRow> = sweep
-            .cycles
+        let rows: Vec<SweepRow> = cycles
             .par_iter()
             .map(move |cycle| {
                 let outcome = built.as_ref().map_err(Clone::clone).and_then(|(spec, vehicle, solver)| {
                     drive_built(spec, vehicle, cycle, mode, *solver, None)
                         .map(|outcome| outcome.metrics)
-                        .map_err(|error| error.to_string())
+                        .map_err(|error| RunFailure::of(&error))
                 });
                 done();
                 SweepRow { design_index, cycle: cycle.name().to_string(), design: design.clone(), outcome }
@@ -75,9 +131,7 @@ pub fn run_sweep(sweep: &Sweep, threads: Option<usize>, done: &(dyn Fn() + Sync)
         .build()
         .map_err(|error| Error::invalid("threads", format!("{threads:?}"), format!("no thread pool: {error}")))?;
     // Each of the pool's jobs edits a copy of the spec's tree of its own.
-    Ok(pool.install(|| {
-        (0..sweep.designs.len()).into_par_iter().map_init(|| editor.clone(), run_design).flatten().collect()
-    }))
+    Ok(pool.install(|| (0..designs.len()).into_par_iter().map_init(|| editor.clone(), run_design).flatten().collect()))
 }
 
 /// The metric columns: every metric any row has, in the order first seen.
@@ -124,9 +178,9 @@ pub fn write_sweep_csv(path: &Path, keys: &[String], rows: &[SweepRow]) -> Resul
                     }));
                     record.push(String::new());
                 }
-                Err(error) => {
+                Err(failure) => {
                     record.extend(columns.iter().map(|_| String::new()));
-                    record.push(error.clone());
+                    record.push(failure.message.clone());
                 }
             }
             writer.write_record(record)?;
@@ -163,7 +217,9 @@ mod tests {
         assert!(failed
             .iter()
             .all(|row| row.design.iter().any(|(key, value)| key == "chassis.mass_kg" && *value == -1.0)));
-        assert!(failed[0].outcome.as_ref().unwrap_err().contains("chassis.mass_kg = -1"), "{:?}", failed[0].outcome);
+        let failure = failed[0].outcome.as_ref().unwrap_err();
+        assert!(failure.message.contains("chassis.mass_kg = -1"), "{failure:?}");
+        assert_eq!(failure.kind, FailureKind::Input);
         // A design's vehicle is built once for all of its cycles: each row is
         // still, to the bit, its design driven alone over its cycle.
         for row in serial.iter().filter(|row| row.outcome.is_ok()) {
@@ -201,6 +257,24 @@ mod tests {
         assert_eq!(records.len(), 12);
         let bad = records.iter().filter(|record| !record[header.len() - 1].is_empty()).count();
         assert_eq!(bad, 4);
+    }
+
+    /// Without a sweep file (the Python package's sweep), an option a run
+    /// refuses fails every row as an input error, naming the option.
+    #[test]
+    fn designs_run_without_a_file_fail_each_row_on_an_option_their_mode_refuses() {
+        let spec = VehicleSpec::builtin("pacifica-stock").expect("built in").expect("valid");
+        let designs = vec![vec![("chassis.mass_kg".to_string(), serde_json::json!(2200.0))]; 2];
+        let cycles = [crate::cycle::builtin("hwfet").expect("built in").expect("valid")];
+        let runs = SweepRuns { vehicle: &spec, designs: &designs, cycles: &cycles, mode: RunMode::Backward };
+        let rows = run_designs(&runs, None, Some(1), &|| {}).expect("runs");
+        assert!(rows.iter().all(|row| row.outcome.is_ok()) && rows.len() == 2);
+        let refused = run_designs(&runs, Some(0.01), Some(1), &|| {}).expect("runs");
+        for row in &refused {
+            let failure = row.outcome.as_ref().expect_err("a backward run has no integrator");
+            assert_eq!(failure.kind, FailureKind::Input);
+            assert!(failure.message.contains("fixed_step_s = 0.01: applies to forward runs"), "{failure:?}");
+        }
     }
 
     /// A forward sweep can take the fixed RK4 step `drive --fixed-step-s`
