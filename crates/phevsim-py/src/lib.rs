@@ -17,9 +17,10 @@ use std::path::PathBuf;
 
 use phevsim::chassis::VehicleModel;
 use phevsim::config::scenario::Scenario;
+use phevsim::config::sweep::Design;
 use phevsim::config::vehicle::VehicleSpec;
 use phevsim::cycle::DriveCycle;
-use phevsim::study::{DriveOutcome, DriveRun, RunMode};
+use phevsim::study::{run_designs, DriveOutcome, DriveRun, FailureKind, RunMode, SweepRuns};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -262,6 +263,57 @@ fn run(
     Ok(RunOutcome { outcome })
 }
 
+/// Runs `vehicle` changed by each design of `designs_json` (a JSON list of
+/// {"key.path": value} objects) over each of `cycles`, with the GIL
+/// released, on `threads` threads (one per core without): the library's
+/// sweep, each design's vehicle built once for all of its cycles. One
+/// (summary, error) pair per run, design by design and each over the
+/// cycles in turn, the other None; an error reads "InputError: …" as
+/// `run`'s exception would.
+#[pyfunction]
+#[pyo3(signature = (vehicle, designs_json, cycles, mode="backward", model="ers", fixed_step_s=None, threads=None))]
+#[allow(clippy::too_many_arguments)] // the Python signature's keywords
+fn sweep_rows<'py>(
+    py: Python<'py>,
+    vehicle: &Vehicle,
+    designs_json: &str,
+    cycles: Vec<PyRef<'py, Cycle>>,
+    mode: &str,
+    model: &str,
+    fixed_step_s: Option<f64>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyList>> {
+    let mode = run_mode(mode, model)?;
+    let designs: Vec<serde_json::Map<String, serde_json::Value>> =
+        serde_json::from_str(designs_json).map_err(|error| input_error(format!("designs: {error}")))?;
+    // A design's values in the order `with_values_json` sets them.
+    let designs: Vec<Design> = designs.into_iter().map(|design| design.into_iter().collect()).collect();
+    let cycles: Vec<DriveCycle> = cycles.iter().map(|cycle| cycle.cycle.clone()).collect();
+    let runs = SweepRuns { vehicle: &vehicle.spec, designs: &designs, cycles: &cycles, mode };
+    let rows = py.allow_threads(|| run_designs(&runs, fixed_step_s, threads, &|| {})).map_err(python_error)?;
+    let list = PyList::empty_bound(py);
+    for row in rows {
+        match row.outcome {
+            Ok(metrics) => {
+                let summary = PyDict::new_bound(py);
+                for (name, value) in &metrics {
+                    summary.set_item(name, value)?;
+                }
+                list.append((summary, py.None()))?;
+            }
+            Err(failure) => {
+                let kind = match failure.kind {
+                    FailureKind::Input => "InputError",
+                    FailureKind::Solver => "SolverError",
+                    FailureKind::Other => "RuntimeError",
+                };
+                list.append((py.None(), format!("{kind}: {}", failure.message)))?;
+            }
+        }
+    }
+    Ok(list)
+}
+
 /// Runs a scenario file into `out_dir` (which must exist); returns its
 /// validation rows as JSON text.
 #[pyfunction]
@@ -286,6 +338,7 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<Cycle>()?;
     module.add_class::<RunOutcome>()?;
     module.add_function(wrap_pyfunction!(run, module)?)?;
+    module.add_function(wrap_pyfunction!(sweep_rows, module)?)?;
     module.add_function(wrap_pyfunction!(run_scenario_json, module)?)?;
     module.add_function(wrap_pyfunction!(_panic_for_tests, module)?)?;
     module.add("InputError", module.py().get_type_bound::<InputError>())?;

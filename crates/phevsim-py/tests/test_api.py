@@ -183,6 +183,27 @@ def test_a_dask_sweep_equals_the_serial_one_and_records_a_bad_design():
     assert (good[good["cycle"] == "us06"]["fuel_used_kg"] > 0.0).all()
 
 
+def test_a_local_sweep_is_its_runs_alone_on_any_thread_count_and_a_nan_design_keeps_its_rows():
+    vehicle = phevsim.Vehicle.builtin("pacifica-phev")
+    grid = [{"battery.capacity_ah": ah, "chassis.mass_kg": mass} for ah in (30, 40) for mass in (2200.0, 2400.0)]
+    grid.insert(1, {"battery.capacity_ah": float("nan"), "chassis.mass_kg": 2300.0})
+    cycles = ["udds", "hwfet"]
+    one = phevsim.sweep(vehicle, grid, cycles, threads=1)
+    assert one.equals(phevsim.sweep(vehicle, grid, cycles, threads=2)), "the same rows on two threads"
+    assert list(one["design"]) == [index for index in range(len(grid)) for _ in cycles]
+    assert list(one["cycle"]) == cycles * len(grid)
+    bad = one[one["design"] == 1]
+    assert bad["error"].str.startswith("InputError: battery.capacity_ah = nan: must be a finite number").all()
+    good = one[one["error"].isna()]
+    assert len(good) == 2 * (len(grid) - 1)
+    # A design's vehicle is built once for both cycles: each row is still,
+    # to the bit, its design run alone.
+    for _, row in good.iterrows():
+        alone = phevsim.run(vehicle.with_values(grid[row["design"]]), phevsim.Cycle.builtin(row["cycle"]))
+        for name, value in alone.summary.items():
+            assert row[name] == value, (row["design"], row["cycle"], name)
+
+
 def test_a_forward_sweep_takes_a_fixed_step_and_its_rows_are_the_runs():
     vehicle = phevsim.Vehicle.builtin("pacifica-stock")
     launch = phevsim.Cycle.from_arrays([0.0, 10.0, 30.0, 40.0], [0.0, 10.0, 10.0, 0.0], name="launch")

@@ -4,13 +4,12 @@ Dask cluster, gathered into one pandas DataFrame in a fixed order."""
 from __future__ import annotations
 
 import itertools
-import os
-from concurrent.futures import ThreadPoolExecutor
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+import json
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
-# Runs per Dask task. A backward UDDS run takes about 1 ms and a Dask task
-# costs about 1 ms of scheduler time, so batches of 64 keep that overhead
-# near 2 % for backward runs (docs/SWEEPS.md gives the measurement).
+# Runs per Dask task (whole designs). A backward UDDS run takes about a third
+# of a millisecond and a Dask task 1–2 ms of scheduler time, so tasks of 64
+# runs keep that overhead under a tenth (docs/SWEEPS.md's measurements).
 DEFAULT_BATCH_SIZE = 64
 
 Design = Dict[str, Any]
@@ -25,19 +24,44 @@ def _designs(grid: Union[Mapping[str, Sequence[Any]], Sequence[Mapping[str, Any]
     return [dict(design) for design in grid]
 
 
-def _run_one(vehicle, design: Design, cycle, how: Tuple[str, str, Optional[float]]) -> Dict[str, Any]:
-    from . import run
+def _rows(vehicle, designs: List[Design], cycles: List[Any], how, threads: Optional[int]) -> List[Dict[str, Any]]:
+    """Each design over each cycle, design by design: its summary and
+    ``error`` (None, or why that run failed), as ``run(vehicle.with_values(
+    design), cycle, …)`` gives them. The runs go to the library's own sweep
+    in one call, with the GIL released, on ``threads`` threads (one per CPU
+    without): each design's vehicle is built once for all of its cycles."""
+    from . import _native, _require_finite
 
     mode, model, fixed_step_s = how
-    try:
-        summary = run(vehicle.with_values(design), cycle, mode=mode, model=model, fixed_step_s=fixed_step_s).summary
-        return {**summary, "error": None}
-    except Exception as error:  # a bad design fills its row's error column
-        return {"error": f"{type(error).__name__}: {error}"}
+    refused: Dict[int, str] = {}
+    texts = []
+    for index, design in enumerate(designs):
+        try:  # as Vehicle.with_values checks and sends a design
+            for path, value in design.items():
+                _require_finite(path, value)
+            texts.append(json.dumps(design))
+        except Exception as error:  # a bad design fills its rows' error column
+            refused[index] = f"{type(error).__name__}: {error}"
+    runs = iter(
+        _native.sweep_rows(
+            vehicle._native, "[" + ",".join(texts) + "]", [cycle._native for cycle in cycles],
+            mode, model, fixed_step_s, threads,
+        )
+    )
+    rows = []
+    for index in range(len(designs)):
+        for _ in cycles:
+            if index in refused:
+                rows.append({"error": refused[index]})
+                continue
+            summary, error = next(runs)
+            rows.append({**summary, "error": None} if error is None else {"error": error})
+    return rows
 
 
-def _run_batch(vehicle, cycles: Dict[str, Any], batch: List[Tuple[int, Design, str]], how):
-    return [(index, _run_one(vehicle, design, cycles[name], how)) for index, design, name in batch]
+def _run_batch(vehicle, cycles: List[Any], batch: List[Design], how) -> List[Dict[str, Any]]:
+    # One thread: a Dask worker's threads are its parallelism.
+    return _rows(vehicle, batch, cycles, how, threads=1)
 
 
 def sweep(
@@ -59,8 +83,10 @@ def sweep(
 
     ``grid`` is ``{"battery.capacity_ah": [30, 35, 40], …}`` (the Cartesian
     product) or a list of designs. With a ``dask.distributed.Client`` the
-    runs go to its workers in batches of ``batch_size``; without one they
-    run here on ``threads`` threads (default: one per CPU). The rows and
+    runs go to its workers in tasks of about ``batch_size`` runs (whole
+    designs, each over every cycle); without one they run here, in the
+    library's own sweep with the GIL released, on ``threads`` threads
+    (default: one per CPU). The rows and
     their values are the same either way, in the same order. ``mode``,
     ``model`` and ``fixed_step_s`` are :func:`phevsim.run`'s, for every run.
     """
@@ -75,28 +101,27 @@ def sweep(
     if len(by_name) != len(cycles):
         raise ValueError("cycles: two cycles share a name")
     designs = _designs(grid)
-    tasks = [(index, design, cycle.name) for index, design in enumerate(designs) for cycle in cycles]
     if batch_size < 1:
         raise ValueError(f"batch_size = {batch_size}: must be >= 1")
     how = (mode, model, fixed_step_s)
     if client is None:
-        with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
-            results = list(pool.map(lambda task: _run_one(vehicle, task[1], by_name[task[2]], how), tasks))
+        results = _rows(vehicle, designs, cycles, how, threads or None)
     else:
-        batches = [tasks[start : start + batch_size] for start in range(0, len(tasks), batch_size)]
+        # Whole designs per task, about batch_size runs: a design's vehicle is
+        # built once for all of its cycles.
+        per_batch = max(1, batch_size // max(1, len(cycles)))
+        batches = [designs[start : start + per_batch] for start in range(0, len(designs), per_batch)]
         # The vehicle and the cycles go to every worker once, not with each batch.
         # Unique keys (hash=False): a key shared with an earlier sweep could be
         # released by that sweep's clean-up while this one needs it.
         vehicle_future = client.scatter(vehicle, broadcast=True, hash=False)
-        cycles_future = client.scatter(by_name, broadcast=True, hash=False)
+        cycles_future = client.scatter(cycles, broadcast=True, hash=False)
         futures = client.map(
             _run_batch, [vehicle_future] * len(batches), [cycles_future] * len(batches), batches,
             [how] * len(batches), pure=False,
         )
-        results = [None] * len(tasks)
-        for number, batch_results in enumerate(client.gather(futures)):
-            for offset, (_, result) in enumerate(batch_results):
-                results[number * batch_size + offset] = result
+        results = [result for batch_results in client.gather(futures) for result in batch_results]
+    tasks = [(index, design, cycle.name) for index, design in enumerate(designs) for cycle in cycles]
     rows = []
     for (index, design, name), result in zip(tasks, results):
         rows.append({"design": index, "cycle": name, **design, **result})
