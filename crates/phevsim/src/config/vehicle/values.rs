@@ -24,7 +24,7 @@ impl VehicleSpec {
 
 /// A spec as a tree, edited in place copy after copy: each copy's values
 /// are put back as they were once it is read, so the tree is written and
-/// dropped once, not once a copy (some 170 000 instructions a sweep's
+/// dropped once, not once a copy (some 190 000 instructions a sweep's
 /// design).
 #[derive(Debug, Clone)]
 pub struct SpecEditor {
