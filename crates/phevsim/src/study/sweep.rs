@@ -47,6 +47,12 @@ pub enum FailureKind {
     Other,
 }
 
+impl std::fmt::Display for RunFailure {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.write_str(&self.message)
+    }
+}
+
 impl RunFailure {
     fn of(error: &Error) -> Self {
         let kind = if error.is_input_error() {
