@@ -86,9 +86,9 @@ def sweep(
     runs go to its workers in tasks of about ``batch_size`` runs (whole
     designs, each over every cycle); without one they run here, in the
     library's own sweep with the GIL released, on ``threads`` threads
-    (default: one per CPU). The rows and
-    their values are the same either way, in the same order. ``mode``,
-    ``model`` and ``fixed_step_s`` are :func:`phevsim.run`'s, for every run.
+    (default: one per CPU). The rows and their values are the same either
+    way, in the same order. ``mode``, ``model`` and ``fixed_step_s`` are
+    :func:`phevsim.run`'s, for every run.
     """
     import pandas
 
