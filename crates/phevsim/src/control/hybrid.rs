@@ -77,7 +77,7 @@ pub struct HybridState {
 /// The ground forces the engine may give in its present gear, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EngineWindow {
-    /// Where its BSFC becomes acceptable (∞: nowhere).
+    /// Where its BSFC becomes acceptable (∞: nowhere), ≥ 0.
     pub acceptable_min_n: f64,
     pub acceptable_max_n: f64,
     pub full_load_n: f64,
@@ -156,8 +156,10 @@ impl HybridController {
     /// this speed, for a request `request_n` of which the motor can give
     /// `motor_drive_n`: where the engine may run (not EV mode above its
     /// depletion SOC, fast enough, or short of the motor at any speed) or
-    /// runs already (its minimum on-time). Elsewhere the tick's command
-    /// leaves the engine off whatever the window.
+    /// runs already (its minimum on-time), and the car is not braking.
+    /// Elsewhere the tick's command is the same whatever the window: off,
+    /// the engine stays off; braking, no window's acceptable minimum (never
+    /// below 0) is met, and a running engine is asked for no force.
     pub fn reads_engine_window(
         &self,
         state: &HybridState,
@@ -166,9 +168,10 @@ impl HybridController {
         (request_n, motor_drive_n): (f64, f64),
     ) -> bool {
         let sustaining = self.sustaining(state, battery_soc);
-        state.engine_on
+        (state.engine_on
             || self.engine_may_run(sustaining, speed_mps)
-            || (self.engine_allowed(sustaining) && request_n > motor_drive_n)
+            || (self.engine_allowed(sustaining) && request_n > motor_drive_n))
+            && request_n >= 0.0
     }
 
     /// Whether the mode lets the engine run: EV mode only once it sustains.
@@ -531,7 +534,7 @@ mod tests {
 
     /// EV mode above its depletion SOC, engine off: no window is read, at
     /// any speed; blend mode at speed reads it, below it only for a request
-    /// the motor cannot meet, and a running engine always.
+    /// the motor cannot meet, and a running engine always; braking, none.
     #[test]
     fn the_window_is_read_where_the_engine_may_run_or_runs() {
         let off = HybridState::default();
@@ -544,6 +547,11 @@ mod tests {
         assert!(controller(OperatingMode::Blend).reads_engine_window(&off, 0.8, 1.0, short));
         assert!(controller(OperatingMode::Blend).reads_engine_window(&running, 0.8, 1.0, met));
         assert!(controller(OperatingMode::Ev).reads_engine_window(&running, 0.8, 1.0, met));
+        // Braking, at speed, running or not, and in charge sustaining too.
+        let braking = (-3000.0, 5000.0);
+        assert!(!controller(OperatingMode::Blend).reads_engine_window(&off, 0.8, 30.0, braking));
+        assert!(!controller(OperatingMode::Blend).reads_engine_window(&running, 0.8, 30.0, braking));
+        assert!(!controller(OperatingMode::ChargeSustaining).reads_engine_window(&running, 0.2, 30.0, braking));
     }
 
     /// Regression: below the engine's minimum speed the engine stayed off

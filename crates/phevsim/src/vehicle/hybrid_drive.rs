@@ -101,5 +101,15 @@ mod tests {
         // Past the redline in 1st: no window and no force.
         let over = controls.engine_window(engine, 1, 40.0, 2.0);
         assert_eq!(over.full_load_n, 0.0);
+        // The acceptable minimum is never below 0, which lets the supervisor
+        // leave the window out when braking (HybridController::reads_engine_window).
+        for gear in 1..=4 {
+            for speed in [0.0, 1.0, 5.0, 12.0, 25.0, 40.0] {
+                for ratio in [1.0, 1.05, 1.3, 2.0, 5.0] {
+                    let window = controls.engine_window(engine, gear, speed, ratio);
+                    assert!(window.acceptable_min_n >= 0.0, "gear {gear}, {speed} m/s, ×{ratio}: {window:?}");
+                }
+            }
+        }
     }
 }

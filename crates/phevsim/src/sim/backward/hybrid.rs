@@ -105,13 +105,12 @@ pub(super) fn through_the_road(
             let motor_regenerate_n = if braking { regenerate_n() } else { f64::INFINITY };
             let pedal = engine.schedule_pedal_fraction(interval.wheel_power_w, speed, shift.gear);
             shift = engine.schedule.tick(shift, step, speed, pedal);
-            let window = controls
-                .supervisor
-                .reads_engine_window(&supervisor, battery_soc, speed, (request_n, motor_drive_n))
-                .then(|| {
-                    let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
-                    controls.engine_window(engine, shift.gear, speed, ratio)
-                });
+            let reads_window = !braking
+                && controls.supervisor.reads_engine_window(&supervisor, battery_soc, speed, (request_n, motor_drive_n));
+            let window = reads_window.then(|| {
+                let ratio = controls.supervisor.bsfc_ratio(&supervisor, battery_soc, ultracapacitor_soc);
+                controls.engine_window(engine, shift.gear, speed, ratio)
+            });
             let observation = HybridObservation {
                 speed_mps: speed,
                 battery_soc,
