@@ -506,6 +506,30 @@ mod tests {
             }
         }
 
+        /// Asked for no driving force (braking, or nothing at rest), the tick
+        /// is the same whatever the motor could drive with (≥ 0): the
+        /// backward run leaves that at 0 there.
+        #[test]
+        fn asked_for_no_force_the_tick_is_the_same_whatever_the_motor_could_drive(
+            (hybrid, state, with) in case(),
+            motor_drive_n in 0.0..8000.0_f64,
+            at_rest: bool,
+        ) {
+            let request_n = if at_rest { 0.0 } else { -with.request_n.abs() };
+            let asked = HybridObservation { request_n, motor_drive_n, ..with };
+            let nothing = HybridObservation { motor_drive_n: 0.0, ..asked };
+            proptest::prop_assert_eq!(hybrid.tick(state, 0.01, &asked), hybrid.tick(state, 0.01, &nothing));
+            proptest::prop_assert_eq!(
+                hybrid.tick_unless_regenerating(state, 0.01, &asked),
+                hybrid.tick_unless_regenerating(state, 0.01, &nothing)
+            );
+            let reads = |observation: &HybridObservation| {
+                let asked = (observation.request_n, observation.motor_drive_n);
+                hybrid.reads_engine_window(&state, observation.battery_soc, observation.speed_mps, asked)
+            };
+            proptest::prop_assert_eq!(reads(&asked), reads(&nothing));
+        }
+
         /// Where the tick without the regeneration limit gives a command, it
         /// is the tick's with any limit; where it declines, the motor
         /// generates.

@@ -94,8 +94,13 @@ pub(super) fn through_the_road(
             soc_cell = cell;
             let levels = controls.pps.levels(pps_levels, &sources);
             let limits = controls.pps.limits(&physical, levels);
-            let motor_drive_n =
-                motor_drive_force_n(motor, motor_radps, motor.most_driving_torque_nm(motor_radps, &limits));
+            // Asked for no driving force (braking, at rest), the tick does not
+            // read what the motor could drive with (control::hybrid's proptest).
+            let motor_drive_n = if request_n > 0.0 {
+                motor_drive_force_n(motor, motor_radps, motor.most_driving_torque_nm(motor_radps, &limits))
+            } else {
+                0.0
+            };
             // From full charge the regenerating end is a solve: driving, it is
             // worked out only where the supervisor's command would regenerate.
             let most_braking = || motor.most_braking_torque_nm(motor_radps, &limits);
