@@ -1,10 +1,11 @@
 //! The backward run of the through-the-road hybrid under its controls, in
 //! every mode. In each interval, from the cycle's request F = T_w/r:
-//! 1. limits: what the bus gives and takes, so what the motor can drive
-//!    with and, braking or where the supervisor's command would have the
-//!    motor generate, regenerate; the gear, from the schedule at the request's
-//!    share of the engine's best wheel power; the engine's window in that
-//!    gear at eq. 6.2's tolerated BSFC, where the supervisor reads it;
+//! 1. limits: what the bus gives and takes, so, for a driving request, what
+//!    the motor can drive with and, braking or where the supervisor's command
+//!    would have the motor generate, regenerate; the gear, from the schedule
+//!    at the request's share of the engine's best wheel power; the engine's
+//!    window in that gear at eq. 6.2's tolerated BSFC, where the supervisor
+//!    reads it;
 //! 2. the supervisor's tick (control::hybrid): engine on or off, and the
 //!    split of a driving request;
 //! 3. braking, the regenerative-braking controller (control::regen) shares
