@@ -30,13 +30,29 @@ create_exception!(_native, InputError, PyValueError, "Bad input: a file, a spec,
 create_exception!(_native, SolverError, PyRuntimeError, "The integrator failed; the message gives its time and state.");
 
 fn python_error(error: phevsim::Error) -> PyErr {
-    if error.is_input_error() {
-        InputError::new_err(error.to_string())
-    } else if matches!(error, phevsim::Error::Solver { .. }) {
-        SolverError::new_err(error.to_string())
-    } else {
-        PyRuntimeError::new_err(error.to_string())
+    match FailureKind::of(&error) {
+        FailureKind::Input => InputError::new_err(error.to_string()),
+        FailureKind::Solver => SolverError::new_err(error.to_string()),
+        FailureKind::Other => PyRuntimeError::new_err(error.to_string()),
     }
+}
+
+/// The exception a run's failure of `kind` raises, by name.
+fn exception_name(kind: FailureKind) -> &'static str {
+    match kind {
+        FailureKind::Input => "InputError",
+        FailureKind::Solver => "SolverError",
+        FailureKind::Other => "RuntimeError",
+    }
+}
+
+/// A run's metrics as a dict, in the order the run produced them.
+fn metrics_dict<'py>(py: Python<'py>, metrics: &phevsim::results::Metrics) -> PyResult<Bound<'py, PyDict>> {
+    let summary = PyDict::new_bound(py);
+    for (name, value) in metrics {
+        summary.set_item(name, value)?;
+    }
+    Ok(summary)
 }
 
 fn input_error(message: String) -> PyErr {
@@ -194,11 +210,7 @@ fn column_bytes<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyBytes> {
 impl RunOutcome {
     /// The unit-suffixed metrics, in the order the run produced them.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let summary = PyDict::new_bound(py);
-        for (name, value) in &self.outcome.metrics {
-            summary.set_item(name, value)?;
-        }
-        Ok(summary)
+        metrics_dict(py, &self.outcome.metrics)
     }
 
     /// The recorded series as (name, little-endian f64 bytes) pairs, time
@@ -294,20 +306,9 @@ fn sweep_rows<'py>(
     let list = PyList::empty_bound(py);
     for row in rows {
         match row.outcome {
-            Ok(metrics) => {
-                let summary = PyDict::new_bound(py);
-                for (name, value) in &metrics {
-                    summary.set_item(name, value)?;
-                }
-                list.append((summary, py.None()))?;
-            }
+            Ok(metrics) => list.append((metrics_dict(py, &metrics)?, py.None()))?,
             Err(failure) => {
-                let kind = match failure.kind {
-                    FailureKind::Input => "InputError",
-                    FailureKind::Solver => "SolverError",
-                    FailureKind::Other => "RuntimeError",
-                };
-                list.append((py.None(), format!("{kind}: {}", failure.message)))?;
+                list.append((py.None(), format!("{}: {}", exception_name(failure.kind), failure.message)))?
             }
         }
     }

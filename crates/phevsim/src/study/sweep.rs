@@ -53,16 +53,22 @@ impl std::fmt::Display for RunFailure {
     }
 }
 
-impl RunFailure {
-    fn of(error: &Error) -> Self {
-        let kind = if error.is_input_error() {
+impl FailureKind {
+    /// The kind of `error`.
+    pub fn of(error: &Error) -> Self {
+        if error.is_input_error() {
             FailureKind::Input
         } else if matches!(error, Error::Solver { .. }) {
             FailureKind::Solver
         } else {
             FailureKind::Other
-        };
-        RunFailure { kind, message: error.to_string() }
+        }
+    }
+}
+
+impl RunFailure {
+    fn of(error: &Error) -> Self {
+        RunFailure { kind: FailureKind::of(error), message: error.to_string() }
     }
 }
 
