@@ -3,7 +3,8 @@
 //! `valgrind --tool=callgrind target/release/examples/profile_runs backward-stock 20`.
 //! (valgrind 3.19 does not decode AVX-512: on a processor that has it, build
 //! with `RUSTFLAGS="-C target-cpu=x86-64-v3"`, docs/DECISIONS.md D71.)
-//! Runs: backward-stock, backward-blend, backward-ev, build-phev,
+//! Runs: backward-stock, backward-blend, backward-ev, backward-stock-totals
+//! and backward-blend-totals (no time series kept), build-phev,
 //! forward-stock, forward-blend, forward-blend-soc, and drive-threads
 //! (N backward `study::drive` runs of the hybrid on one thread, then on two).
 #![allow(clippy::print_stdout)] // a command-line tool: its answer is its output
@@ -12,7 +13,7 @@ use phevsim::chassis::VehicleModel;
 use phevsim::config::scenario::SolverSpec;
 use phevsim::config::vehicle::VehicleSpec;
 use phevsim::cycle;
-use phevsim::sim::{run_backward, run_forward_cycle, DynamicOptions};
+use phevsim::sim::{run_backward, run_backward_recording, run_forward_cycle, DynamicOptions, Recording};
 use phevsim::vehicle::Vehicle;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -88,6 +89,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "backward-stock" => run_backward(&stock, &udds, None)?.fuel_kg,
             "backward-blend" => run_backward(&blend, &udds, None)?.fuel_kg,
             "backward-ev" => run_backward(&ev, &udds, None)?.distance_m,
+            "backward-stock-totals" => run_backward_recording(&stock, &udds, None, Recording::TotalsOnly)?.fuel_kg,
+            "backward-blend-totals" => run_backward_recording(&blend, &udds, None, Recording::TotalsOnly)?.fuel_kg,
             "build-phev" => {
                 let spec = VehicleSpec::builtin("pacifica-phev").ok_or("no built-in")??;
                 Vehicle::from_spec(&spec)?.chassis.mass_kg

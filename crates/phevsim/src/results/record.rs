@@ -95,6 +95,18 @@ impl<R: Record> Recorder<R> {
         Ok(Recorder { time_s, rows, output_interval_s, next_output_time_s: f64::NEG_INFINITY })
     }
 
+    /// A recorder that keeps no row: for a run whose totals alone are
+    /// wanted (a sweep's summary rows), which then neither reserves nor
+    /// writes its time series.
+    pub fn none() -> Self {
+        Recorder {
+            time_s: Vec::new(),
+            rows: Vec::new(),
+            output_interval_s: f64::INFINITY,
+            next_output_time_s: f64::INFINITY,
+        }
+    }
+
     /// Whether a row offered at `time_s` would be kept.
     pub fn is_due(&self, time_s: f64) -> bool {
         time_s >= self.next_output_time_s - 1e-9 * self.output_interval_s.max(time_s.abs())
@@ -288,6 +300,13 @@ mod tests {
         assert_eq!(every.len(), 12);
         assert!(kept[..12].iter().all(|&kept| kept) && !kept[12..].iter().any(|&kept| kept));
         assert_eq!(every.time_s()[11], 0.11);
+        // A recorder made to keep none keeps none, offered either way.
+        let mut none: Recorder<Sample> = Recorder::none();
+        for tick in 0..20 {
+            let time = f64::from(tick);
+            assert!(!none.record(time, Sample::default()) && !none.record_step(time, Sample::default()));
+        }
+        assert!(none.is_empty() && none.time_s().is_empty() && none.to_history().expect("empty").is_empty());
     }
 
     #[test]

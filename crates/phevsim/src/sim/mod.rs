@@ -9,7 +9,9 @@ mod electric_range;
 mod energy_audit;
 mod forward;
 
-pub use backward::{run_backward, BackwardRecord, BackwardRun, ElectricalRun, InitialCharge};
+pub use backward::{
+    run_backward, run_backward_recording, BackwardRecord, BackwardRun, ElectricalRun, InitialCharge, Recording,
+};
 pub use dynamic::{run_dynamic, ChassisRecord, DynamicOptions, DynamicRun};
 pub use electric_range::{run_electric_range, ElectricRangeRun, RangeEnd, RangeRecord};
 pub use energy_audit::{stored_energy_out_j, EnergyAudit};

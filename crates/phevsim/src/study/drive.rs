@@ -16,7 +16,9 @@ use crate::error::Result;
 use crate::plot;
 use crate::plot::{Panel, Series};
 use crate::results::{write_atomic, write_json, Metrics};
-use crate::sim::{run_backward, run_forward_cycle, BackwardRun, DynamicOptions, ElectricalRun, ForwardRun};
+use crate::sim::{
+    run_backward_recording, run_forward_cycle, BackwardRun, DynamicOptions, ElectricalRun, ForwardRun, Recording,
+};
 use crate::units;
 use crate::vehicle::Vehicle;
 
@@ -99,7 +101,7 @@ pub fn drive_with_fixed_step(
 ) -> Result<DriveOutcome> {
     let solver = solver_for(spec, mode, fixed_step_s)?;
     let vehicle = Vehicle::from_spec(spec)?;
-    drive_built(spec, &vehicle, drive_cycle, mode, solver, progress)
+    drive_built((spec, &vehicle), drive_cycle, mode, (solver, Recording::EveryInterval), progress)
 }
 
 /// The integrator of a forward run of `spec` in `mode`: fixed-step
@@ -121,13 +123,15 @@ pub(crate) fn solver_for(spec: &VehicleSpec, mode: RunMode, fixed_step_s: Option
 
 /// [`drive_with_fixed_step`] of a `vehicle` already built from `spec`
 /// (`Vehicle::from_spec`), by `solver` ([`solver_for`]): a sweep builds
-/// each design once for all of its cycles.
+/// each design once for all of its cycles, and keeps a backward run's
+/// totals alone (`recording`; the metrics are the same to the bit). A
+/// forward run keeps its history whatever `recording` says: its tracking
+/// metrics are read from it.
 pub(crate) fn drive_built(
-    spec: &VehicleSpec,
-    vehicle: &Vehicle,
+    (spec, vehicle): (&VehicleSpec, &Vehicle),
     drive_cycle: &DriveCycle,
     mode: RunMode,
-    solver: SolverSpec,
+    (solver, recording): (SolverSpec, Recording),
     progress: Option<std::sync::Arc<crate::solver::RunProgress>>,
 ) -> Result<DriveOutcome> {
     let fuel_l = |kg: f64| kg / spec.fuel_density_kg_per_l();
@@ -135,7 +139,7 @@ pub(crate) fn drive_built(
     let mut target_speed_mps = Vec::new();
     let run = match mode {
         RunMode::Backward => {
-            let run = run_backward(vehicle, drive_cycle, None)?;
+            let run = run_backward_recording(vehicle, drive_cycle, None, recording)?;
             metrics.extend([
                 ("distance_km".into(), units::km_from_m(run.distance_m)),
                 ("fuel_used_kg".into(), run.fuel_kg),

@@ -16,6 +16,7 @@ use crate::config::vehicle::{SpecEditor, VehicleSpec};
 use crate::cycle::DriveCycle;
 use crate::error::{Error, Result};
 use crate::results::{write_atomic, Metrics};
+use crate::sim::Recording;
 use crate::vehicle::Vehicle;
 
 /// One run's row.
@@ -96,7 +97,9 @@ pub struct SweepRuns<'a> {
 
 /// [`run_sweep`] without a sweep file: the rows of `runs`, design by
 /// design, each over the cycles in turn, a forward run at `fixed_step_s`
-/// where given (checked per design, as `drive` checks it).
+/// where given (checked per design, as `drive` checks it). A backward run
+/// keeps no time series: its row's metrics are its totals, the same to
+/// the bit.
 pub fn run_designs(
     runs: &SweepRuns<'_>,
     fixed_step_s: Option<f64>,
@@ -125,7 +128,7 @@ pub fn run_designs(
             .par_iter()
             .map(move |cycle| {
                 let outcome = built.as_ref().map_err(Clone::clone).and_then(|(spec, vehicle, solver)| {
-                    drive_built(spec, vehicle, cycle, mode, *solver, None)
+                    drive_built((spec, vehicle), cycle, mode, (*solver, Recording::TotalsOnly), None)
                         .map(|outcome| outcome.metrics)
                         .map_err(|error| RunFailure::of(&error))
                 });

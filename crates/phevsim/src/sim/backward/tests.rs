@@ -4,6 +4,15 @@ use crate::cycle::builtin;
 use crate::electric::UltracapacitorState;
 use approx::assert_relative_eq;
 
+/// The hybrid's spec with neither engine nor gearbox: an electric vehicle.
+fn electric_vehicle() -> Vehicle {
+    let mut electric = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+    electric.driveline.layout = crate::config::vehicle::DrivelineLayout::Electric;
+    (electric.engine, electric.torque_converter, electric.transmission, electric.control.hybrid) =
+        (None, None, None, None);
+    Vehicle::from_spec(&electric).expect("an electric vehicle")
+}
+
 /// A built-in vehicle, a hybrid in EV mode.
 fn vehicle(name: &str) -> Vehicle {
     Vehicle::builtin(name).expect("built-in").in_ev_mode()
@@ -271,11 +280,7 @@ fn regression_a_conventional_car_s_rows_give_the_power_its_engine_could_not() {
 /// the audit, for the hybrid and for an electric vehicle.
 #[test]
 fn regression_braking_the_bus_cannot_power_goes_to_the_friction_brakes() {
-    let mut electric = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
-    electric.driveline.layout = crate::config::vehicle::DrivelineLayout::Electric;
-    (electric.engine, electric.torque_converter, electric.transmission, electric.control.hybrid) =
-        (None, None, None, None);
-    let electric = Vehicle::from_spec(&electric).expect("an electric vehicle");
+    let electric = electric_vehicle();
     let udds = builtin("udds").expect("built-in").expect("valid");
     let steps: Vec<f64> = udds.time_s().windows(2).map(|pair| pair[1] - pair[0]).collect();
     for (label, vehicle) in [("hybrid in EV mode", vehicle("pacifica-phev")), ("electric", electric)] {
@@ -411,5 +416,47 @@ proptest::proptest! {
                 proptest::prop_assert_eq!(remembered.rear_n.to_bits(), worked_out.rear_n.to_bits());
             }
         }
+    }
+}
+
+/// A run that keeps no time series finds the same totals, to the bit, for
+/// every layout: the conventional car, the electric one, the hybrid in
+/// blend mode (also from a part charge) and in EV mode.
+#[test]
+fn a_run_keeping_its_totals_alone_finds_them_to_the_bit_and_records_no_row() {
+    let udds = builtin("udds").expect("built-in").expect("valid");
+    let blend = Vehicle::builtin("pacifica-phev").expect("built-in");
+    let part = Some(InitialCharge { battery_soc: 0.35, ultracapacitor_soc: 0.6 });
+    let cases = [
+        (vehicle("pacifica-stock"), None),
+        (electric_vehicle(), None),
+        (blend.clone(), None),
+        (blend.clone(), part),
+        (blend.in_ev_mode(), None),
+    ];
+    for (vehicle, charge) in &cases {
+        let every = run_backward_recording(vehicle, &udds, *charge, Recording::EveryInterval).expect("runs");
+        let totals = run_backward_recording(vehicle, &udds, *charge, Recording::TotalsOnly).expect("runs");
+        assert_eq!(every.records.len(), udds.len() - 1, "{}", vehicle.name);
+        assert!(totals.records.is_empty(), "{}", vehicle.name);
+        let sums = |run: &BackwardRun| {
+            [
+                run.fuel_kg,
+                run.distance_m,
+                run.unmet_time_s,
+                run.engine_work_j,
+                run.fuel_energy_j,
+                run.friction_brake_energy_j,
+                run.regenerative_brake_energy_j,
+                run.engine_on_time_s,
+                f64::from(run.engine_starts_count),
+            ]
+            .map(f64::to_bits)
+        };
+        assert_eq!(sums(&every), sums(&totals), "{}", vehicle.name);
+        assert_eq!(every.electrical, totals.electrical, "{}", vehicle.name);
+        assert_eq!(every.energy, totals.energy, "{}", vehicle.name);
+        // The run did something for the comparison to hold on.
+        assert!(every.distance_m > 11_000.0 && every.energy.road_work_j > 0.0, "{}", vehicle.name);
     }
 }
