@@ -13,7 +13,8 @@
 use super::current_for_power_a;
 use crate::table::{AxisPosition, SharedAxis};
 
-/// Validated battery parameters, SI.
+/// Validated battery parameters, SI, built from the spec by
+/// `vehicle::build`, which works out 1/Q₀ beside Q₀.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BatteryParams {
     /// Q₀, C.
@@ -29,6 +30,8 @@ pub struct BatteryParams {
     /// Per cell over SOC, at `temperature_k` (the spec's tables over
     /// temperature and SOC, sliced when the battery is built).
     pub(crate) cell_tables: CellTables,
+    /// 1/Q₀, 1/C, worked out when the pack is built, as the motor's are.
+    pub(crate) capacity_reciprocal_per_c: f64,
 }
 
 /// One cell's open-circuit voltage (V) and resistances (Ω), each a value
@@ -100,7 +103,7 @@ impl BatteryParams {
     /// dSOC/dt at a current (eq. 2.3), 1/s.
     pub fn soc_rate_per_s(&self, current_a: f64) -> f64 {
         let efficiency = if current_a < 0.0 { self.coulombic_efficiency } else { 1.0 };
-        -efficiency * current_a * (1.0 / self.capacity_c)
+        -efficiency * current_a * self.capacity_reciprocal_per_c
     }
 
     /// The pack's energy between two SOCs at open circuit, J: ∫U_oc dQ,

@@ -57,7 +57,7 @@ impl BusState {
     /// The ultracapacitor's SOC, V_c/V_max (D27), or 0 without one.
     pub fn ultracapacitor_soc(&self, bus: &BusParams) -> f64 {
         match (self.ultracapacitor, &bus.peaking) {
-            (Some(state), Some(peaking)) => state.voltage_v * (1.0 / peaking.ultracapacitor.max_voltage_v),
+            (Some(state), Some(peaking)) => state.voltage_v * peaking.ultracapacitor.max_voltage_reciprocal_per_v,
             _ => 0.0,
         }
     }
@@ -209,7 +209,7 @@ impl BusParams {
             let charge_current = ((uc.max_voltage_v - voltage) * (uc.capacitance_f / interval_s)).max(0.0);
             let terminal_in =
                 (uc.mean_terminal_voltage_v(&uc_state, -charge_current, interval_s) * charge_current).min(terminal_cap);
-            limits.ultracapacitor_charge_w = terminal_in * (1.0 / converter.efficiency);
+            limits.ultracapacitor_charge_w = terminal_in * converter.efficiency_reciprocal();
         }
         limits
     }
@@ -260,8 +260,11 @@ impl BusParams {
         }
         if let (Some(peaking), Some(uc_state), true) = (&self.peaking, state.ultracapacitor, peaking_bus_w != 0.0) {
             let efficiency = peaking.converter.efficiency;
-            let terminal =
-                if peaking_bus_w > 0.0 { peaking_bus_w * (1.0 / efficiency) } else { peaking_bus_w * efficiency };
+            let terminal = if peaking_bus_w > 0.0 {
+                peaking_bus_w * peaking.converter.efficiency_reciprocal()
+            } else {
+                peaking_bus_w * efficiency
+            };
             let current = peaking
                 .ultracapacitor
                 .current_for_mean_power_a(&uc_state, terminal, interval_s)

@@ -6,18 +6,31 @@
 //!
 //! Signs: positive power flows from the ultracapacitor to the bus.
 
+/// Made by [`DcDcParams::new`], which works out 1/η beside η.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DcDcParams {
     pub efficiency: f64,
     pub max_power_w: f64,
+    /// 1/η, worked out when the converter is made ([`DcDcParams::new`]).
+    efficiency_reciprocal: f64,
 }
 
 impl DcDcParams {
+    /// A converter of efficiency η passing at most `max_power_w` either way.
+    pub fn new(efficiency: f64, max_power_w: f64) -> Self {
+        DcDcParams { efficiency, max_power_w, efficiency_reciprocal: 1.0 / efficiency }
+    }
+
+    /// 1/η.
+    pub fn efficiency_reciprocal(&self) -> f64 {
+        self.efficiency_reciprocal
+    }
+
     /// The power the storage side must give (positive) or take (negative)
     /// for `bus_power_w` on the bus side, W, within the converter's limit.
     pub fn storage_power_w(&self, bus_power_w: f64) -> f64 {
         let storage =
-            if bus_power_w >= 0.0 { bus_power_w * (1.0 / self.efficiency) } else { bus_power_w * self.efficiency };
+            if bus_power_w >= 0.0 { bus_power_w * self.efficiency_reciprocal } else { bus_power_w * self.efficiency };
         storage.clamp(-self.max_power_w, self.max_power_w)
     }
 }
@@ -29,7 +42,7 @@ mod tests {
 
     #[test]
     fn two_percent_is_lost_either_way_and_the_limit_holds() {
-        let dcdc = DcDcParams { efficiency: 0.98, max_power_w: 65_700.0 };
+        let dcdc = DcDcParams::new(0.98, 65_700.0);
         assert_relative_eq!(dcdc.storage_power_w(9800.0), 10_000.0, max_relative = 1e-12);
         assert_relative_eq!(dcdc.storage_power_w(-10_000.0), -9800.0, max_relative = 1e-12);
         assert_eq!(dcdc.storage_power_w(1.0e6), 65_700.0);

@@ -23,6 +23,9 @@
 
 use crate::table::Table2;
 
+/// Built from its spec by `vehicle::build`, which works out the
+/// reciprocals beside the fields: to change a field, change the spec and
+/// build again.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotorParams {
     pub peak_torque_nm: f64,
@@ -40,12 +43,18 @@ pub struct MotorParams {
     pub inverter_loss_fraction: f64,
     /// Measured efficiency over (speed rad/s, |torque| N·m).
     pub(crate) efficiency_map: Option<Table2>,
+    /// 1/T_peak, 1/ω_max and ω_b = P_peak/T_peak, worked out when the motor
+    /// is built (`vehicle::build`): a division each interval of a backward
+    /// run held the divider (docs/PERFORMANCE.md).
+    pub(crate) peak_torque_reciprocal_per_nm: f64,
+    pub(crate) max_speed_reciprocal_s_per_rad: f64,
+    pub(crate) base_speed_radps: f64,
 }
 
 impl MotorParams {
     /// ω_b = P_peak/T_peak, rad/s.
     pub fn base_speed_radps(&self) -> f64 {
-        self.peak_power_w / self.peak_torque_nm
+        self.base_speed_radps
     }
 
     /// The torque limit at this speed (either sign), N·m.
@@ -65,13 +74,13 @@ impl MotorParams {
         if torque_nm == 0.0 {
             return 0.0;
         }
-        self.copper_loss_at_peak_torque_w * (torque_nm * (1.0 / self.peak_torque_nm)).powi(2)
+        self.copper_loss_at_peak_torque_w * (torque_nm * self.peak_torque_reciprocal_per_nm).powi(2)
             + self.iron_loss_w(speed_radps)
     }
 
     /// P_fe = P_fe,max·s^1.5, W (s·√s: `powf` was 14 % of a backward run).
     fn iron_loss_w(&self, speed_radps: f64) -> f64 {
-        let share = speed_radps.abs() * (1.0 / self.max_speed_radps);
+        let share = speed_radps.abs() * self.max_speed_reciprocal_s_per_rad;
         self.iron_loss_at_max_speed_w * share * share.sqrt()
     }
 
@@ -82,9 +91,10 @@ impl MotorParams {
         if self.efficiency_map.is_some() {
             return 0.0;
         }
-        let share = speed_radps.abs() * (1.0 / self.max_speed_radps);
+        let share = speed_radps.abs() * self.max_speed_reciprocal_s_per_rad;
         // P_fw/ω = P_fw,max·(1 + s²)/(2·ω_max).
-        let magnitude = self.friction_loss_at_max_speed_w * 0.5 * (1.0 + share * share) * (1.0 / self.max_speed_radps);
+        let magnitude =
+            self.friction_loss_at_max_speed_w * 0.5 * (1.0 + share * share) * self.max_speed_reciprocal_s_per_rad;
         -magnitude * speed_radps.clamp(-1.0, 1.0)
     }
 

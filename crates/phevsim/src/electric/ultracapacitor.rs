@@ -15,7 +15,8 @@
 
 use super::current_for_power_a;
 
-/// Validated ultracapacitor parameters, SI.
+/// Validated ultracapacitor parameters, SI, built from the spec by
+/// `vehicle::build`, which works out 1/V_max beside V_max.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UltracapacitorParams {
     pub capacitance_f: f64,
@@ -24,6 +25,8 @@ pub struct UltracapacitorParams {
     pub leakage_resistance_ohm: f64,
     pub max_power_w: f64,
     pub min_voltage_fraction: f64,
+    /// 1/V_max, 1/V, worked out when the pack is built, as the motor's are.
+    pub(crate) max_voltage_reciprocal_per_v: f64,
 }
 
 /// The capacitor's own voltage V_c, V.

@@ -90,6 +90,7 @@ pub fn battery(spec: &BatterySpec) -> BatteryParams {
     };
     BatteryParams {
         capacity_c: spec.capacity_ah * 3600.0,
+        capacity_reciprocal_per_c: 1.0 / (spec.capacity_ah * 3600.0),
         cells_in_series: f64::from(spec.cells_in_series),
         max_power_w: spec.max_power_w,
         max_discharge_current_a: spec.max_discharge_current_a,
@@ -108,7 +109,7 @@ pub fn battery(spec: &BatterySpec) -> BatteryParams {
 }
 
 pub fn dcdc(spec: &DcDcSpec) -> DcDcParams {
-    DcDcParams { efficiency: spec.efficiency, max_power_w: spec.max_power_w }
+    DcDcParams::new(spec.efficiency, spec.max_power_w)
 }
 
 pub fn motor(spec: &MotorSpec) -> MotorParams {
@@ -132,6 +133,9 @@ pub fn motor(spec: &MotorSpec) -> MotorParams {
             y: map.torque_nm.clone(),
             z: map.efficiency.clone(),
         }),
+        peak_torque_reciprocal_per_nm: 1.0 / spec.peak_torque_nm,
+        max_speed_reciprocal_s_per_rad: 1.0 / radps_from_rpm(spec.max_speed_rpm),
+        base_speed_radps: spec.peak_power_w / spec.peak_torque_nm,
     }
 }
 
@@ -143,6 +147,7 @@ pub fn ultracapacitor(spec: &UltracapacitorSpec) -> UltracapacitorParams {
         leakage_resistance_ohm: spec.leakage_resistance_ohm,
         max_power_w: spec.max_power_w,
         min_voltage_fraction: spec.min_voltage_fraction,
+        max_voltage_reciprocal_per_v: 1.0 / spec.max_voltage_v,
     }
 }
 
@@ -182,4 +187,29 @@ fn five(values: &[f64]) -> [f64; 5] {
         *slot = *value;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::config::vehicle::VehicleSpec;
+    use crate::vehicle::build;
+
+    /// The reciprocals worked out at build are those of the built values,
+    /// to the bit, so that a product with one is the `x * (1.0 / p)` it
+    /// replaced (docs/PERFORMANCE.md).
+    #[test]
+    fn the_reciprocals_worked_out_at_build_are_those_of_the_built_values() {
+        let spec = VehicleSpec::builtin("pacifica-phev").expect("built-in").expect("valid");
+        let motor = build::motor(spec.motor.as_ref().expect("a motor"));
+        assert_eq!(motor.peak_torque_reciprocal_per_nm.to_bits(), (1.0 / motor.peak_torque_nm).to_bits());
+        assert_eq!(motor.max_speed_reciprocal_s_per_rad.to_bits(), (1.0 / motor.max_speed_radps).to_bits());
+        assert_eq!(motor.base_speed_radps().to_bits(), (motor.peak_power_w / motor.peak_torque_nm).to_bits());
+        let battery = build::battery(spec.battery.as_ref().expect("a battery"));
+        assert_eq!(battery.capacity_reciprocal_per_c.to_bits(), (1.0 / battery.capacity_c).to_bits());
+        let ultracapacitor = build::ultracapacitor(spec.ultracapacitor.as_ref().expect("an ultracapacitor"));
+        let reciprocal = 1.0 / ultracapacitor.max_voltage_v;
+        assert_eq!(ultracapacitor.max_voltage_reciprocal_per_v.to_bits(), reciprocal.to_bits());
+        let converter = build::dcdc(spec.dcdc.as_ref().expect("a converter"));
+        assert_eq!(converter.efficiency_reciprocal().to_bits(), (1.0 / converter.efficiency).to_bits());
+    }
 }
