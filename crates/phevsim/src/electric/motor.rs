@@ -49,6 +49,8 @@ pub struct MotorParams {
     pub(crate) peak_torque_reciprocal_per_nm: f64,
     pub(crate) max_speed_reciprocal_s_per_rad: f64,
     pub(crate) base_speed_radps: f64,
+    /// 1/(G·η_g): the shaft torque per wheel torque driving.
+    pub(crate) reduction_reciprocal: f64,
 }
 
 impl MotorParams {

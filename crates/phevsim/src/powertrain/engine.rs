@@ -64,6 +64,13 @@ pub struct EngineParams {
     pub(crate) fuel: FuelModel,
     /// The accessories' load while the engine turns, W.
     pub accessory_power_w: f64,
+    /// 1/(ω_peak − ω_idle) and 1/(ω_rated − ω_peak), s/rad, and the
+    /// full-load line's slope past rated speed, −T_rated/ω_rated, N·m·s/rad:
+    /// the full-load curve's constants, worked out when the engine is built
+    /// (`vehicle::build`), as the motor's reciprocals are.
+    pub(crate) rising_span_reciprocal_s_per_rad: f64,
+    pub(crate) falling_span_reciprocal_s_per_rad: f64,
+    pub(crate) end_slope_nm_s_per_rad: f64,
 }
 
 /// The engine's continuous state.
@@ -81,13 +88,13 @@ impl EngineParams {
         if speed > self.redline_radps {
             0.0
         } else if speed <= peak_speed {
-            let fraction = (peak_speed - speed) * (1.0 / (peak_speed - self.idle_speed_radps));
+            let fraction = (peak_speed - speed) * self.rising_span_reciprocal_s_per_rad;
             self.peak_torque_nm - (self.peak_torque_nm - self.idle_torque_nm) * fraction * fraction
         } else {
-            let end_slope = -self.rated_torque_nm / rated_speed;
+            let end_slope = self.end_slope_nm_s_per_rad;
             if speed <= rated_speed {
                 let span = rated_speed - peak_speed;
-                let t = (speed - peak_speed) * (1.0 / span);
+                let t = (speed - peak_speed) * self.falling_span_reciprocal_s_per_rad;
                 let (t2, t3) = (t * t, t * t * t);
                 (2.0 * t3 - 3.0 * t2 + 1.0) * self.peak_torque_nm
                     + (-2.0 * t3 + 3.0 * t2) * self.rated_torque_nm

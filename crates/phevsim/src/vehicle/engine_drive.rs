@@ -29,6 +29,9 @@ pub struct EngineDrive {
     pub schedule: ShiftSchedule,
     pub rolling_radius_m: f64,
     pub wheels: DrivenWheels,
+    /// 1/r, 1/m, worked out when the drive is built (`vehicle::build`), as
+    /// the motor's reciprocals are.
+    pub(crate) rolling_radius_reciprocal_per_m: f64,
 }
 
 /// The engine's operating point in one interval.
@@ -54,7 +57,7 @@ impl EngineDrive {
     /// redline), the best of them, through the gearbox's efficiency.
     pub fn available_wheel_power_w(&self, speed_mps: f64) -> f64 {
         let (engine, transmission) = (&self.engine, &self.transmission);
-        let wheel_radps = speed_mps * (1.0 / self.rolling_radius_m);
+        let wheel_radps = speed_mps * self.rolling_radius_reciprocal_per_m;
         let mut best = 0.0_f64;
         for gear in 1..=transmission.gear_count() {
             best = best.max(Self::full_load_power_w(engine, wheel_radps * transmission.overall_ratio(gear)));
@@ -110,7 +113,7 @@ impl EngineDrive {
         let ratio = self.transmission.overall_ratio(gear);
         let wheel_radps = speed_mps / self.rolling_radius_m;
         let turbine_radps = wheel_radps * ratio;
-        let spin_up = acceleration_mps2 * (1.0 / self.rolling_radius_m) * ratio;
+        let spin_up = acceleration_mps2 * self.rolling_radius_reciprocal_per_m * ratio;
         let turbine_nm =
             self.transmission.input_torque_nm(gear, wheel_nm) + self.converter.turbine_inertia_kgm2 * spin_up;
         let engine = &self.engine;

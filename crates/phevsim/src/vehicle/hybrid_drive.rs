@@ -34,7 +34,7 @@ impl HybridControls {
     pub fn engine_window(&self, drive: &EngineDrive, gear: usize, speed_mps: f64, bsfc_ratio: f64) -> EngineWindow {
         let (engine, transmission) = (&drive.engine, &drive.transmission);
         let ratio = transmission.overall_ratio(gear);
-        let engine_radps = (speed_mps * (1.0 / drive.rolling_radius_m) * ratio).max(engine.idle_speed_radps);
+        let engine_radps = (speed_mps * drive.rolling_radius_reciprocal_per_m * ratio).max(engine.idle_speed_radps);
         let to_force = ratio * transmission.efficiency / drive.rolling_radius_m;
         if engine_radps > engine.redline_radps {
             return EngineWindow::NONE;

@@ -24,6 +24,9 @@ pub struct MotorDrive {
     pub regeneration_enabled: bool,
     /// No regeneration below this vehicle speed, m/s (section 7.1.1).
     pub regeneration_min_speed_mps: f64,
+    /// 1/r, 1/m, worked out when the drive is built (`vehicle::build`), as
+    /// the motor's reciprocals are.
+    pub(crate) rolling_radius_reciprocal_per_m: f64,
 }
 
 /// The motor's lagged electromagnetic torque, N·m.
@@ -122,7 +125,7 @@ impl MotorDrive {
     pub fn torque_for_wheel_nm(&self, wheel_nm: f64, speed_radps: f64) -> f64 {
         let ratio = self.motor.gear_ratio;
         let shaft = if wheel_nm >= 0.0 {
-            wheel_nm * (1.0 / (ratio * self.motor.gear_efficiency))
+            wheel_nm * self.motor.reduction_reciprocal
         } else {
             wheel_nm * self.motor.gear_efficiency / ratio
         };
@@ -155,12 +158,14 @@ impl MotorDrive {
         acceleration_mps2: f64,
         bus: &BusLimits,
     ) -> MotorOperatingPoint {
-        let speed_radps = self.motor_speed_radps(speed_mps * (1.0 / self.rolling_radius_m));
+        let speed_radps = self.motor_speed_radps(speed_mps * self.rolling_radius_reciprocal_per_m);
         if speed_mps <= 0.0 {
             return MotorOperatingPoint::default();
         }
-        let spin_up_nm =
-            self.motor.rotor_inertia_kgm2 * acceleration_mps2 * (1.0 / self.rolling_radius_m) * self.motor.gear_ratio;
+        let spin_up_nm = self.motor.rotor_inertia_kgm2
+            * acceleration_mps2
+            * self.rolling_radius_reciprocal_per_m
+            * self.motor.gear_ratio;
         let needed = self.torque_for_wheel_nm(wheel_nm, speed_radps) + spin_up_nm;
         // Only the end of the range on the side asked is solved for.
         let torque_nm = if needed >= 0.0 {

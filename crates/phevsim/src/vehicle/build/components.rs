@@ -27,13 +27,16 @@ pub fn engine(spec: &EngineSpec) -> EngineParams {
             z: map.fuel_rate_kg_per_s.clone(),
         }),
     };
+    let (peak_torque_speed_radps, idle_speed_radps) =
+        (radps_from_rpm(spec.peak_torque_speed_rpm), radps_from_rpm(spec.idle_speed_rpm));
+    let rated_torque_nm = spec.rated_power_w / rated_speed_radps;
     EngineParams {
         displacement_m3: spec.displacement_m3,
         peak_torque_nm: spec.peak_torque_nm,
-        peak_torque_speed_radps: radps_from_rpm(spec.peak_torque_speed_rpm),
-        rated_torque_nm: spec.rated_power_w / rated_speed_radps,
+        peak_torque_speed_radps,
+        rated_torque_nm,
         rated_speed_radps,
-        idle_speed_radps: radps_from_rpm(spec.idle_speed_rpm),
+        idle_speed_radps,
         redline_radps: radps_from_rpm(spec.redline_rpm),
         idle_torque_nm: spec.idle_full_load_torque_fraction * spec.peak_torque_nm,
         inertia_kgm2: spec.inertia_kgm2,
@@ -44,6 +47,9 @@ pub fn engine(spec: &EngineSpec) -> EngineParams {
         fuel_density_kg_per_m3: spec.fuel_density_kg_per_l * 1000.0,
         fuel,
         accessory_power_w: spec.accessory_power_w,
+        rising_span_reciprocal_s_per_rad: 1.0 / (peak_torque_speed_radps - idle_speed_radps),
+        falling_span_reciprocal_s_per_rad: 1.0 / (rated_speed_radps - peak_torque_speed_radps),
+        end_slope_nm_s_per_rad: -rated_torque_nm / rated_speed_radps,
     }
 }
 
@@ -136,6 +142,7 @@ pub fn motor(spec: &MotorSpec) -> MotorParams {
         peak_torque_reciprocal_per_nm: 1.0 / spec.peak_torque_nm,
         max_speed_reciprocal_s_per_rad: 1.0 / radps_from_rpm(spec.max_speed_rpm),
         base_speed_radps: spec.peak_power_w / spec.peak_torque_nm,
+        reduction_reciprocal: 1.0 / (spec.gear_ratio * spec.gear_efficiency),
     }
 }
 
@@ -204,6 +211,8 @@ mod tests {
         assert_eq!(motor.peak_torque_reciprocal_per_nm.to_bits(), (1.0 / motor.peak_torque_nm).to_bits());
         assert_eq!(motor.max_speed_reciprocal_s_per_rad.to_bits(), (1.0 / motor.max_speed_radps).to_bits());
         assert_eq!(motor.base_speed_radps().to_bits(), (motor.peak_power_w / motor.peak_torque_nm).to_bits());
+        let reduction = 1.0 / (motor.gear_ratio * motor.gear_efficiency);
+        assert_eq!(motor.reduction_reciprocal.to_bits(), reduction.to_bits());
         let battery = build::battery(spec.battery.as_ref().expect("a battery"));
         assert_eq!(battery.capacity_reciprocal_per_c.to_bits(), (1.0 / battery.capacity_c).to_bits());
         let ultracapacitor = build::ultracapacitor(spec.ultracapacitor.as_ref().expect("an ultracapacitor"));
@@ -211,5 +220,15 @@ mod tests {
         assert_eq!(ultracapacitor.max_voltage_reciprocal_per_v.to_bits(), reciprocal.to_bits());
         let converter = build::dcdc(spec.dcdc.as_ref().expect("a converter"));
         assert_eq!(converter.efficiency_reciprocal().to_bits(), (1.0 / converter.efficiency).to_bits());
+        let drive = build::engine_drive(&spec).expect("an engine");
+        let engine = &drive.engine;
+        let (idle, peak, rated) = (engine.idle_speed_radps, engine.peak_torque_speed_radps, engine.rated_speed_radps);
+        assert_eq!(engine.rising_span_reciprocal_s_per_rad.to_bits(), (1.0 / (peak - idle)).to_bits());
+        assert_eq!(engine.falling_span_reciprocal_s_per_rad.to_bits(), (1.0 / (rated - peak)).to_bits());
+        assert_eq!(engine.end_slope_nm_s_per_rad.to_bits(), (-engine.rated_torque_nm / rated).to_bits());
+        let motor_drive = build::motor_drive(&spec).expect("a motor");
+        for radius in [drive.rolling_radius_reciprocal_per_m, motor_drive.rolling_radius_reciprocal_per_m] {
+            assert_eq!(radius.to_bits(), (1.0 / spec.tires.rolling_radius_m).to_bits());
+        }
     }
 }

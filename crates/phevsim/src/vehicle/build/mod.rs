@@ -121,6 +121,7 @@ pub fn engine_drive(spec: &VehicleSpec) -> Option<EngineDrive> {
         schedule: shift_schedule(&gearbox.shift_schedule, gearbox.shift_time_s),
         rolling_radius_m: spec.tires.rolling_radius_m,
         wheels: DrivenWheels::of_engine(spec),
+        rolling_radius_reciprocal_per_m: 1.0 / spec.tires.rolling_radius_m,
     })
 }
 
@@ -159,6 +160,7 @@ pub fn motor_drive(spec: &VehicleSpec) -> Option<MotorDrive> {
         rolling_radius_m: spec.tires.rolling_radius_m,
         regeneration_enabled: regen.is_none_or(|regen| regen.strategy != RegenStrategy::Off),
         regeneration_min_speed_mps: regen.map_or(0.0, |regen| regen.min_speed_mps),
+        rolling_radius_reciprocal_per_m: 1.0 / spec.tires.rolling_radius_m,
     })
 }
 
