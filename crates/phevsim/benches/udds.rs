@@ -1,6 +1,7 @@
 //! One benchmark for each run mode on UDDS (1369 s): the backward
 //! quasi-static run of the stock Pacifica and of the PHEV in EV and in
-//! blend mode (its built-in mode, under every hybrid controller), and
+//! blend mode (its built-in mode, under every hybrid controller), the
+//! stock car and blend mode also as a sweep runs them (totals alone), and
 //! the forward run with the PID driver, powertrain, brakes and ABS on the
 //! 5-mass longitudinal model and on the ERS model (adaptive Dormand–Prince
 //! 5(4) at its defaults, and fixed-step RK4 at the 10 ms control period;
@@ -13,7 +14,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use phevsim::chassis::VehicleModel;
 use phevsim::config::scenario::SolverSpec;
 use phevsim::cycle;
-use phevsim::sim::{run_backward, run_forward_cycle, DynamicOptions};
+use phevsim::sim::{run_backward, run_backward_recording, run_forward_cycle, DynamicOptions, Recording};
 use phevsim::vehicle::Vehicle;
 
 fn benchmarks(c: &mut Criterion) {
@@ -44,6 +45,12 @@ fn benchmarks(c: &mut Criterion) {
     c.bench_function("UDDS backward quasi-static, PHEV in blend mode", |b| {
         b.iter(|| run_backward(&blend, &udds, None).expect("runs").fuel_kg)
     });
+    // As a sweep runs them: the totals alone, no time series.
+    for (name, vehicle) in [("stock", &stock), ("PHEV in blend mode", &blend)] {
+        c.bench_function(&format!("UDDS backward quasi-static, totals only, {name}"), |b| {
+            b.iter(|| run_backward_recording(vehicle, &udds, None, Recording::TotalsOnly).expect("runs").fuel_kg)
+        });
+    }
     let options = DynamicOptions {
         method: SolverSpec::default().method(),
         duration_s: udds.duration_s(),
