@@ -43,6 +43,29 @@ pub struct HeldInterval {
     /// e^(−Δt/τ), τ = R_L·C the ultracapacitor's leakage time constant (1
     /// without one).
     pub leakage_decay: f64,
+    /// The ultracapacitor's terms of the interval (0 without one), which
+    /// [`BusParams::limits_from_cell`] reads in place of two divisions.
+    pub ultracapacitor: UltracapacitorInterval,
+}
+
+/// What the ultracapacitor's limits take of the interval's length.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct UltracapacitorInterval {
+    /// C/Δt: the held current that moves V_c by 1 V over the interval, A/V.
+    pub capacitance_per_interval_a_per_v: f64,
+    /// R + Δt/(2C): what the mean terminal voltage falls by per ampere
+    /// held over the interval, Ω.
+    pub mean_resistance_ohm: f64,
+}
+
+impl UltracapacitorInterval {
+    /// The terms of `uc` over `interval_s`.
+    pub fn of(uc: &UltracapacitorParams, interval_s: f64) -> Self {
+        UltracapacitorInterval {
+            capacitance_per_interval_a_per_v: uc.capacitance_f / interval_s,
+            mean_resistance_ohm: uc.mean_resistance_ohm(interval_s),
+        }
+    }
 }
 
 /// The energy the sources store.
@@ -163,20 +186,25 @@ impl BusParams {
     /// limits; the ultracapacitor inside [floor, V_max] and its power limit,
     /// and the converter inside its own.
     pub fn limits(&self, state: &BusState, interval_s: f64) -> BusLimits {
-        self.limits_in(state, interval_s, self.battery.circuit(state.battery.soc))
+        let terms =
+            self.peaking.as_ref().map(|peaking| UltracapacitorInterval::of(&peaking.ultracapacitor, interval_s));
+        self.limits_in(state, terms.unwrap_or_default(), self.battery.circuit(state.battery.soc))
     }
 
-    /// [`Self::limits`], bit for bit, the battery's SOC placed on its tables
-    /// from the cell `soc_cell` of the SOC axis where it lay last (a run's
-    /// SOC stays in one cell for many intervals: a blend-mode run 3.6 %
-    /// fewer instructions): the limits and the cell it lies in now.
-    pub fn limits_from_cell(&self, state: &BusState, interval_s: f64, soc_cell: usize) -> (BusLimits, usize) {
+    /// [`Self::limits`] over `held`, bit for bit, the battery's SOC placed
+    /// on its tables from the cell `soc_cell` of the SOC axis where it lay
+    /// last (a run's SOC stays in one cell for many intervals: a blend-mode
+    /// run 3.6 % fewer instructions), and the ultracapacitor's terms of the
+    /// interval those `held` worked out once: the limits and the cell the
+    /// SOC lies in now.
+    pub fn limits_from_cell(&self, state: &BusState, held: &HeldInterval, soc_cell: usize) -> (BusLimits, usize) {
         let (circuit, cell) = self.battery.circuit_from_cell(state.battery.soc, soc_cell);
-        (self.limits_in(state, interval_s, circuit), cell)
+        (self.limits_in(state, held.ultracapacitor, circuit), cell)
     }
 
-    /// The limits from `state`, the pack's circuit at its SOC given.
-    fn limits_in(&self, state: &BusState, interval_s: f64, circuit: PackCircuit) -> BusLimits {
+    /// The limits from `state`, the pack's circuit at its SOC and the
+    /// ultracapacitor's terms of the interval given.
+    fn limits_in(&self, state: &BusState, terms: UltracapacitorInterval, circuit: PackCircuit) -> BusLimits {
         let battery = &self.battery;
         let soc = state.battery.soc;
         let mut limits = BusLimits { battery_circuit: circuit, ..BusLimits::default() };
@@ -197,18 +225,18 @@ impl BusParams {
             let floor = uc.min_voltage_fraction * uc.max_voltage_v;
             let terminal_cap = uc.max_power_w.min(converter.max_power_w);
             // Currents that reach the floor or V_max by the end of the interval.
-            let discharge_current = ((voltage - floor) * (uc.capacitance_f / interval_s)).max(0.0);
-            // Mean terminal powers over the interval, as `flow` holds them.
+            let discharge_current = ((voltage - floor) * terms.capacitance_per_interval_a_per_v).max(0.0);
+            // Mean terminal powers over the interval, as `flow` holds them
+            // (UltracapacitorParams::mean_terminal_voltage_v, to the bit).
+            let mean_terminal_v = |current_a: f64| voltage - current_a * terms.mean_resistance_ohm;
             // R + Δt/(2C): the mean voltage falls by it per ampere.
-            let resistance = uc.mean_terminal_voltage_v(&uc_state, -1.0, interval_s) - voltage;
+            let resistance = mean_terminal_v(-1.0) - voltage;
             let best_current = voltage / (2.0 * resistance.max(1e-12));
             let current = discharge_current.min(best_current);
-            let terminal =
-                (uc.mean_terminal_voltage_v(&uc_state, current, interval_s) * current).clamp(0.0, terminal_cap);
+            let terminal = (mean_terminal_v(current) * current).clamp(0.0, terminal_cap);
             limits.ultracapacitor_discharge_w = terminal * converter.efficiency;
-            let charge_current = ((uc.max_voltage_v - voltage) * (uc.capacitance_f / interval_s)).max(0.0);
-            let terminal_in =
-                (uc.mean_terminal_voltage_v(&uc_state, -charge_current, interval_s) * charge_current).min(terminal_cap);
+            let charge_current = ((uc.max_voltage_v - voltage) * terms.capacitance_per_interval_a_per_v).max(0.0);
+            let terminal_in = (mean_terminal_v(-charge_current) * charge_current).min(terminal_cap);
             limits.ultracapacitor_charge_w = terminal_in * converter.efficiency_reciprocal();
         }
         limits
@@ -284,7 +312,10 @@ impl BusParams {
             let uc = &peaking.ultracapacitor;
             crate::lag::decay(interval_s, uc.leakage_resistance_ohm * uc.capacitance_f)
         });
-        HeldInterval { interval_s, leakage_decay }
+        let ultracapacitor = self.peaking.as_ref().map_or_else(UltracapacitorInterval::default, |peaking| {
+            UltracapacitorInterval::of(&peaking.ultracapacitor, interval_s)
+        });
+        HeldInterval { interval_s, leakage_decay, ultracapacitor }
     }
 
     /// [`Self::held_interval`] for `interval_s`: `previous` itself when it
@@ -441,11 +472,17 @@ mod tests {
     fn limits_from_the_last_cell_are_the_searched_limits_and_name_the_cell_of_the_soc() {
         let bus = bus();
         let mut cell = usize::MAX;
-        // Down the pack's SOC and back, nodes and all, as a run moves.
+        let max_voltage = bus.peaking.as_ref().expect("ultracapacitor").ultracapacitor.max_voltage_v;
+        // Down the pack's SOC and back, nodes and all, as a run moves, the
+        // ultracapacitor part charged, over steps of three lengths.
         for step in (0..=100).chain((0..=100).rev()) {
-            let state = BusState { battery: BatteryState { soc: 0.01 * f64::from(step) }, ..full(&bus) };
-            let (limits, next) = bus.limits_from_cell(&state, 1.0, cell);
-            assert_eq!(limits, bus.limits(&state, 1.0), "SOC {}", state.battery.soc);
+            let ultracapacitor =
+                Some(UltracapacitorState { voltage_v: (0.62 + 0.0035 * f64::from(step)) * max_voltage });
+            let state = BusState { battery: BatteryState { soc: 0.01 * f64::from(step) }, ultracapacitor };
+            let interval_s = [1.0, 0.01, 0.5][step as usize % 3];
+            let (limits, next) = bus.limits_from_cell(&state, &bus.held_interval(interval_s), cell);
+            assert_eq!(limits, bus.limits(&state, interval_s), "SOC {}", state.battery.soc);
+            assert!(limits.ultracapacitor_discharge_w > 0.0 && limits.ultracapacitor_charge_w > 0.0);
             let axis = &bus.battery.cell_tables.soc.x;
             assert!(axis[next] <= state.battery.soc.max(axis[0]) && next + 1 < axis.len(), "SOC {}", state.battery.soc);
             cell = next;

@@ -15,7 +15,9 @@ pub mod motor;
 pub mod ultracapacitor;
 
 pub use battery::{BatteryParams, BatteryState, PackCircuit};
-pub use bus::{BusAccounts, BusFlow, BusLimits, BusParams, BusState, HeldInterval, PeakingSource};
+pub use bus::{
+    BusAccounts, BusFlow, BusLimits, BusParams, BusState, HeldInterval, PeakingSource, UltracapacitorInterval,
+};
 pub use dcdc::DcDcParams;
 pub use motor::MotorParams;
 pub use ultracapacitor::{UltracapacitorParams, UltracapacitorState};

@@ -70,7 +70,7 @@ impl UltracapacitorParams {
 
     /// R + Δt/(2C): the series resistance and the capacitor's own voltage
     /// change over the interval, as seen by a held current, Ω.
-    fn mean_resistance_ohm(&self, interval_s: f64) -> f64 {
+    pub(crate) fn mean_resistance_ohm(&self, interval_s: f64) -> f64 {
         self.series_resistance_ohm + interval_s / (2.0 * self.capacitance_f)
     }
 

@@ -431,7 +431,8 @@ fn electric(
         let WheelDemand { interval, wheel_nm, wheel_speed_mps } = *demand;
         let speed = interval.mean_speed_mps;
         let step = interval.step_s;
-        let (limits, cell) = bus.limits_from_cell(&state, step, soc_cell);
+        held = bus.held_interval_after(held, step);
+        let (limits, cell) = bus.limits_from_cell(&state, &held, soc_cell);
         soc_cell = cell;
         let point = drive.backward(wheel_nm, wheel_speed_mps, interval.acceleration_mps2, &limits);
         let flow = if point.electrical_power_w == 0.0 {
@@ -456,7 +457,6 @@ fn electric(
         energy.road_work_j += interval.wheel_power_w * step;
         energy.friction_brake_j += friction_power * step;
         audit_motor(energy, &point, met, ground_w, step);
-        held = bus.held_interval_after(held, step);
         state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
         run.distance_m += speed * step;
         run.records.record_step(

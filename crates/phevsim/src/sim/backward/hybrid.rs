@@ -91,7 +91,8 @@ pub(super) fn through_the_road(
             let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
             let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
             let mut sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
-            let (physical, cell) = bus.limits_from_cell(&state, step, soc_cell);
+            held = bus.held_interval_after(held, step);
+            let (physical, cell) = bus.limits_from_cell(&state, &held, soc_cell);
             soc_cell = cell;
             let levels = controls.pps.levels(pps_levels, &sources);
             let limits = controls.pps.limits(&physical, levels);
@@ -203,7 +204,6 @@ pub(super) fn through_the_road(
                 let powers = EnginePowers { crank_w, accessory_w: point.accessory_w, ground_w: given_w };
                 audit_engine(energy, &engine.engine, fuel_rate, powers, step);
             }
-            held = bus.held_interval_after(held, step);
             state = bus.advance_over(&state, &flow, &held, &mut electrical.accounts);
             let (gear, engine_speed, engine_torque) = engine_point
                 .map_or((0.0, 0.0, 0.0), |point| (point.gear as f64, point.engine_speed_radps, point.engine_torque_nm));
