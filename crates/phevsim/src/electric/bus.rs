@@ -194,9 +194,9 @@ impl BusParams {
     /// [`Self::limits`] over `held`, bit for bit, the battery's SOC placed
     /// on its tables from the cell `soc_cell` of the SOC axis where it lay
     /// last (a run's SOC stays in one cell for many intervals: a blend-mode
-    /// run 3.6 % fewer instructions), and the ultracapacitor's terms of the
-    /// interval those `held` worked out once: the limits and the cell the
-    /// SOC lies in now.
+    /// run 3.6 % fewer instructions), the ultracapacitor's terms of the
+    /// interval read from `held`, which works them out once for a run of
+    /// alike steps: the limits and the cell the SOC lies in now.
     pub fn limits_from_cell(&self, state: &BusState, held: &HeldInterval, soc_cell: usize) -> (BusLimits, usize) {
         let (circuit, cell) = self.battery.circuit_from_cell(state.battery.soc, soc_cell);
         (self.limits_in(state, held.ultracapacitor, circuit), cell)
