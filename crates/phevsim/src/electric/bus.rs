@@ -489,6 +489,26 @@ mod tests {
         }
     }
 
+    /// The held interval's ultracapacitor terms give the pack's own mean
+    /// terminal voltage and C/Δt to the bit, as the limits read them.
+    #[test]
+    fn the_held_interval_s_ultracapacitor_terms_are_the_pack_s_to_the_bit() {
+        let bus = bus();
+        let uc = &bus.peaking.as_ref().expect("ultracapacitor").ultracapacitor;
+        let state = UltracapacitorState { voltage_v: 0.83 * uc.max_voltage_v };
+        for interval_s in [0.01, 0.5, 1.0, 3.7] {
+            let terms = bus.held_interval(interval_s).ultracapacitor;
+            assert_eq!(terms, UltracapacitorInterval::of(uc, interval_s));
+            assert_eq!(terms.capacitance_per_interval_a_per_v.to_bits(), (uc.capacitance_f / interval_s).to_bits());
+            for current_a in [-250.0, -1.0, 0.0, 1.0, 37.5, 400.0] {
+                let mean = state.voltage_v - current_a * terms.mean_resistance_ohm;
+                assert_eq!(mean.to_bits(), uc.mean_terminal_voltage_v(&state, current_a, interval_s).to_bits());
+            }
+        }
+        let battery_only = BusParams { peaking: None, ..bus.clone() };
+        assert_eq!(battery_only.held_interval(1.0).ultracapacitor, UltracapacitorInterval::default());
+    }
+
     #[test]
     fn the_ultracapacitor_never_goes_below_its_floor() {
         let bus = bus();
