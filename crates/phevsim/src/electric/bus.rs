@@ -19,7 +19,10 @@
 //! Signs: power and current positive discharging (out of a source, into
 //! the motor); a demand is positive when the motor draws.
 
-use super::{BatteryParams, BatteryState, DcDcParams, PackCircuit, UltracapacitorParams, UltracapacitorState};
+use super::{
+    BatteryParams, BatteryState, DcDcParams, PackCircuit, UltracapacitorInterval, UltracapacitorParams,
+    UltracapacitorState,
+};
 
 /// The ultracapacitor and its converter.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,26 +49,6 @@ pub struct HeldInterval {
     /// The ultracapacitor's terms of the interval (0 without one), which
     /// [`BusParams::limits_from_cell`] reads in place of two divisions.
     pub ultracapacitor: UltracapacitorInterval,
-}
-
-/// What the ultracapacitor's limits take of the interval's length.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct UltracapacitorInterval {
-    /// C/Δt: the held current that moves V_c by 1 V over the interval, A/V.
-    pub capacitance_per_interval_a_per_v: f64,
-    /// R + Δt/(2C): what the mean terminal voltage falls by per ampere
-    /// held over the interval, Ω.
-    pub mean_resistance_ohm: f64,
-}
-
-impl UltracapacitorInterval {
-    /// The terms of `uc` over `interval_s`.
-    pub fn of(uc: &UltracapacitorParams, interval_s: f64) -> Self {
-        UltracapacitorInterval {
-            capacitance_per_interval_a_per_v: uc.capacitance_f / interval_s,
-            mean_resistance_ohm: uc.mean_resistance_ohm(interval_s),
-        }
-    }
 }
 
 /// The energy the sources store.
@@ -186,9 +169,7 @@ impl BusParams {
     /// limits; the ultracapacitor inside [floor, V_max] and its power limit,
     /// and the converter inside its own.
     pub fn limits(&self, state: &BusState, interval_s: f64) -> BusLimits {
-        let terms =
-            self.peaking.as_ref().map(|peaking| UltracapacitorInterval::of(&peaking.ultracapacitor, interval_s));
-        self.limits_in(state, terms.unwrap_or_default(), self.battery.circuit(state.battery.soc))
+        self.limits_in(state, self.ultracapacitor_interval(interval_s), self.battery.circuit(state.battery.soc))
     }
 
     /// [`Self::limits`] over `held`, bit for bit, the battery's SOC placed
@@ -226,9 +207,8 @@ impl BusParams {
             let terminal_cap = uc.max_power_w.min(converter.max_power_w);
             // Currents that reach the floor or V_max by the end of the interval.
             let discharge_current = ((voltage - floor) * terms.capacitance_per_interval_a_per_v).max(0.0);
-            // Mean terminal powers over the interval, as `flow` holds them
-            // (UltracapacitorParams::mean_terminal_voltage_v, to the bit).
-            let mean_terminal_v = |current_a: f64| voltage - current_a * terms.mean_resistance_ohm;
+            // Mean terminal powers over the interval, as `flow` holds them.
+            let mean_terminal_v = |current_a: f64| terms.mean_terminal_voltage_v(&uc_state, current_a);
             // R + Δt/(2C): the mean voltage falls by it per ampere.
             let resistance = mean_terminal_v(-1.0) - voltage;
             let best_current = voltage / (2.0 * resistance.max(1e-12));
@@ -312,10 +292,14 @@ impl BusParams {
             let uc = &peaking.ultracapacitor;
             crate::lag::decay(interval_s, uc.leakage_resistance_ohm * uc.capacitance_f)
         });
-        let ultracapacitor = self.peaking.as_ref().map_or_else(UltracapacitorInterval::default, |peaking| {
+        HeldInterval { interval_s, leakage_decay, ultracapacitor: self.ultracapacitor_interval(interval_s) }
+    }
+
+    /// The ultracapacitor's terms over `interval_s` (0 without one).
+    fn ultracapacitor_interval(&self, interval_s: f64) -> UltracapacitorInterval {
+        self.peaking.as_ref().map_or_else(UltracapacitorInterval::default, |peaking| {
             UltracapacitorInterval::of(&peaking.ultracapacitor, interval_s)
-        });
-        HeldInterval { interval_s, leakage_decay, ultracapacitor }
+        })
     }
 
     /// [`Self::held_interval`] for `interval_s`: `previous` itself when it
@@ -489,8 +473,9 @@ mod tests {
         }
     }
 
-    /// The held interval's ultracapacitor terms give the pack's own mean
-    /// terminal voltage and C/Δt to the bit, as the limits read them.
+    /// The held interval's ultracapacitor terms give C/Δt and the mean
+    /// terminal voltage V_c − i·(R + Δt/(2C)) to the bit, as the limits read
+    /// them, and the pack's own mean terminal voltage is theirs.
     #[test]
     fn the_held_interval_s_ultracapacitor_terms_are_the_pack_s_to_the_bit() {
         let bus = bus();
@@ -501,7 +486,9 @@ mod tests {
             assert_eq!(terms, UltracapacitorInterval::of(uc, interval_s));
             assert_eq!(terms.capacitance_per_interval_a_per_v.to_bits(), (uc.capacitance_f / interval_s).to_bits());
             for current_a in [-250.0, -1.0, 0.0, 1.0, 37.5, 400.0] {
-                let mean = state.voltage_v - current_a * terms.mean_resistance_ohm;
+                let resistance = uc.series_resistance_ohm + interval_s / (2.0 * uc.capacitance_f);
+                let mean = state.voltage_v - current_a * resistance;
+                assert_eq!(mean.to_bits(), terms.mean_terminal_voltage_v(&state, current_a).to_bits());
                 assert_eq!(mean.to_bits(), uc.mean_terminal_voltage_v(&state, current_a, interval_s).to_bits());
             }
         }

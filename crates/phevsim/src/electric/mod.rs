@@ -15,12 +15,10 @@ pub mod motor;
 pub mod ultracapacitor;
 
 pub use battery::{BatteryParams, BatteryState, PackCircuit};
-pub use bus::{
-    BusAccounts, BusFlow, BusLimits, BusParams, BusState, HeldInterval, PeakingSource, UltracapacitorInterval,
-};
+pub use bus::{BusAccounts, BusFlow, BusLimits, BusParams, BusState, HeldInterval, PeakingSource};
 pub use dcdc::DcDcParams;
 pub use motor::MotorParams;
-pub use ultracapacitor::{UltracapacitorParams, UltracapacitorState};
+pub use ultracapacitor::{UltracapacitorInterval, UltracapacitorParams, UltracapacitorState};
 
 /// The current that draws `power_w` from a source of internal voltage
 /// `voltage_v` behind a resistance `resistance_ohm`: the smaller root of

@@ -29,6 +29,34 @@ pub struct UltracapacitorParams {
     pub(crate) max_voltage_reciprocal_per_v: f64,
 }
 
+/// What a current held over an interval meets of the interval's length
+/// ([`UltracapacitorInterval::of`]); a run of alike steps works it out
+/// once (electric::HeldInterval).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct UltracapacitorInterval {
+    /// C/Δt: the held current that moves V_c by 1 V over the interval, A/V.
+    pub capacitance_per_interval_a_per_v: f64,
+    /// R + Δt/(2C): what the mean terminal voltage falls by per ampere
+    /// held over the interval, Ω.
+    pub mean_resistance_ohm: f64,
+}
+
+impl UltracapacitorInterval {
+    /// The terms of `uc` over `interval_s`.
+    pub fn of(uc: &UltracapacitorParams, interval_s: f64) -> Self {
+        UltracapacitorInterval {
+            capacitance_per_interval_a_per_v: uc.capacitance_f / interval_s,
+            mean_resistance_ohm: uc.mean_resistance_ohm(interval_s),
+        }
+    }
+
+    /// The terminal voltage averaged over the interval with `current_a`
+    /// held ([`UltracapacitorParams::mean_terminal_voltage_v`]), V.
+    pub fn mean_terminal_voltage_v(&self, state: &UltracapacitorState, current_a: f64) -> f64 {
+        state.voltage_v - current_a * self.mean_resistance_ohm
+    }
+}
+
 /// The capacitor's own voltage V_c, V.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UltracapacitorState {
@@ -56,7 +84,7 @@ impl UltracapacitorParams {
     /// held: V_c falls by i·Δt/C over it, so its mean is V_c − i·Δt/(2C)
     /// (leakage, whose time constant R_L·C is days, is left out here).
     pub fn mean_terminal_voltage_v(&self, state: &UltracapacitorState, current_a: f64, interval_s: f64) -> f64 {
-        state.voltage_v - current_a * self.mean_resistance_ohm(interval_s)
+        UltracapacitorInterval::of(self, interval_s).mean_terminal_voltage_v(state, current_a)
     }
 
     /// The held current whose mean terminal power over `interval_s` is
@@ -70,7 +98,7 @@ impl UltracapacitorParams {
 
     /// R + Δt/(2C): the series resistance and the capacitor's own voltage
     /// change over the interval, as seen by a held current, Ω.
-    pub(crate) fn mean_resistance_ohm(&self, interval_s: f64) -> f64 {
+    fn mean_resistance_ohm(&self, interval_s: f64) -> f64 {
         self.series_resistance_ohm + interval_s / (2.0 * self.capacitance_f)
     }
 
