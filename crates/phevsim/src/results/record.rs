@@ -99,10 +99,11 @@ impl<R: Record> Recorder<R> {
     /// wanted (a sweep's summary rows), which then neither reserves nor
     /// writes its time series.
     pub fn none() -> Self {
+        // Never due (without reaching for ∞ − ∞), and no room either way.
         Recorder {
             time_s: Vec::new(),
             rows: Vec::new(),
-            output_interval_s: f64::INFINITY,
+            output_interval_s: f64::MAX,
             next_output_time_s: f64::INFINITY,
         }
     }
@@ -304,6 +305,7 @@ mod tests {
         let mut none: Recorder<Sample> = Recorder::none();
         for tick in 0..20 {
             let time = f64::from(tick);
+            assert!(!none.is_due(time), "{time} s");
             assert!(!none.record(time, Sample::default()) && !none.record_step(time, Sample::default()));
         }
         assert!(none.is_empty() && none.time_s().is_empty() && none.to_history().expect("empty").is_empty());
