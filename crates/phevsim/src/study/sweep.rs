@@ -150,7 +150,7 @@ pub fn run_designs(
 }
 
 /// The metric columns: every metric any row has, in the order first seen.
-fn metric_columns(rows: &[SweepRow]) -> Vec<String> {
+pub(super) fn metric_columns(rows: &[SweepRow]) -> Vec<String> {
     let mut columns: Vec<String> = Vec::new();
     for row in rows {
         if let Ok(metrics) = &row.outcome {
@@ -164,8 +164,21 @@ fn metric_columns(rows: &[SweepRow]) -> Vec<String> {
     columns
 }
 
+impl SweepRow {
+    /// The value this row's design gives `key`, if it sets it.
+    pub fn swept_value(&self, key: &str) -> Option<&serde_json::Value> {
+        self.design.iter().find(|(name, _)| name == key).map(|(_, value)| value)
+    }
+
+    /// The run's metric `name`, if the run succeeded and reports it.
+    pub fn metric(&self, name: &str) -> Option<f64> {
+        let metrics = self.outcome.as_ref().ok()?;
+        metrics.iter().find(|(metric, _)| metric == name).map(|&(_, value)| value)
+    }
+}
+
 /// A swept value as a CSV field: numbers and strings bare.
-fn field(value: &serde_json::Value) -> String {
+pub(super) fn field(value: &serde_json::Value) -> String {
     match value {
         serde_json::Value::String(text) => text.clone(),
         other => other.to_string(),
@@ -183,21 +196,9 @@ pub fn write_sweep_csv(path: &Path, keys: &[String], rows: &[SweepRow]) -> Resul
         writer.write_record(header.chain(columns.iter().cloned()).chain(["error".to_string()]))?;
         for row in rows {
             let mut record = vec![row.design_index.to_string(), row.cycle.clone()];
-            record.extend(keys.iter().map(|key| {
-                row.design.iter().find(|(name, _)| name == key).map_or_else(String::new, |(_, value)| field(value))
-            }));
-            match &row.outcome {
-                Ok(metrics) => {
-                    record.extend(columns.iter().map(|column| {
-                        metrics.iter().find(|(name, _)| name == column).map_or_else(String::new, |(_, v)| v.to_string())
-                    }));
-                    record.push(String::new());
-                }
-                Err(failure) => {
-                    record.extend(columns.iter().map(|_| String::new()));
-                    record.push(failure.message.clone());
-                }
-            }
+            record.extend(keys.iter().map(|key| row.swept_value(key).map_or_else(String::new, field)));
+            record.extend(columns.iter().map(|column| row.metric(column).map_or_else(String::new, |v| v.to_string())));
+            record.push(row.outcome.as_ref().err().map_or_else(String::new, |failure| failure.message.clone()));
             writer.write_record(record)?;
         }
         writer.flush()
