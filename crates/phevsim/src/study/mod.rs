@@ -33,6 +33,8 @@ mod reproduce;
 mod steady_cornering;
 mod stopping;
 mod sweep;
+#[cfg(feature = "parquet")]
+mod sweep_parquet;
 mod tire_curves;
 mod validation;
 mod vehicle_dynamics;
@@ -45,6 +47,8 @@ pub use common::Figure;
 pub use drive::{drive, drive_with_fixed_step, write_drive_outputs, DriveOutcome, DriveRun, RunMode};
 pub use reproduce::{reproduce, ReproduceOptions, ReproduceOutcome, ScenarioFailure};
 pub use sweep::{run_designs, run_sweep, write_sweep_csv, FailureKind, RunFailure, SweepRow, SweepRuns};
+#[cfg(feature = "parquet")]
+pub use sweep_parquet::write_sweep_parquet;
 pub use validation::{Tolerance, ValidationRow};
 
 use common::Outcome;
