@@ -124,6 +124,9 @@ enum Command {
         /// Threads [default: one per core]. The rows are the same for any count.
         #[arg(long)]
         threads: Option<usize>,
+        /// Also write the table as sweep.parquet: typed columns, null where the CSV is empty.
+        #[arg(long)]
+        parquet: bool,
         /// Write into a non-empty output folder.
         #[arg(long)]
         force: bool,
@@ -345,11 +348,11 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             }
             crate::bench::bench(&selected, runs, format == BenchFormat::Json)?
         }
-        Command::Sweep { sweep, out, threads, force } => {
+        Command::Sweep { sweep, out, threads, parquet, force } => {
             if threads == Some(0) {
                 return Err(UsageError("--threads must be at least 1".into()).into());
             }
-            crate::sweep::sweep(&sweep, out, threads, force)?
+            crate::sweep::sweep(&sweep, out, crate::sweep::SweepOptions { threads, parquet, force })?
         }
         Command::Reproduce { out, only, strict, check, force, scenarios, validation_doc } => {
             if check && only.is_some() {

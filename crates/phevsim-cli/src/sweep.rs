@@ -1,5 +1,5 @@
 //! `phevsim sweep`: a sweep file's runs in parallel, with a progress bar,
-//! into one CSV.
+//! into one CSV (and, asked, the same table as Parquet).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -7,11 +7,23 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use phevsim::config::sweep::Sweep;
 use phevsim::results::StagedOutput;
-use phevsim::study::{run_sweep, write_sweep_csv};
+use phevsim::study::{run_sweep, write_sweep_csv, write_sweep_parquet};
 
-/// Runs the sweep at `path` into `out` (default `out/<file stem>`), on
-/// `threads` threads (one per core without); returns what to print.
-pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>, force: bool) -> Result<String> {
+/// How `phevsim sweep` runs and writes.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepOptions {
+    /// Threads (one per core without).
+    pub threads: Option<usize>,
+    /// Also write sweep.parquet.
+    pub parquet: bool,
+    /// Write into a non-empty output folder.
+    pub force: bool,
+}
+
+/// Runs the sweep at `path` into `out` (default `out/<file stem>`), the
+/// folder whole or absent; returns what to print.
+pub fn sweep(path: &Path, out: Option<PathBuf>, options: SweepOptions) -> Result<String> {
+    let SweepOptions { threads, parquet, force } = options;
     let sweep = Sweep::load(path)?;
     let stem = path.file_stem().map_or_else(|| "sweep".into(), |stem| stem.to_string_lossy().into_owned());
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
@@ -28,6 +40,9 @@ pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>, force: b
     bar.finish_and_clear();
     let elapsed_s = started.elapsed().as_secs_f64();
     write_sweep_csv(&staged.path().join("sweep.csv"), &sweep.keys, &rows)?;
+    if parquet {
+        write_sweep_parquet(&staged.path().join("sweep.parquet"), &sweep.keys, &rows)?;
+    }
     staged.commit()?;
     let failed = rows.iter().filter(|row| row.outcome.is_err()).count();
     let mut text = format!(
@@ -48,6 +63,9 @@ pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>, force: b
         let _ = writeln!(text, "  and {} more (each row's error column says why)", failed - SHOWN_FAILURES);
     }
     let _ = writeln!(text, "wrote {}", out.join("sweep.csv").display());
+    if parquet {
+        let _ = writeln!(text, "wrote {}", out.join("sweep.parquet").display());
+    }
     Ok(text)
 }
 

@@ -56,9 +56,44 @@ fn a_sweep_writes_one_row_per_run_and_a_bad_design_fills_its_error_column() {
         assert!(row[error].contains("chassis.mass_kg = 0"), "{:?}", &row[error]);
         assert!(row[fuel].is_empty());
     }
+    // Parquet only when asked.
+    assert!(!out.join("sweep.parquet").exists());
     // The same folder again needs --force.
     let again = phevsim(&arguments);
     assert_eq!(again.status.code(), Some(2));
+}
+
+/// `--parquet` writes the table as Parquet beside the CSV, which is the
+/// same as without it (the library's test reads the Parquet back cell by
+/// cell).
+#[test]
+fn asked_for_parquet_a_sweep_writes_it_beside_the_same_csv() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let file = folder.path().join("masses.toml");
+    let text = "vehicle = \"pacifica-stock\"\ncycles = [\"hwfet\"]\n[grid]\n\"chassis.mass_kg\" = [1900.0, 0.0]\n";
+    std::fs::write(&file, text).expect("writes");
+    let run = |name: &str, extra: &[&str]| {
+        let out = folder.path().join(name);
+        let mut arguments = vec!["sweep", file.to_str().expect("utf-8"), "--out", out.to_str().expect("utf-8")];
+        arguments.extend_from_slice(extra);
+        let output = phevsim(&arguments);
+        let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+        assert_eq!(output.status.code(), Some(0), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+        (out, stdout)
+    };
+    let (plain, _) = run("plain", &[]);
+    let (both, stdout) = run("both", &["--parquet"]);
+    assert!(stdout.contains(&format!("wrote {}", both.join("sweep.parquet").display())), "{stdout}");
+    let mut files: Vec<String> = std::fs::read_dir(&both)
+        .expect("the folder")
+        .map(|entry| entry.expect("an entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert_eq!(files, ["sweep.csv", "sweep.parquet"]);
+    let parquet = std::fs::read(both.join("sweep.parquet")).expect("the Parquet");
+    assert!(parquet.len() > 8 && parquet.starts_with(b"PAR1") && parquet.ends_with(b"PAR1"));
+    let csv = |out: &std::path::Path| std::fs::read(out.join("sweep.csv")).expect("the CSV");
+    assert_eq!(csv(&plain), csv(&both));
 }
 
 #[test]
