@@ -113,9 +113,22 @@ impl PpsController {
         (1.0 - speed_mps.max(0.0) * (1.0 - floor) / self.full_regeneration_speed_mps).clamp(floor, 1.0)
     }
 
+    /// Whether the strategy reads the levels: battery-first shares a demand
+    /// by its sign alone, and neither its limits, its plan nor its advance
+    /// reads them (the proptest
+    /// `battery_first_reads_no_level`).
+    pub fn reads_levels(&self) -> bool {
+        self.strategy != PpsStrategy::BatteryFirst
+    }
+
     /// This tick's levels from the last (`None` at the start: no
-    /// hysteresis yet).
+    /// hysteresis yet); for a strategy that does not read them, the
+    /// default, not worked out (eq. 6.14's division each interval of a
+    /// backward run).
     pub fn levels(&self, previous: Option<PpsLevels>, observation: &PpsObservation) -> PpsLevels {
+        if !self.reads_levels() {
+            return PpsLevels::default();
+        }
         let level = |was_high: Option<bool>, soc: f64, threshold: f64| match was_high {
             Some(true) => soc >= threshold - self.level_hysteresis,
             _ => soc >= threshold,
@@ -504,5 +517,41 @@ mod tests {
         let levels = PpsLevels { battery_reference_w: 10_000.0, ..pps.levels(None, &fast) };
         let plan = pps.plan(&OPEN, levels, &fast);
         assert_eq!((plan.battery_w, plan.ultracapacitor_w), (7000.0, 3000.0));
+    }
+
+    proptest::proptest! {
+        /// Battery-first's limits, plan and advance are the same whatever
+        /// the levels, which is why `levels` leaves them at the default
+        /// for it; every other strategy reads them.
+        #[test]
+        fn battery_first_reads_no_level(
+            highs in proptest::array::uniform4(proptest::bool::ANY),
+            references in proptest::array::uniform2(-5.0e4..5.0e4f64),
+            limits in proptest::array::uniform4(0.0..8.0e4f64),
+            demand_w in -1.0e5..1.0e5f64,
+            speed_mps in 0.0..40.0f64,
+            socs in proptest::array::uniform2(0.0..1.0f64),
+        ) {
+            let pps = PpsController { max_transfer_power_w: 3000.0, transfer_min_speed_mps: 5.0, ..controller(PpsStrategy::BatteryFirst) };
+            let physical = BusLimits {
+                battery_discharge_w: limits[0],
+                battery_charge_w: limits[1],
+                ultracapacitor_discharge_w: limits[2],
+                ultracapacitor_charge_w: limits[3],
+                ..OPEN
+            };
+            let observation = PpsObservation { speed_mps, battery_soc: socs[0], ultracapacitor_soc: socs[1], demand_w };
+            let one = PpsLevels { battery_high: highs[0], ultracapacitor_high: highs[1], battery_reference_w: references[0] };
+            let other = PpsLevels { battery_high: highs[2], ultracapacitor_high: highs[3], battery_reference_w: references[1] };
+            proptest::prop_assert!(!pps.reads_levels());
+            proptest::prop_assert_eq!(pps.limits(&physical, one), pps.limits(&physical, other));
+            let plan = |levels| pps.plan(&pps.limits(&physical, levels), levels, &observation);
+            proptest::prop_assert_eq!(plan(one), plan(other));
+            proptest::prop_assert_eq!(pps.advance(one, demand_w, 0.1), one);
+            proptest::prop_assert_eq!(pps.levels(Some(one), &observation), PpsLevels::default());
+            for strategy in [PpsStrategy::RuleTable, PpsStrategy::LowPass] {
+                proptest::prop_assert!(controller(strategy).reads_levels());
+            }
+        }
     }
 }
