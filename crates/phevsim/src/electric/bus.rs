@@ -192,8 +192,8 @@ impl BusParams {
         if soc > battery.soc_min {
             // The pack delivers at most V²/(4R); past that current the power falls.
             let resistance = circuit.discharge_resistance_ohm;
-            let best_current = circuit.open_circuit_voltage_v / (2.0 * resistance);
-            let current = battery.max_discharge_current_a.min(best_current);
+            let current =
+                min_of_quotient(battery.max_discharge_current_a, circuit.open_circuit_voltage_v, 2.0 * resistance);
             limits.battery_discharge_w = circuit.terminal_power_w(current).min(battery.max_power_w);
         }
         if soc < battery.soc_max {
@@ -211,8 +211,7 @@ impl BusParams {
             let mean_terminal_v = |current_a: f64| terms.mean_terminal_voltage_v(&uc_state, current_a);
             // R + Δt/(2C): the mean voltage falls by it per ampere.
             let resistance = mean_terminal_v(-1.0) - voltage;
-            let best_current = voltage / (2.0 * resistance.max(1e-12));
-            let current = discharge_current.min(best_current);
+            let current = min_of_quotient(discharge_current, voltage, 2.0 * resistance.max(1e-12));
             let terminal = (mean_terminal_v(current) * current).clamp(0.0, terminal_cap);
             limits.ultracapacitor_discharge_w = terminal * converter.efficiency;
             let charge_current = ((uc.max_voltage_v - voltage) * terms.capacitance_per_interval_a_per_v).max(0.0);
@@ -373,6 +372,22 @@ impl BusParams {
             accounts.regenerated_energy_j -= delivered * interval_s;
         }
         BusState { battery: BatteryState { soc: soc_next }, ultracapacitor }
+    }
+}
+
+/// min(a, b/c) for c > 0, to the bit, without the division where the
+/// fused multiply-add shows a·c ≤ b: its one rounding keeps the sign of
+/// the exact a·c − b (the bus's magnitudes are far from underflow), so
+/// b/c ≥ a, its rounding too (a is a double), and the min is a. A pack's
+/// best current V/(2R) is far above its current limit, so the division is
+/// seldom needed; it sits on the chain from one interval's SOC to the next.
+// Without a hardware fused multiply-add, `mul_add` is a library call.
+#[inline(always)]
+fn min_of_quotient(a: f64, b: f64, c: f64) -> f64 {
+    if cfg!(target_feature = "fma") && a.mul_add(c, -b) <= 0.0 {
+        a
+    } else {
+        a.min(b / c)
     }
 }
 
@@ -607,5 +622,35 @@ mod tests {
         assert_eq!(bus.held_interval_after(held, 1.0), bus.held_interval(1.0));
         let battery_only = BusParams { peaking: None, ..bus.clone() };
         assert_eq!(battery_only.held_interval(1.0).leakage_decay, 1.0);
+    }
+
+    /// `min_of_quotient` is `a.min(b / c)` to the bit: near the edge (a
+    /// within a few ulps of b/c), far on either side, and at the bus's
+    /// magnitudes of current, voltage and resistance.
+    #[test]
+    fn the_guarded_min_of_a_quotient_is_the_min_to_the_bit() {
+        let check = |a: f64, b: f64, c: f64| {
+            assert_eq!(min_of_quotient(a, b, c).to_bits(), a.min(b / c).to_bits(), "min({a}, {b}/{c})");
+        };
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..200_000 {
+            let b = 10.0 + 500.0 * uniform();
+            let c = 1e-3 + uniform();
+            let quotient = b / c;
+            // The quotient itself and its neighbours, a few ulps either way.
+            let step = (uniform() * 8.0) as i64 - 4;
+            let near = f64::from_bits((quotient.to_bits() as i64 + step) as u64);
+            check(near, b, c);
+            check(quotient * (0.5 + uniform()), b, c);
+            check(0.0, b, c);
+        }
+        check(300.0, 0.0, 0.01);
+        check(f64::INFINITY, 400.0, 0.2);
     }
 }
