@@ -211,7 +211,10 @@ impl BusParams {
             let mean_terminal_v = |current_a: f64| terms.mean_terminal_voltage_v(&uc_state, current_a);
             // R + Δt/(2C): the mean voltage falls by it per ampere.
             let resistance = mean_terminal_v(-1.0) - voltage;
-            let current = min_of_quotient(discharge_current, voltage, 2.0 * resistance.max(1e-12));
+            // Not `min_of_quotient`: here the floor's current is mostly the
+            // larger, and the guard would cost without sparing the division.
+            let best_current = voltage / (2.0 * resistance.max(1e-12));
+            let current = discharge_current.min(best_current);
             let terminal = (mean_terminal_v(current) * current).clamp(0.0, terminal_cap);
             limits.ultracapacitor_discharge_w = terminal * converter.efficiency;
             let charge_current = ((uc.max_voltage_v - voltage) * terms.capacitance_per_interval_a_per_v).max(0.0);
@@ -380,7 +383,8 @@ impl BusParams {
 /// the exact a·c − b (the bus's magnitudes are far from underflow), so
 /// b/c ≥ a, its rounding too (a is a double), and the min is a. A pack's
 /// best current V/(2R) is far above its current limit, so the division is
-/// seldom needed; it sits on the chain from one interval's SOC to the next.
+/// seldom needed (never over UDDS); it sits on the chain from one
+/// interval's SOC to the next.
 // Without a hardware fused multiply-add, `mul_add` is a library call.
 #[inline(always)]
 fn min_of_quotient(a: f64, b: f64, c: f64) -> f64 {

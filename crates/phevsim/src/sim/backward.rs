@@ -492,7 +492,12 @@ pub(super) fn account_motor(
     step_s: f64,
 ) -> f64 {
     let air_gap_w = point.torque_nm * point.speed_radps;
-    let met = if flow.demand_w > 0.0 { (flow.demand_w - flow.unmet_power_w) / flow.demand_w } else { 1.0 };
+    // Met in full (x/x is 1 exactly), no division.
+    let met = if flow.demand_w > 0.0 && flow.unmet_power_w != 0.0 {
+        (flow.demand_w - flow.unmet_power_w) / flow.demand_w
+    } else {
+        1.0
+    };
     electrical.motor_air_gap_work_j += met * air_gap_w * step_s;
     electrical.motor_loss_j += met * (point.electrical_power_w - air_gap_w) * step_s;
     met

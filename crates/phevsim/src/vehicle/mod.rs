@@ -103,7 +103,13 @@ impl SlipStiffness {
                     0.0
                 }
             };
-            corner(left) + corner(right)
+            // Alike corners (a symmetric car) have the same slip, to the bit,
+            // and c + c is 2c exactly: one division, not two.
+            if left == right {
+                2.0 * corner(left)
+            } else {
+                corner(left) + corner(right)
+            }
         };
         let [front_left, front_right, rear_left, rear_right] = wheels.share;
         axle(front_left, front_right, self.front_n) + axle(rear_left, rear_right, self.rear_n)

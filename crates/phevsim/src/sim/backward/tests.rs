@@ -387,9 +387,15 @@ proptest::proptest! {
         let front_load = 0.5 * (weight * chassis.cg_to_rear_axle_m / wheelbase - transfer);
         let rear_load = 0.5 * (weight * chassis.cg_to_front_axle_m / wheelbase + transfer);
         for (wheels, load) in [(&engine.wheels, front_load), (&motor.wheels, rear_load)] {
-            let ahead = vehicle.slip_stiffness(wheels, acceleration_mps2).slip_ratio(wheels, force_n);
+            let stiffness = vehicle.slip_stiffness(wheels, acceleration_mps2);
+            let ahead = stiffness.slip_ratio(wheels, force_n);
             let expected = (0.5 * force_n / vehicle.tire.longitudinal_stiffness_n(load)).clamp(-0.15, 0.15);
             approx::assert_relative_eq!(ahead, expected, max_relative = 1e-12);
+            // The two alike corners, each worked out and summed, to the bit
+            // (the axle works one out and doubles it).
+            let axle_n = if wheels.share[0] > 0.0 { stiffness.front_n } else { stiffness.rear_n };
+            let corner = 0.5 * (0.5 * force_n / axle_n).clamp(-0.15, 0.15);
+            proptest::prop_assert_eq!(ahead.to_bits(), (corner + corner).to_bits());
             proptest::prop_assert_eq!(ahead, vehicle.slip_ratio(wheels, force_n, acceleration_mps2));
         }
     }
