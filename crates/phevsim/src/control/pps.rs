@@ -115,8 +115,7 @@ impl PpsController {
 
     /// Whether the strategy reads the levels: battery-first shares a demand
     /// by its sign alone, and neither its limits, its plan nor its advance
-    /// reads them (the proptest
-    /// `battery_first_reads_no_level`).
+    /// reads them (proptest `battery_first_reads_no_level`).
     pub fn reads_levels(&self) -> bool {
         self.strategy != PpsStrategy::BatteryFirst
     }
@@ -532,7 +531,11 @@ mod tests {
             speed_mps in 0.0..40.0f64,
             socs in proptest::array::uniform2(0.0..1.0f64),
         ) {
-            let pps = PpsController { max_transfer_power_w: 3000.0, transfer_min_speed_mps: 5.0, ..controller(PpsStrategy::BatteryFirst) };
+            let pps = PpsController {
+                max_transfer_power_w: 3000.0,
+                transfer_min_speed_mps: 5.0,
+                ..controller(PpsStrategy::BatteryFirst)
+            };
             let physical = BusLimits {
                 battery_discharge_w: limits[0],
                 battery_charge_w: limits[1],
@@ -541,8 +544,12 @@ mod tests {
                 ..OPEN
             };
             let observation = PpsObservation { speed_mps, battery_soc: socs[0], ultracapacitor_soc: socs[1], demand_w };
-            let one = PpsLevels { battery_high: highs[0], ultracapacitor_high: highs[1], battery_reference_w: references[0] };
-            let other = PpsLevels { battery_high: highs[2], ultracapacitor_high: highs[3], battery_reference_w: references[1] };
+            let levels = |high: &[bool], battery_reference_w: f64| PpsLevels {
+                battery_high: high[0],
+                ultracapacitor_high: high[1],
+                battery_reference_w,
+            };
+            let (one, other) = (levels(&highs[..2], references[0]), levels(&highs[2..], references[1]));
             proptest::prop_assert!(!pps.reads_levels());
             proptest::prop_assert_eq!(pps.limits(&physical, one), pps.limits(&physical, other));
             let plan = |levels| pps.plan(&pps.limits(&physical, levels), levels, &observation);
