@@ -269,12 +269,7 @@ impl BusParams {
             flow.battery_resistance_ohm = circuit.resistance_ohm(current);
         }
         if let (Some(peaking), Some(uc_state), true) = (&self.peaking, state.ultracapacitor, peaking_bus_w != 0.0) {
-            let efficiency = peaking.converter.efficiency;
-            let terminal = if peaking_bus_w > 0.0 {
-                peaking_bus_w * peaking.converter.efficiency_reciprocal()
-            } else {
-                peaking_bus_w * efficiency
-            };
+            let terminal = peaking.converter.storage_side_w(peaking_bus_w);
             let current = peaking
                 .ultracapacitor
                 .current_for_mean_power_a(&uc_state, terminal, interval_s)

@@ -29,9 +29,17 @@ impl DcDcParams {
     /// The power the storage side must give (positive) or take (negative)
     /// for `bus_power_w` on the bus side, W, within the converter's limit.
     pub fn storage_power_w(&self, bus_power_w: f64) -> f64 {
-        let storage =
-            if bus_power_w >= 0.0 { bus_power_w * self.efficiency_reciprocal } else { bus_power_w * self.efficiency };
-        storage.clamp(-self.max_power_w, self.max_power_w)
+        self.storage_side_w(bus_power_w).clamp(-self.max_power_w, self.max_power_w)
+    }
+
+    /// [`Self::storage_power_w`] without the limit, for a bus power already
+    /// held within it (the bus's flow), W.
+    pub fn storage_side_w(&self, bus_power_w: f64) -> f64 {
+        if bus_power_w >= 0.0 {
+            bus_power_w * self.efficiency_reciprocal
+        } else {
+            bus_power_w * self.efficiency
+        }
     }
 }
 
@@ -46,5 +54,8 @@ mod tests {
         assert_relative_eq!(dcdc.storage_power_w(9800.0), 10_000.0, max_relative = 1e-12);
         assert_relative_eq!(dcdc.storage_power_w(-10_000.0), -9800.0, max_relative = 1e-12);
         assert_eq!(dcdc.storage_power_w(1.0e6), 65_700.0);
+        // Unlimited, the same conversion past the limit.
+        assert_eq!(dcdc.storage_side_w(1.0e6).to_bits(), (1.0e6 * (1.0 / 0.98_f64)).to_bits());
+        assert_eq!(dcdc.storage_side_w(-1.0e6), -1.0e6 * 0.98);
     }
 }

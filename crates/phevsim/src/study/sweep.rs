@@ -248,8 +248,7 @@ mod tests {
         // A heavier car uses more energy, fuel and electricity together, on
         // the same cycle (blend mode may move its split either way).
         let energy_wh_per_km = |index: usize| {
-            let metrics = serial[index].outcome.as_ref().expect("runs");
-            let metric = |key: &str| metrics.iter().find(|(name, _)| name == key).expect("a hybrid reports it").1;
+            let metric = |key: &str| serial[index].metric(key).expect("a hybrid reports it");
             // L/100 km × 0.688 kg/L × 44.3 MJ/kg over 100 km, in Wh/km.
             metric("electricity_wh_per_km") + metric("fuel_l_per_100km") * 0.688 * 44.3e6 / 100.0 / 3600.0
         };
