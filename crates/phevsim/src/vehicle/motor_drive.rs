@@ -167,6 +167,19 @@ impl MotorDrive {
             * self.rolling_radius_reciprocal_per_m
             * self.motor.gear_ratio;
         let needed = self.torque_for_wheel_nm(wheel_nm, speed_radps) + spin_up_nm;
+        // Driving, a torque within the envelope whose power the bus gives is
+        // its own point: P_dc(T) rises with T, so the driving end is not below it.
+        if needed >= 0.0 && needed <= self.motor.max_torque_nm(speed_radps) {
+            let electrical_power_w = self.motor.electrical_power_w(needed, speed_radps);
+            if electrical_power_w <= bus.discharge_w() {
+                return MotorOperatingPoint {
+                    speed_radps,
+                    torque_nm: needed,
+                    wheel_torque_nm: self.wheel_torque_nm(needed - spin_up_nm, speed_radps),
+                    electrical_power_w,
+                };
+            }
+        }
         // Only the end of the range on the side asked is solved for.
         let torque_nm = if needed >= 0.0 {
             needed.min(self.most_driving_torque_nm(speed_radps, bus))
@@ -300,5 +313,35 @@ mod tests {
         let regenerating = drive.backward(-800.0, 10.0, -1.0, &OPEN);
         assert!(regenerating.electrical_power_w < 0.0);
         assert_relative_eq!(regenerating.wheel_torque_nm, -800.0, max_relative = 1e-9);
+    }
+
+    proptest::proptest! {
+        /// Driving, the point is the torque asked held to the solved driving
+        /// end, to the bit; the torque asked is taken without the solve
+        /// where the bus powers it, so within the solve's 10⁻¹² of the end
+        /// the point may be the torque asked, which the bus powers.
+        #[test]
+        fn a_driving_point_is_the_torque_asked_within_the_driving_end(
+            wheel_nm in 0.0..4000.0f64,
+            speed_mps in 0.1..45.0f64,
+            discharge_w in 0.0..1.5e5f64,
+        ) {
+            let drive = drive();
+            let bus = BusLimits { battery_discharge_w: discharge_w, ..OPEN };
+            let point = drive.backward(wheel_nm, speed_mps, 0.0, &bus);
+            let speed_radps = drive.motor_speed_radps(speed_mps * drive.rolling_radius_reciprocal_per_m);
+            let asked = drive.torque_for_wheel_nm(wheel_nm, speed_radps);
+            let end = drive.most_driving_torque_nm(speed_radps, &bus);
+            let solved = asked.min(end);
+            if point.torque_nm.to_bits() != solved.to_bits() {
+                proptest::prop_assert_eq!(point.torque_nm, asked);
+                proptest::prop_assert!(asked - end <= 1e-12 * drive.motor.max_torque_nm(speed_radps));
+                proptest::prop_assert!(point.electrical_power_w <= discharge_w);
+            }
+            let power = drive.motor.electrical_power_w(point.torque_nm, speed_radps);
+            proptest::prop_assert_eq!(point.electrical_power_w.to_bits(), power.to_bits());
+            let wheel = drive.wheel_torque_nm(point.torque_nm, speed_radps);
+            proptest::prop_assert_eq!(point.wheel_torque_nm.to_bits(), wheel.to_bits());
+        }
     }
 }
