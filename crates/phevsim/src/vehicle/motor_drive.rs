@@ -167,11 +167,20 @@ impl MotorDrive {
             * self.rolling_radius_reciprocal_per_m
             * self.motor.gear_ratio;
         let needed = self.torque_for_wheel_nm(wheel_nm, speed_radps) + spin_up_nm;
-        // Driving, a torque within the envelope whose power the bus gives is
-        // its own point: P_dc(T) rises with T, so the driving end is not below it.
-        if needed >= 0.0 && needed <= self.motor.max_torque_nm(speed_radps) {
+        // A torque within the envelope that the bus gives or takes the power
+        // of is its own point: P_dc(T) rises with T, so the end of the range
+        // on its side is not nearer zero than it.
+        let regenerating = needed < 0.0 && self.may_regenerate(speed_mps);
+        if (needed >= 0.0 || regenerating) && needed.abs() <= self.motor.max_torque_nm(speed_radps) {
             let electrical_power_w = self.motor.electrical_power_w(needed, speed_radps);
-            if electrical_power_w <= bus.discharge_w() {
+            // A bus that takes nothing idles the inverter (D47): not even a
+            // torque whose losses exceed what it generates is its point.
+            let within = if regenerating {
+                bus.charge_w() > 0.0 && electrical_power_w >= -bus.charge_w()
+            } else {
+                electrical_power_w <= bus.discharge_w()
+            };
+            if within {
                 return MotorOperatingPoint {
                     speed_radps,
                     torque_nm: needed,
@@ -183,7 +192,7 @@ impl MotorDrive {
         // Only the end of the range on the side asked is solved for.
         let torque_nm = if needed >= 0.0 {
             needed.min(self.most_driving_torque_nm(speed_radps, bus))
-        } else if self.may_regenerate(speed_mps) {
+        } else if regenerating {
             needed.max(self.most_braking_torque_nm(speed_radps, bus))
         } else {
             0.0
@@ -316,27 +325,37 @@ mod tests {
     }
 
     proptest::proptest! {
-        /// Driving, the point is the torque asked held to the solved driving
-        /// end, to the bit; the torque asked is taken without the solve
-        /// where the bus powers it, so within the solve's 10⁻¹² of the end
-        /// the point may be the torque asked, which the bus powers.
+        /// The point is the torque asked held to the solved end of the range
+        /// on its side, to the bit. The torque asked is taken without the
+        /// solve where the bus gives or takes its power, so within the
+        /// solve's 10⁻¹² of the end the point may be the torque asked, which
+        /// the bus then powers.
         #[test]
-        fn a_driving_point_is_the_torque_asked_within_the_driving_end(
-            wheel_nm in 0.0..4000.0f64,
+        fn a_point_is_the_torque_asked_within_the_end_of_the_range(
+            wheel_nm in -4000.0..4000.0f64,
             speed_mps in 0.1..45.0f64,
             discharge_w in 0.0..1.5e5f64,
+            charge_w in proptest::prop_oneof![proptest::strategy::Just(0.0), 0.0..1.5e5f64],
         ) {
             let drive = drive();
-            let bus = BusLimits { battery_discharge_w: discharge_w, ..OPEN };
+            let bus = BusLimits { battery_discharge_w: discharge_w, battery_charge_w: charge_w, ..OPEN };
             let point = drive.backward(wheel_nm, speed_mps, 0.0, &bus);
             let speed_radps = drive.motor_speed_radps(speed_mps * drive.rolling_radius_reciprocal_per_m);
             let asked = drive.torque_for_wheel_nm(wheel_nm, speed_radps);
-            let end = drive.most_driving_torque_nm(speed_radps, &bus);
-            let solved = asked.min(end);
+            let (braking_end, driving_end) = drive.torque_range_nm(speed_radps, &bus);
+            let solved = if asked >= 0.0 {
+                asked.min(driving_end)
+            } else if drive.may_regenerate(speed_mps) {
+                asked.max(braking_end)
+            } else {
+                0.0
+            };
             if point.torque_nm.to_bits() != solved.to_bits() {
                 proptest::prop_assert_eq!(point.torque_nm, asked);
-                proptest::prop_assert!(asked - end <= 1e-12 * drive.motor.max_torque_nm(speed_radps));
+                let beyond = if asked >= 0.0 { asked - driving_end } else { braking_end - asked };
+                proptest::prop_assert!(beyond <= 1e-12 * drive.motor.max_torque_nm(speed_radps));
                 proptest::prop_assert!(point.electrical_power_w <= discharge_w);
+                proptest::prop_assert!(point.electrical_power_w >= -charge_w);
             }
             let power = drive.motor.electrical_power_w(point.torque_nm, speed_radps);
             proptest::prop_assert_eq!(point.electrical_power_w.to_bits(), power.to_bits());
