@@ -169,24 +169,25 @@ impl MotorDrive {
         let needed = self.torque_for_wheel_nm(wheel_nm, speed_radps) + spin_up_nm;
         // A torque within the envelope that the bus gives or takes the power
         // of is its own point: P_dc(T) rises with T, so the end of the range
-        // on its side is not nearer zero than it.
+        // on its side is not nearer zero than it. A bus that takes nothing
+        // idles the inverter (D47): not even a torque whose losses exceed
+        // what it generates is its point.
+        let point = |torque_nm: f64, electrical_power_w: f64| MotorOperatingPoint {
+            speed_radps,
+            torque_nm,
+            wheel_torque_nm: self.wheel_torque_nm(torque_nm - spin_up_nm, speed_radps),
+            electrical_power_w,
+        };
         let regenerating = needed < 0.0 && self.may_regenerate(speed_mps);
         if (needed >= 0.0 || regenerating) && needed.abs() <= self.motor.max_torque_nm(speed_radps) {
-            let electrical_power_w = self.motor.electrical_power_w(needed, speed_radps);
-            // A bus that takes nothing idles the inverter (D47): not even a
-            // torque whose losses exceed what it generates is its point.
+            let power_w = self.motor.electrical_power_w(needed, speed_radps);
             let within = if regenerating {
-                bus.charge_w() > 0.0 && electrical_power_w >= -bus.charge_w()
+                bus.charge_w() > 0.0 && power_w >= -bus.charge_w()
             } else {
-                electrical_power_w <= bus.discharge_w()
+                power_w <= bus.discharge_w()
             };
             if within {
-                return MotorOperatingPoint {
-                    speed_radps,
-                    torque_nm: needed,
-                    wheel_torque_nm: self.wheel_torque_nm(needed - spin_up_nm, speed_radps),
-                    electrical_power_w,
-                };
+                return point(needed, power_w);
             }
         }
         // Only the end of the range on the side asked is solved for.
@@ -197,12 +198,7 @@ impl MotorDrive {
         } else {
             0.0
         };
-        MotorOperatingPoint {
-            speed_radps,
-            torque_nm,
-            wheel_torque_nm: self.wheel_torque_nm(torque_nm - spin_up_nm, speed_radps),
-            electrical_power_w: self.motor.electrical_power_w(torque_nm, speed_radps),
-        }
+        point(torque_nm, self.motor.electrical_power_w(torque_nm, speed_radps))
     }
 
     /// EV mode's command for one tick (D29). Pedal in [−1, 1]. Driving, the
