@@ -349,14 +349,18 @@ impl BusParams {
                 let next = UltracapacitorState { voltage_v: voltage };
                 let stored_out = uc.energy_j(&uc_state) - uc.energy_j(&next);
                 let mean_voltage = 0.5 * (uc_state.voltage_v + voltage);
-                let resistance_loss = uc.series_resistance_ohm * current * current * interval_s;
-                accounts.ultracapacitor_charge_c += current * interval_s;
+                // With no current, the accounts of the current would each gain a
+                // zero (a sum of them is never −0, so none would change).
+                if current != 0.0 {
+                    let resistance_loss = uc.series_resistance_ohm * current * current * interval_s;
+                    accounts.ultracapacitor_charge_c += current * interval_s;
+                    accounts.ultracapacitor_terminal_energy_j += flow.ultracapacitor_power_w * interval_s;
+                    accounts.ultracapacitor_resistance_loss_j += resistance_loss;
+                    accounts.converter_loss_j += flow.converter_loss_w * interval_s;
+                }
                 accounts.ultracapacitor_internal_energy_j += stored_out;
-                accounts.ultracapacitor_terminal_energy_j += flow.ultracapacitor_power_w * interval_s;
-                accounts.ultracapacitor_resistance_loss_j += resistance_loss;
                 // ∫V_c²/R_L dt over the interval, by the mean voltage.
                 accounts.ultracapacitor_leakage_loss_j += mean_voltage * mean_voltage / leakage * interval_s;
-                accounts.converter_loss_j += flow.converter_loss_w * interval_s;
                 Some(next)
             }
             _ => None,
@@ -605,10 +609,25 @@ mod tests {
         let tau_s = uc.leakage_resistance_ohm * uc.capacitance_f;
         assert_relative_eq!(held.leakage_decay, (-3600.0 / tau_s).exp(), max_relative = 1e-15);
         let idle = BusFlow::default();
-        let next = bus.advance_over(&start, &idle, &held, &mut BusAccounts::default());
+        let mut accounts = BusAccounts::default();
+        let next = bus.advance_over(&start, &idle, &held, &mut accounts);
         let voltage = |state: &BusState| state.ultracapacitor.expect("uc").voltage_v;
         assert_relative_eq!(voltage(&next), uc.max_voltage_v * held.leakage_decay, max_relative = 1e-15);
         assert!(voltage(&next) < uc.max_voltage_v);
+        // Without a current, what leaks is still booked, as drawn from the
+        // store and as lost (by the mean voltage, within 0.1 % over the
+        // hour's 1.4 % decay), and the accounts of the current stay at +0.
+        let energy = |state: &BusState| uc.energy_j(&state.ultracapacitor.expect("uc"));
+        let stored_out = energy(&start) - energy(&next);
+        assert_eq!(accounts.ultracapacitor_internal_energy_j, stored_out);
+        assert_relative_eq!(accounts.ultracapacitor_leakage_loss_j, stored_out, max_relative = 1e-3);
+        let of_the_current = [
+            accounts.ultracapacitor_charge_c,
+            accounts.ultracapacitor_terminal_energy_j,
+            accounts.ultracapacitor_resistance_loss_j,
+            accounts.converter_loss_j,
+        ];
+        assert!(of_the_current.iter().all(|value| value.to_bits() == 0), "{accounts:?}");
         for power in [30_000.0, -30_000.0] {
             let flow = bus.flow((&start, &bus.limits(&start, 1.0)), power, 0.0, power, (0.0, 0.0), 1.0);
             let (mut once, mut each) = (BusAccounts::default(), BusAccounts::default());
