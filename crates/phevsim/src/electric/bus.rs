@@ -299,14 +299,12 @@ impl BusParams {
         })
     }
 
-    /// [`Self::held_interval`] for `interval_s`: `previous` itself when it
-    /// is for the same interval to the bit, so that a run of alike
-    /// intervals works the decay out once.
-    pub fn held_interval_after(&self, previous: HeldInterval, interval_s: f64) -> HeldInterval {
-        if previous.interval_s.to_bits() == interval_s.to_bits() {
-            previous
-        } else {
-            self.held_interval(interval_s)
+    /// Makes `held` [`Self::held_interval`] for `interval_s`, left as it is
+    /// when it is for the same interval to the bit, so that a run of alike
+    /// intervals works the decay out once (and copies nothing).
+    pub fn renew_held_interval(&self, held: &mut HeldInterval, interval_s: f64) {
+        if held.interval_s.to_bits() != interval_s.to_bits() {
+            *held = self.held_interval(interval_s);
         }
     }
 
@@ -635,9 +633,11 @@ mod tests {
             assert_eq!(by_held, bus.advance(&start, &flow, 1.0, &mut each));
             assert_eq!(once, each);
         }
-        let reused = bus.held_interval_after(held, 3600.0);
+        let mut reused = held;
+        bus.renew_held_interval(&mut reused, 3600.0);
         assert_eq!(reused, held);
-        assert_eq!(bus.held_interval_after(held, 1.0), bus.held_interval(1.0));
+        bus.renew_held_interval(&mut reused, 1.0);
+        assert_eq!(reused, bus.held_interval(1.0));
         let battery_only = BusParams { peaking: None, ..bus.clone() };
         assert_eq!(battery_only.held_interval(1.0).leakage_decay, 1.0);
     }

@@ -431,7 +431,7 @@ fn electric(
         let WheelDemand { interval, wheel_nm, wheel_speed_mps } = *demand;
         let speed = interval.mean_speed_mps;
         let step = interval.step_s;
-        held = bus.held_interval_after(held, step);
+        bus.renew_held_interval(&mut held, step);
         let (limits, cell) = bus.limits_from_cell(&state, &held, soc_cell);
         soc_cell = cell;
         let point = drive.backward(wheel_nm, wheel_speed_mps, interval.acceleration_mps2, &limits);

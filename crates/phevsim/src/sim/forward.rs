@@ -240,11 +240,9 @@ fn drive_motor(
         None => bus.split(bus_state, limits.bus, demand_w, period_s),
     };
     super::backward::account_motor(electrical, &point, &flow, period_s);
-    let held = work
-        .bus_interval
-        .map_or_else(|| bus.held_interval(period_s), |previous| bus.held_interval_after(previous, period_s));
-    work.bus_interval = Some(held);
-    *bus_state = bus.advance_over(bus_state, &flow, &held, &mut electrical.accounts);
+    let held = work.bus_interval.get_or_insert_with(|| bus.held_interval(period_s));
+    bus.renew_held_interval(held, period_s);
+    *bus_state = bus.advance_over(bus_state, &flow, held, &mut electrical.accounts);
     electrical.end = *bus_state;
     let row = &mut work.row;
     row.motor_speed_radps = speed_radps;

@@ -91,7 +91,7 @@ pub(super) fn through_the_road(
             let (speed, step, acceleration) = (interval.mean_speed_mps, interval.step_s, interval.acceleration_mps2);
             let (battery_soc, ultracapacitor_soc) = (state.battery.soc, state.ultracapacitor_soc(bus));
             let mut sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
-            held = bus.held_interval_after(held, step);
+            bus.renew_held_interval(&mut held, step);
             let (physical, cell) = bus.limits_from_cell(&state, &held, soc_cell);
             soc_cell = cell;
             let levels = controls.pps.levels(pps_levels, &sources);
