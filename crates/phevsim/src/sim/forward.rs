@@ -20,7 +20,7 @@ use crate::chassis::{StateIndex as S, VehicleModel, VehiclePlant, WheelCommand};
 use crate::control::abs::AbsPhase;
 use crate::control::driver::TrackerState;
 use crate::cycle::DriveCycle;
-use crate::electric::BusState;
+use crate::electric::{BusLimits, BusParams, BusState, HeldInterval};
 use crate::error::Result;
 use crate::results::Recorder;
 use crate::vehicle::{BrakeSystem, ConventionalDriveline, MotorState, Powertrain, Vehicle};
@@ -169,7 +169,9 @@ struct Workspace {
     motor_decay: crate::lag::HeldDecay,
     bus: Option<BusState>,
     /// The bus's held tick and its leakage decay, kept from tick to tick.
-    bus_interval: Option<crate::electric::HeldInterval>,
+    bus_interval: Option<HeldInterval>,
+    /// Where the battery's SOC lay on its tables last tick (none yet).
+    soc_cell: usize,
     electrical: Option<ElectricalRun>,
     brakes: BrakeSystem,
     upshift_times_s: Vec<f64>,
@@ -180,38 +182,56 @@ struct Workspace {
     row: PowertrainRecord,
 }
 
-/// Commands the motor's torque for one tick: the inverter holds the lagged
-/// torque inside the range; the bus meets its power over the tick.
+impl Workspace {
+    /// What the bus gives and takes over the next tick of `period_s`: the
+    /// held tick renewed for it (which the bus's advance reads after), the
+    /// battery's SOC found on its tables from where it lay last tick.
+    fn bus_limits(&mut self, bus: &BusParams, period_s: f64) -> BusLimits {
+        let (Some(state), Some(held)) = (&self.bus, &mut self.bus_interval) else {
+            unreachable!("a vehicle with a motor has a bus")
+        };
+        bus.renew_held_interval(held, period_s);
+        let (limits, cell) = bus.limits_from_cell(state, held, self.soc_cell);
+        self.soc_cell = cell;
+        limits
+    }
+}
+
 /// A tick's PPS control: the controller, what it read, the sources'
 /// physical limits and its levels.
 struct PpsTick<'a> {
     controller: &'a crate::control::pps::PpsController,
     sources: crate::control::pps::PpsObservation,
-    physical: &'a crate::electric::BusLimits,
+    physical: &'a BusLimits,
     levels: crate::control::pps::PpsLevels,
 }
 
 /// What holds the motor this tick: the bus's limits and the torque range
 /// they and the envelope give at the motor's speed.
 struct MotorLimits<'a> {
-    bus: &'a crate::electric::BusLimits,
+    bus: &'a BusLimits,
     torque_range_nm: (f64, f64),
 }
 
+/// Commands the motor's torque for one tick: the inverter holds the lagged
+/// torque inside the range; the bus meets its power over the tick held
+/// where its limits were found ([`Workspace::bus_limits`]).
+///
 /// `pps` shares the power between the sources within their physical limits
 /// (battery first without one); `limits` hold the motor.
 #[allow(clippy::too_many_arguments)] // one tick's whole electrical context
 fn drive_motor(
     work: &mut Workspace,
     motor: &crate::vehicle::MotorDrive,
-    bus: &crate::electric::BusParams,
+    bus: &BusParams,
     pps: Option<PpsTick<'_>>,
     command_nm: f64,
     speed_radps: f64,
     limits: MotorLimits<'_>,
     period_s: f64,
 ) -> crate::vehicle::MotorOperatingPoint {
-    let (Some(bus_state), Some(electrical)) = (&mut work.bus, &mut work.electrical) else {
+    let (Some(bus_state), Some(electrical), Some(held)) = (&mut work.bus, &mut work.electrical, &work.bus_interval)
+    else {
         unreachable!("a vehicle with a motor has a bus")
     };
     let (lowest, highest) = limits.torque_range_nm;
@@ -240,8 +260,6 @@ fn drive_motor(
         None => bus.split(bus_state, limits.bus, demand_w, period_s),
     };
     super::backward::account_motor(electrical, &point, &flow, period_s);
-    let held = work.bus_interval.get_or_insert_with(|| bus.held_interval(period_s));
-    bus.renew_held_interval(held, period_s);
     *bus_state = bus.advance_over(bus_state, &flow, held, &mut electrical.accounts);
     electrical.end = *bus_state;
     let row = &mut work.row;
@@ -280,7 +298,8 @@ pub fn run_forward(
         motor: MotorState::default(),
         motor_decay: crate::lag::HeldDecay::default(),
         bus: bus_start,
-        bus_interval: None,
+        bus_interval: vehicle.powertrain.bus().map(|bus| bus.held_interval(period)),
+        soc_cell: usize::MAX,
         electrical: bus_start.map(ElectricalRun::starting),
         brakes: BrakeSystem::new(&vehicle.brakes, vehicle.abs),
         upshift_times_s: Vec::with_capacity(engine.map_or(0, |drive| drive.transmission.gear_count())),
@@ -321,7 +340,7 @@ pub fn run_forward(
             }
             Powertrain::Electric { motor, bus } => {
                 let speed_radps = motor.motor_speed_radps(motor.wheels.speed_radps(state));
-                let limits = bus.limits(work.bus.as_ref().expect("a vehicle with a motor has a bus"), period);
+                let limits = work.bus_limits(bus, period);
                 let rear_abs = work.brakes.wheels[2..].iter().any(|wheel| wheel.phase == AbsPhase::Release);
                 let ev = if command.neutral {
                     crate::vehicle::EvCommand { torque_nm: 0.0, friction_pedal: (-pedal).max(0.0) }

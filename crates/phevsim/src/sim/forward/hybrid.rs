@@ -70,7 +70,7 @@ pub(super) fn tick(parts: &Parts<'_>, work: &mut Workspace, tick: &Tick<'_>) -> 
     let bus_state = work.bus.expect("a hybrid has a bus");
     let (battery_soc, ultracapacitor_soc) = (bus_state.battery.soc, bus_state.ultracapacitor_soc(bus));
     let sources = PpsObservation { speed_mps: speed, battery_soc, ultracapacitor_soc, demand_w: 0.0 };
-    let physical = bus.limits(&bus_state, period);
+    let physical = work.bus_limits(bus, period);
     let levels = controls.pps.levels(work.hybrid.pps_levels, &sources);
     work.hybrid.pps_levels = Some(levels);
     let limits = controls.pps.limits(&physical, levels);
