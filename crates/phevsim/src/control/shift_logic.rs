@@ -86,12 +86,19 @@ impl ShiftSchedule {
         if held < self.min_time_in_gear_s {
             return ShiftState { gear: state.gear, time_in_gear_s: held };
         }
-        let target = self.scheduled_gear(state.gear, speed_mps, throttle);
-        // One gear at a time, as a clutch-to-clutch box shifts.
-        let next = match target.cmp(&state.gear) {
-            std::cmp::Ordering::Greater => state.gear + 1,
-            std::cmp::Ordering::Less => state.gear - 1,
-            std::cmp::Ordering::Equal => state.gear,
+        // One gear at a time, as a clutch-to-clutch box shifts: a step
+        // toward `scheduled_gear`, which needs only its first comparison
+        // either way (a test holds the two alike).
+        let share = self.full_throttle_share(throttle);
+        let gear = state.gear.clamp(1, self.gear_count());
+        let next = if gear < self.gear_count() && speed_mps > self.upshift_speed_at_share_mps(gear, share) {
+            gear + 1
+        } else if gear > 1
+            && speed_mps < self.upshift_speed_at_share_mps(gear - 1, share) - self.downshift_hysteresis_mps
+        {
+            gear - 1
+        } else {
+            gear
         };
         if next == state.gear {
             ShiftState { gear: state.gear, time_in_gear_s: held }
@@ -104,6 +111,7 @@ impl ShiftSchedule {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
     fn schedule() -> ShiftSchedule {
         ShiftSchedule {
@@ -151,5 +159,34 @@ mod tests {
         assert_eq!(gears[119], 4);
         assert_eq!(*gears.last().expect("ticks"), 4);
         assert!(gears.windows(2).all(|pair| pair[1] <= pair[0] + 1));
+    }
+
+    proptest! {
+        // The tick reads only the first comparison of `scheduled_gear`'s
+        // search; it must step the way the whole search points.
+        #[test]
+        fn a_tick_steps_one_gear_toward_the_scheduled_gear(
+            gear in 1_usize..=4,
+            time_in_gear_s in 0.0..2.0,
+            speed_mps in prop_oneof![Just(0.0), Just(6.5), Just(9.5), Just(15.0), -1.0..90.0],
+            throttle in prop_oneof![Just(0.0), Just(0.5), Just(1.0), -0.5..1.5],
+        ) {
+            let schedule = schedule();
+            let state = ShiftState { gear, time_in_gear_s };
+            let next = schedule.tick(state, 0.01, speed_mps, throttle);
+            if time_in_gear_s + 0.01 < schedule.min_time_in_gear_s {
+                prop_assert_eq!(next, ShiftState { gear, time_in_gear_s: time_in_gear_s + 0.01 });
+            } else {
+                let target = schedule.scheduled_gear(gear, speed_mps, throttle);
+                let expected = match target.cmp(&gear) {
+                    std::cmp::Ordering::Greater => gear + 1,
+                    std::cmp::Ordering::Less => gear - 1,
+                    std::cmp::Ordering::Equal => gear,
+                };
+                prop_assert_eq!(next.gear, expected);
+                let held = if expected == gear { time_in_gear_s + 0.01 } else { 0.0 };
+                prop_assert_eq!(next.time_in_gear_s, held);
+            }
+        }
     }
 }
