@@ -121,7 +121,7 @@ def main():
     parser.add_argument("--low-runs", type=int, default=10)
     parser.add_argument("--high-runs", type=int, default=30)
     parser.add_argument("--intervals", type=int, default=1369, help="steps a run, to give counts a step (UDDS: 1369)")
-    parser.add_argument("--top", type=int, default=25)
+    parser.add_argument("--top", type=int, default=25, help="rows of each list (the statements, and --inside's)")
     parser.add_argument("--inside", type=int, help="split this line's statement by the innermost source line")
     parser.add_argument(
         "--frame",
@@ -159,6 +159,7 @@ def main():
                 break
         statements[statement] += count
     total = sum(per_run.values())
+
     def executed(pattern):
         return sum(count for address, count in per_run.items() if re.fullmatch(pattern, names.get(address, "")))
 
